@@ -1,0 +1,3 @@
+from clasp_cli.cli import main
+
+main()
