@@ -1,0 +1,62 @@
+"""The one keypoints JSON format every command reads and writes.
+
+{"garment": "tshirt", "image_size": [224, 224],
+ "keypoints": {"left sleeve": {"u": 40.5, "v": 61.0, "visible": true, "score": 0.97}, ...}}
+u is the column and v the row, in pixels of an image of image_size = [width, height].
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor, canonical_garment
+
+
+class Keypoint(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    u: float = Field(description="Column in pixels (0 = left edge).")
+    v: float = Field(description="Row in pixels (0 = top edge).")
+    visible: bool = Field(True, description="False when another layer of cloth covers the point.")
+    score: float | None = Field(None, ge=0, le=1, description="Detector confidence in [0, 1].")
+
+
+class KeypointSet(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    garment: str = Field(description="Garment category (aliases accepted, stored canonical).")
+    image_size: tuple[int, int] = Field((224, 224), description="[width, height] of the image in pixels.")
+    keypoints: dict[str, Keypoint] = Field(default_factory=dict)
+
+    @field_validator("garment")
+    @classmethod
+    def _garment(cls, value: str) -> str:
+        canonical = canonical_garment(value)
+        if canonical is None:
+            raise ValueError(f"unknown garment {value!r}; expected one of {', '.join(DESCRIPTORS)}")
+        return canonical
+
+    @model_validator(mode="after")
+    def _descriptors(self) -> KeypointSet:
+        renamed: dict[str, Keypoint] = {}
+        for name, point in self.keypoints.items():
+            canonical = canonical_descriptor(self.garment, name)
+            if canonical is None:
+                raise ValueError(f"{name!r} is not a keypoint of {self.garment}")
+            renamed[canonical] = point
+        self.keypoints = renamed
+        return self
+
+    def visible_names(self) -> list[str]:
+        """Visible descriptors, in the ontology's order."""
+        return [n for n in DESCRIPTORS[self.garment] if n in self.keypoints and self.keypoints[n].visible]
+
+    def to_json(self) -> str:
+        return json.dumps(self.model_dump(mode="json", exclude_none=True), indent=2) + "\n"
+
+    @classmethod
+    def load(cls, path: str | Path) -> KeypointSet:
+        return cls.model_validate_json(Path(path).read_text())
