@@ -18,7 +18,8 @@ def data_dir(name: str) -> Path:
         if candidate.is_dir():
             return candidate
     raise FileNotFoundError(
-        f"CLASP data folder {name!r} not found (looked in {_PACKAGE_DIR / '_data'} and {_PACKAGE_DIR.parent}); "
+        f"CLASP data folder {name!r} not found "
+        f"(looked in {_PACKAGE_DIR / '_data'} and {_PACKAGE_DIR.parent}); "
         "reinstall the package with `pip install .`"
     )
 

@@ -8,7 +8,7 @@ import importlib
 import typer
 
 # Command modules in the order `clasp --help` lists them. Each exposes `register(app)`.
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("validate", "fmt", "schema", "tasks")
 
 
 def register_all(app: typer.Typer) -> None:

@@ -27,7 +27,9 @@ class HangerSpec(_Strict):
 class BoxSpec(_Strict):
     """An open box standing on the table: a floor and four walls."""
 
-    position: tuple[float, float] = Field((0.0, 0.0), description="Centre of the box floor on the table (x, y), m.")
+    position: tuple[float, float] = Field(
+        (0.0, 0.0), description="Centre of the box floor on the table (x, y), m."
+    )
     yaw_deg: float = Field(0.0, description="Box rotation about the vertical axis, degrees.")
     inner_size: tuple[float, float] = Field((0.45, 0.45), description="Inside width and depth (x, y), m.")
     wall_height: float = Field(0.12, gt=0, description="Wall height in metres.")
@@ -46,3 +48,6 @@ class SceneSpec(_Strict):
     def receptacles(self) -> tuple[str, ...]:
         """Names a plan may use as moveto targets in this scene."""
         return tuple(name for name in ("hanger", "box") if getattr(self, name) is not None)
+
+
+RECEPTACLES: tuple[str, ...] = ("hanger", "box")  # the scene objects a plan may name as targets

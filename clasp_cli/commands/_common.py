@@ -1,0 +1,56 @@
+"""Shared pieces of the commands: printing diagnostics, exit codes, reading common inputs."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import typer
+from rich.console import Console
+
+from clasp_cli.dsl.diagnostics import Diagnostic, DslError
+
+EXIT_OK, EXIT_INVALID, EXIT_USAGE, EXIT_TASK_FAILED = 0, 1, 2, 3
+
+console = Console(highlight=False)
+err_console = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+def print_diagnostics(diagnostics: list[Diagnostic]) -> None:
+    for diag in diagnostics:
+        style = "red" if diag.is_error else "yellow"
+        text = diag.render()
+        head, _, rest = text.partition("\n")
+        err_console.print(f"[{style}]{_escape(head)}[/]" + ("\n" + _escape(rest) if rest else ""))
+
+
+def _escape(text: str) -> str:
+    from rich.markup import escape
+
+    return escape(text)
+
+
+def fail(message: str, hint: str | None = None, code: int = EXIT_INVALID) -> typer.Exit:
+    """Print an error (and hint) and return the Exit to raise: `raise fail(...)`."""
+    err_console.print(f"[red]error:[/] {_escape(message)}")
+    if hint:
+        err_console.print(f"  hint: {_escape(hint)}")
+    return typer.Exit(code)
+
+
+def fail_dsl(exc: DslError) -> typer.Exit:
+    print_diagnostics(exc.diagnostics)
+    return typer.Exit(EXIT_INVALID)
+
+
+def require_file(path: Path) -> None:
+    """Missing inputs are usage errors (exit 2), as for any Unix tool."""
+    if not path.exists():
+        raise fail(f"{path}: no such file", code=EXIT_USAGE)
+    if path.is_dir():
+        raise fail(f"{path}: is a directory, expected a file", code=EXIT_USAGE)
+
+
+def print_json(data) -> None:
+    sys.stdout.write(json.dumps(data, indent=2) + "\n")

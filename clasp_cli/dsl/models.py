@@ -1,0 +1,135 @@
+"""The plan model: one pydantic model behind both surface forms (.clasp text and .yaml).
+
+A Plan is a garment and an ordered list of Steps; a Step is a primitive name and its arguments. Which
+primitives exist and what they accept is data (primitives/*.yaml, see primitive_spec.py); the semantic
+checker (checker.py) enforces it. Source positions ride along as private attributes, so they never take
+part in equality: text -> model -> YAML -> model compares equal.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+
+from clasp_cli.dsl.diagnostics import Span
+from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor, canonical_garment
+
+ARMS: tuple[str, ...] = ("left", "right")
+
+
+class _Arg(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False)
+    _span: Span | None = PrivateAttr(default=None)
+
+
+class KeypointArg(_Arg):
+    """A semantic keypoint, by its descriptor ("left sleeve")."""
+
+    kind: Literal["keypoint"] = "keypoint"
+    name: str = Field(min_length=1)
+
+    @property
+    def label(self) -> str:
+        return self.name
+
+
+class BetweenArg(_Arg):
+    """The point at `fraction` of the way from keypoint `start` to keypoint `end`."""
+
+    kind: Literal["between"] = "between"
+    start: str = Field(min_length=1)
+    end: str = Field(min_length=1)
+    fraction: float = Field(ge=0.0, le=1.0, description="0 is `start`, 1 is `end`.")
+
+    @property
+    def label(self) -> str:
+        return f"{self.fraction:g} from {self.start} to {self.end}"
+
+
+class ReceptacleArg(_Arg):
+    """A receptacle of the scene (hanger, box)."""
+
+    kind: Literal["receptacle"] = "receptacle"
+    name: str = Field(min_length=1)
+
+
+class ArmArg(_Arg):
+    kind: Literal["arm"] = "arm"
+    name: Literal["left", "right"]
+
+
+class NumberArg(_Arg):
+    kind: Literal["number"] = "number"
+    value: float
+
+    @field_validator("value")
+    @classmethod
+    def _finite(cls, value: float) -> float:
+        if value != value or value in (float("inf"), float("-inf")):
+            raise ValueError("must be a finite number")
+        return value
+
+
+Argument = Annotated[
+    KeypointArg | BetweenArg | ReceptacleArg | ArmArg | NumberArg, Field(discriminator="kind")
+]
+
+
+class Step(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    primitive: str = Field(min_length=1, description="Primitive name, e.g. grasp (see primitives/).")
+    args: list[Argument] = Field(default_factory=list)
+    _span: Span | None = PrivateAttr(default=None)
+    _path: str | None = PrivateAttr(default=None)
+
+    def keypoint_names(self) -> list[str]:
+        """Every descriptor this step mentions, including those inside between(...)."""
+        names: list[str] = []
+        for arg in self.args:
+            if isinstance(arg, KeypointArg):
+                names.append(arg.name)
+            elif isinstance(arg, BetweenArg):
+                names += [arg.start, arg.end]
+        return names
+
+
+class Plan(BaseModel):
+    """A plan in the CLASP language."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    garment: str = Field(description="Garment category: towel, tshirt, trousers or skirt (aliases accepted).")
+    instruction: str | None = Field(None, description="The instruction the plan carries out (one line).")
+    steps: list[Step] = Field(default_factory=list)
+
+    @field_validator("garment")
+    @classmethod
+    def _garment(cls, value: str) -> str:
+        canonical = canonical_garment(value)
+        if canonical is None:
+            raise ValueError(f"unknown garment {value!r}; expected one of {', '.join(DESCRIPTORS)}")
+        return canonical
+
+    @field_validator("instruction")
+    @classmethod
+    def _one_line(cls, value: str | None) -> str | None:
+        if value is None:
+            return None
+        value = " ".join(value.split())
+        return value or None
+
+    @model_validator(mode="after")
+    def _canonical_descriptors(self) -> Plan:
+        # Store canonical names ("left cuff" -> "left sleeve"); unknown names stay for the checker to report.
+        def fix(name: str) -> str:
+            return canonical_descriptor(self.garment, name) or name
+
+        for step in self.steps:
+            for arg in step.args:
+                if isinstance(arg, KeypointArg):
+                    arg.name = fix(arg.name)
+                elif isinstance(arg, BetweenArg):
+                    arg.start, arg.end = fix(arg.start), fix(arg.end)
+        return self

@@ -1,0 +1,115 @@
+"""Primitive specifications: the data in primitives/*.yaml that defines the plan language's vocabulary.
+
+A spec names a primitive, says what arguments it takes (type and arity), what must be held before it
+(`requires`) and what it does to what is held (`effect`); the checker is generic over these fields, so a
+new primitive file extends the language without code changes in the parser or checker.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from clasp_cli.paths import data_dir
+
+ArgumentType = Literal["keypoint", "target", "number", "arm"]
+
+
+class ArgumentSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    type: ArgumentType = Field(
+        description="keypoint: a descriptor; target: a descriptor, between(...) or a receptacle; "
+        "number: a number (see unit); arm: left or right."
+    )
+    min: int = Field(0, ge=0, description="Fewest arguments.")
+    max: int = Field(0, ge=0, description="Most arguments.")
+    match_held: bool = Field(
+        False,
+        description="The number of arguments must equal the number of held points (a single "
+        "receptacle applies to all held points).",
+    )
+    unit: str | None = Field(None, description="Unit of a number argument at the surface (e.g. deg).")
+    range: tuple[float, float] | None = Field(None, description="Allowed [low, high] of a number argument.")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> ArgumentSpec:
+        if self.max < self.min:
+            raise ValueError(f"max ({self.max}) is smaller than min ({self.min})")
+        return self
+
+
+class ParameterSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    default: float
+    unit: str = Field(description="SI unit (m, s, deg, 1 for ratios).")
+    description: str
+
+
+class PrimitiveSpec(BaseModel):
+    """One action primitive of the plan language."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = Field(pattern=r"^[a-z_][a-z0-9_]*$")
+    description: str = Field(description="One or two sentences; the LLM prompt shows it.")
+    arguments: ArgumentSpec
+    requires: Literal["none", "free_arms", "held", "two_held"] = Field(
+        "none",
+        description="What must hold before the step: free_arms (one free arm per argument), held "
+        "(something held), two_held (both arms hold).",
+    )
+    effect: Literal["acquire", "release", "keep"] = Field(
+        "keep", description="acquire: the arguments become held; release: let go; keep: no change."
+    )
+    example: str = Field(description='A call in the text form, e.g. grasp("top left").')
+    parameters: dict[str, ParameterSpec] = Field(default_factory=dict)
+
+    def param(self, name: str) -> float:
+        return self.parameters[name].default
+
+    def arity_text(self) -> str:
+        a = self.arguments
+        return str(a.min) if a.min == a.max else f"{a.min} to {a.max}"
+
+
+class PrimitiveLibrary:
+    """All primitive specs, by name."""
+
+    def __init__(self, specs: dict[str, PrimitiveSpec], sources: dict[str, Path] | None = None):
+        self.specs = specs
+        self.sources = sources or {}
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.specs
+
+    def __getitem__(self, name: str) -> PrimitiveSpec:
+        return self.specs[name]
+
+    def names(self) -> list[str]:
+        return list(self.specs)
+
+    @classmethod
+    def from_dir(cls, folder: Path) -> PrimitiveLibrary:
+        # Imported here so that a spec file error is reported through the same loader as any YAML file.
+        from clasp_cli.dsl.yaml_source import load_yaml_model
+
+        specs: dict[str, PrimitiveSpec] = {}
+        sources: dict[str, Path] = {}
+        for path in sorted(folder.glob("*.yaml")):
+            spec = load_yaml_model(path, PrimitiveSpec)
+            if spec.name != path.stem:
+                raise ValueError(f"{path}: primitive name {spec.name!r} differs from the file name")
+            specs[spec.name] = spec
+            sources[spec.name] = path
+        return cls(specs, sources)
+
+
+@lru_cache(maxsize=1)
+def default_primitives() -> PrimitiveLibrary:
+    """The shipped primitive library (primitives/*.yaml)."""
+    return PrimitiveLibrary.from_dir(data_dir("primitives"))

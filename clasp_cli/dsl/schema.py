@@ -1,0 +1,103 @@
+"""JSON Schemas generated from the pydantic models, for editors (yaml-language-server) and tools.
+
+The YAML plan form's schema is built from the primitive specs, so a new primitive file shows up in the
+editor's completion too.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, create_model
+
+from clasp_cli.dsl.keypoints import KeypointSet
+from clasp_cli.dsl.models import Plan
+from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, PrimitiveSpec, default_primitives
+from clasp_cli.dsl.scene import RECEPTACLES
+from clasp_cli.dsl.task_spec import TaskSpec
+from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
+
+_ALL_DESCRIPTORS = tuple(dict.fromkeys(d for names in DESCRIPTORS.values() for d in names))
+Descriptor = Literal[_ALL_DESCRIPTORS]  # type: ignore[valid-type]
+Receptacle = Literal[RECEPTACLES]  # type: ignore[valid-type]
+
+
+class BetweenYaml(BaseModel):
+    model_config = ConfigDict(extra="forbid", title="Between")
+    between: tuple[Descriptor, Descriptor, Annotated[float, Field(ge=0, le=1)]]  # type: ignore[valid-type]
+
+
+def _arg_type(spec: PrimitiveSpec) -> Any:
+    a = spec.arguments
+    if a.type == "keypoint":
+        return Descriptor | BetweenYaml
+    if a.type == "target":
+        return Descriptor | Receptacle | BetweenYaml
+    if a.type == "arm":
+        return Literal["left", "right"]
+    low, high = a.range if a.range else (None, None)
+    return Annotated[float, Field(ge=low, le=high)]
+
+
+def _step_model(spec: PrimitiveSpec) -> type[BaseModel]:
+    a = spec.arguments
+    field_type = Annotated[
+        list[_arg_type(spec)],
+        Field(
+            min_length=a.min,
+            max_length=a.max,  # type: ignore[misc]
+            description=spec.description,
+        ),
+    ]
+    return create_model(
+        f"{spec.name.capitalize()}Step",
+        __config__=ConfigDict(extra="forbid"),
+        **{spec.name: (field_type, ...)},
+    )
+
+
+def step_union(library: PrimitiveLibrary) -> Any:
+    models = tuple(_step_model(library[name]) for name in library.names())
+    union: Any = models[0]
+    for model in models[1:]:
+        union = union | model
+    return union
+
+
+def plan_yaml_schema(library: PrimitiveLibrary | None = None) -> dict:
+    """Schema of the YAML plan form (what people write in plan.yaml)."""
+    library = library or default_primitives()
+    model = create_model(
+        "PlanYaml",
+        __config__=ConfigDict(extra="forbid", title="CLASP plan"),
+        garment=(Literal[CATEGORIES], Field(description="Garment category.")),  # type: ignore[valid-type]
+        instruction=(str | None, Field(None, description="The instruction the plan carries out.")),
+        steps=(list[step_union(library)], Field(description="One-key mappings: primitive -> arguments.")),
+    )
+    return model.model_json_schema()
+
+
+def task_schema(library: PrimitiveLibrary | None = None) -> dict:
+    library = library or default_primitives()
+    step = step_union(library)
+    model = create_model(
+        "TaskYaml",
+        __base__=TaskSpec,
+        example_plan=(list[step], Field(min_length=1, description="Steps in the YAML plan form.")),
+    )
+    schema = model.model_json_schema()
+    schema["title"] = "CLASP task"
+    return schema
+
+
+def primitive_schema() -> dict:
+    return PrimitiveSpec.model_json_schema()
+
+
+SCHEMAS = {
+    "plan": plan_yaml_schema,
+    "task": task_schema,
+    "primitive": lambda: primitive_schema(),
+    "keypoints": lambda: KeypointSet.model_json_schema(),
+    "plan-model": lambda: Plan.model_json_schema(),
+}

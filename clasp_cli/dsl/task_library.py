@@ -1,0 +1,65 @@
+"""The task library: every task file found in the task folders, registered by id."""
+
+from __future__ import annotations
+
+import fnmatch
+from functools import lru_cache
+from pathlib import Path
+
+from clasp_cli.dsl.diagnostics import DslError
+from clasp_cli.dsl.files import LoadedTask, load_task
+from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, default_primitives
+from clasp_cli.paths import task_dirs
+
+
+class TaskLibrary:
+    def __init__(self, tasks: dict[str, LoadedTask]):
+        self.tasks = tasks
+
+    def __contains__(self, task_id: str) -> bool:
+        return task_id in self.tasks
+
+    def __getitem__(self, task_id: str) -> LoadedTask:
+        return self.tasks[task_id]
+
+    def __iter__(self):
+        return iter(self.tasks.values())
+
+    def __len__(self) -> int:
+        return len(self.tasks)
+
+    def ids(self) -> list[str]:
+        return list(self.tasks)
+
+    def seen(self) -> list[LoadedTask]:
+        """Tasks whose example plans a planner may see. Unseen tasks are never shown to a planner."""
+        return [t for t in self.tasks.values() if t.task.split == "seen"]
+
+    def select(self, pattern: str | None) -> list[LoadedTask]:
+        """Tasks whose id matches a glob (comma-separated globs allowed), in id order."""
+        if not pattern:
+            return list(self.tasks.values())
+        globs = [p.strip() for p in pattern.split(",") if p.strip()]
+        return [t for i, t in self.tasks.items() if any(fnmatch.fnmatch(i, g) for g in globs)]
+
+    @classmethod
+    def from_dirs(cls, dirs: list[Path], library: PrimitiveLibrary | None = None) -> TaskLibrary:
+        library = library or default_primitives()
+        tasks: dict[str, LoadedTask] = {}
+        problems = []
+        for folder in dirs:
+            for path in sorted(Path(folder).glob("*.yaml")):
+                try:
+                    loaded = load_task(path, library)
+                except DslError as exc:
+                    problems += exc.diagnostics
+                    continue
+                tasks[loaded.task.id] = loaded  # later folders override the shipped library
+        if problems:
+            raise DslError(problems)
+        return cls(dict(sorted(tasks.items())))
+
+
+@lru_cache(maxsize=1)
+def default_tasks() -> TaskLibrary:
+    return TaskLibrary.from_dirs(task_dirs())

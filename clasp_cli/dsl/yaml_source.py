@@ -1,0 +1,215 @@
+"""Safe YAML loading that remembers where every value came from.
+
+Only yaml.SafeLoader is ever used: tags such as !!python/object are rejected, never constructed. The
+node tree gives each key path a line and column, so schema errors point at the line that holds them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from clasp_cli.dsl.diagnostics import Diagnostic, DslError, Source, Span
+
+MAX_BYTES = 2_000_000  # plans and task files are hand-written; anything bigger is not one
+MAX_NODES = 200_000  # after alias expansion: stops "billion laughs" documents
+
+KeyPath = tuple[str | int, ...]
+M = TypeVar("M", bound=BaseModel)
+
+
+def format_path(path: KeyPath) -> str:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "<document>"
+
+
+class YamlDocument:
+    """Parsed YAML data plus a map from key paths to source spans."""
+
+    def __init__(self, data: Any, spans: dict[KeyPath, Span], source: Source):
+        self.data = data
+        self.spans = spans
+        self.source = source
+
+    def span(self, path: KeyPath) -> Span | None:
+        """The span of `path`, or of its closest recorded ancestor."""
+        for cut in range(len(path), -1, -1):
+            span = self.spans.get(tuple(path[:cut]))
+            if span is not None:
+                return span
+        return None
+
+    def diagnostic(
+        self, code: str, message: str, path: KeyPath, hint: str | None = None, severity: str = "error"
+    ) -> Diagnostic:
+        return self.source.diagnostic(severity, code, message, self.span(path), format_path(path), hint)  # type: ignore[arg-type]
+
+
+def _span_of(node: yaml.Node) -> Span:
+    start, end = node.start_mark, node.end_mark
+    end_col = end.column + 1 if end.line == start.line else None
+    return Span(start.line + 1, start.column + 1, end_col)
+
+
+def _record_spans(root: yaml.Node) -> dict[KeyPath, Span]:
+    spans: dict[KeyPath, Span] = {}
+    budget = [MAX_NODES]
+    stack: list[tuple[yaml.Node, KeyPath]] = [(root, ())]
+    while stack:  # iterative: deep nesting must not blow Python's stack here
+        node, path = stack.pop()
+        budget[0] -= 1
+        if budget[0] < 0:
+            raise _TooLarge()
+        spans.setdefault(path, _span_of(node))
+        if isinstance(node, yaml.MappingNode):
+            for key, value in node.value:
+                name = key.value if isinstance(key, yaml.ScalarNode) else str(key.start_mark.line)
+                spans.setdefault(path + (name,), _span_of(value))
+                stack.append((value, path + (name,)))
+        elif isinstance(node, yaml.SequenceNode):
+            for index, item in enumerate(node.value):
+                stack.append((item, path + (index,)))
+    return spans
+
+
+class _TooLarge(Exception):
+    pass
+
+
+def parse_yaml(text: str, name: str = "<input>") -> YamlDocument:
+    """Parse one YAML document safely; raises DslError with a located diagnostic on any failure."""
+    source = Source(text, name)
+    if len(text) > MAX_BYTES:
+        raise DslError(
+            [
+                source.diagnostic(
+                    "error",
+                    "too-large",
+                    f"file is larger than {MAX_BYTES} bytes",
+                    hint="plans and task files are small hand-written documents",
+                )
+            ]
+        )
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.load(text, Loader=yaml.SafeLoader)
+        spans = _record_spans(root) if root is not None else {}
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        span = Span(mark.line + 1, mark.column + 1) if mark else None
+        problem = exc.problem or exc.context or "invalid YAML"
+        hint = (
+            "YAML tags such as !!python/... are not allowed; write plain values"
+            if "tag" in problem
+            else "check indentation, quotes and the ':' after each key"
+        )
+        raise DslError(
+            [source.diagnostic("error", "yaml-syntax", f"YAML syntax error: {problem}", span, hint=hint)]
+        ) from None
+    except yaml.YAMLError as exc:
+        raise DslError([source.diagnostic("error", "yaml-syntax", f"YAML error: {exc}")]) from None
+    except RecursionError:
+        raise DslError(
+            [
+                source.diagnostic(
+                    "error",
+                    "too-deep",
+                    "YAML nesting is too deep",
+                    hint="plans and task files are a few levels deep",
+                )
+            ]
+        ) from None
+    except _TooLarge:
+        raise DslError(
+            [
+                source.diagnostic(
+                    "error",
+                    "too-large",
+                    f"YAML document expands to more than {MAX_NODES} nodes",
+                    hint="remove anchors/aliases that multiply content",
+                )
+            ]
+        ) from None
+    return YamlDocument(data, spans, source)
+
+
+def validation_diagnostics(
+    doc: YamlDocument, error: ValidationError, prefix: KeyPath = ()
+) -> list[Diagnostic]:
+    """pydantic errors as located diagnostics."""
+    out = []
+    for err in error.errors():
+        loc = prefix + tuple(p for p in err["loc"] if isinstance(p, (str, int)))
+        message = err["msg"]
+        if err["type"] == "extra_forbidden":
+            message = f"unknown key {loc[-1]!r}"
+        elif err["type"] == "missing":
+            message = f"missing required key {loc[-1]!r}"
+        out.append(doc.diagnostic("schema", message, loc, hint=_schema_hint(err)))
+    return out
+
+
+def _schema_hint(err: dict) -> str | None:
+    if err["type"] == "extra_forbidden":
+        return "check the spelling; `clasp schema` prints every allowed key"
+    if err["type"] == "missing":
+        return "add the key; `clasp schema` shows what it takes"
+    if err["type"].startswith("literal_error"):
+        return "use one of the listed values"
+    return None
+
+
+def read_source(path: str | Path) -> Source:
+    """Read a file as UTF-8 text; unreadable or binary files become diagnostics, not tracebacks."""
+    path = Path(path)
+    name = str(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise DslError([Diagnostic("error", "io", f"cannot read file: {exc.strerror}", file=name)]) from None
+    if len(raw) > MAX_BYTES:
+        raise DslError(
+            [Diagnostic("error", "too-large", f"file is larger than {MAX_BYTES} bytes", file=name)]
+        )
+    if b"\x00" in raw:
+        raise DslError(
+            [
+                Diagnostic(
+                    "error",
+                    "binary",
+                    "file is binary, not text",
+                    file=name,
+                    hint="plans are .clasp or .yaml text files",
+                )
+            ]
+        )
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise DslError(
+            [
+                Diagnostic(
+                    "error",
+                    "encoding",
+                    f"file is not UTF-8 text (byte {exc.start})",
+                    file=name,
+                    hint="save the file as UTF-8",
+                )
+            ]
+        ) from None
+    return Source(text, name)
+
+
+def load_yaml_model(path: str | Path, model: type[M]) -> M:
+    """Load a YAML file into a pydantic model, with located diagnostics on failure."""
+    source = read_source(path)
+    doc = parse_yaml(source.text, source.name)
+    try:
+        return model.model_validate(doc.data)
+    except ValidationError as exc:
+        raise DslError(validation_diagnostics(doc, exc)) from None

@@ -1,0 +1,16 @@
+name: grasp
+description: >-
+  Pick the cloth up at one or two contact points: approach above each point, descend, close the gripper,
+  lift. Two points use both arms, assigned so that the arms do not cross.
+arguments:
+  type: keypoint
+  min: 1
+  max: 2
+requires: free_arms
+effect: acquire
+example: grasp("top left", "top right")
+parameters:
+  approach_height: {default: 0.08, unit: m, description: Height above the contact point to approach from.}
+  lift_height: {default: 0.10, unit: m, description: Height the held points are lifted to after closing.}
+  grasp_radius: {default: 0.025, unit: m, description: Cloth nodes within this distance of the point are held.}
+  grasp_depth: {default: 0.002, unit: m, description: Height above the table at which the gripper closes.}

@@ -1,0 +1,19 @@
+name: moveto
+description: >-
+  Carry the held points to their targets, one target per held point in order (a keypoint, a point
+  between two keypoints, or a receptacle of the scene such as hanger or box, which applies to all held
+  points), along an arc that keeps the cloth from dragging; a fold lays the held edge over the target.
+arguments:
+  type: target
+  min: 1
+  max: 2
+  match_held: true
+requires: held
+effect: keep
+example: moveto("top right", "bottom right")
+parameters:
+  arc_height: {default: 0.10, unit: m, description: Peak height of the carrying arc above the higher end.}
+  arc_height_ratio: {default: 0.5, unit: "1", description: "Arc height as a fraction of the travel, when larger than arc_height (long folds need a higher arc)."}
+  place_height: {default: 0.012, unit: m, description: Height above the target at which a fold lays the held edge (cloth thickness plus margin).}
+  hang_clearance: {default: 0.06, unit: m, description: How far beyond the hanger bar the held points are carried.}
+  box_drop_height: {default: 0.06, unit: m, description: Height above the box floor at which the garment is lowered.}
