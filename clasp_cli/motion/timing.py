@@ -45,7 +45,8 @@ def _knots(piece: toppra.SplineInterpolator, gridpoints: np.ndarray, sd: np.ndar
     d1, d2 = piece(gridpoints, 1), piece(gridpoints, 2)
     positions = piece(gridpoints)
     # Start and end on the waypoints bit for bit, so consecutive pieces and steps join exactly.
-    positions[0], positions[-1] = piece.waypoints[0], piece.waypoints[-1]
+    _, knots = piece.waypoints
+    positions[0], positions[-1] = knots[0], knots[-1]
     return Trajectory(
         times=times,
         positions=positions,
