@@ -18,9 +18,21 @@ from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor, canon
 ARMS: tuple[str, ...] = ("left", "right")
 
 
-class _Arg(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=False)
+class _Located(BaseModel):
+    """A model that remembers where in a source file it came from, without that affecting equality."""
+
+    model_config = ConfigDict(extra="forbid")
     _span: Span | None = PrivateAttr(default=None)
+
+    def __eq__(self, other: object) -> bool:
+        # pydantic compares private attributes too; source positions must not make two plans differ.
+        return type(self) is type(other) and self.__dict__ == other.__dict__
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+class _Arg(_Located):
+    pass
 
 
 class KeypointArg(_Arg):
@@ -76,12 +88,9 @@ Argument = Annotated[
 ]
 
 
-class Step(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
+class Step(_Located):
     primitive: str = Field(min_length=1, description="Primitive name, e.g. grasp (see primitives/).")
     args: list[Argument] = Field(default_factory=list)
-    _span: Span | None = PrivateAttr(default=None)
     _path: str | None = PrivateAttr(default=None)
 
     def keypoint_names(self) -> list[str]:
