@@ -55,7 +55,9 @@ def _densify(waypoints: np.ndarray, spacing: float) -> np.ndarray:
     out = [waypoints[:1]]
     for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / spacing)))
-        out.append(a + np.linspace(0.0, 1.0, n + 1)[1:, None] * (b - a))
+        seg = a + np.linspace(0.0, 1.0, n + 1)[1:, None] * (b - a)
+        seg[-1] = b  # the waypoint itself, not a + 1.0 * (b - a) with its rounding
+        out.append(seg)
     return np.concatenate(out)
 
 

@@ -162,12 +162,12 @@ class Trajectory:
         u = ((t - self.times[i])[:, None]) / h
         p0, p1 = self.positions[i], self.positions[i + 1]
         m0, m1 = self.velocities[i] * h, self.velocities[i + 1] * h
+        dp = p1 - p0
         u2, u3 = u * u, u * u * u
-        pos = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1
-        vel = (
-            (6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * m0 + (6 * u - 6 * u2) * p1 + (3 * u2 - 2 * u) * m1
-        ) / h
-        acc = ((12 * u - 6) * p0 + (6 * u - 4) * m0 + (6 - 12 * u) * p1 + (6 * u - 2) * m1) / h**2
+        # The Hermite basis written around p0 (h00 = 1 - h01): a still interval stays exactly still.
+        pos = p0 + (3 * u2 - 2 * u3) * dp + (u3 - 2 * u2 + u) * m0 + (u3 - u2) * m1
+        vel = ((6 * u - 6 * u2) * dp + (3 * u2 - 4 * u + 1) * m0 + (3 * u2 - 2 * u) * m1) / h
+        acc = ((6 - 12 * u) * dp + (6 * u - 4) * m0 + (6 * u - 2) * m1) / h**2
         # Land on the knots exactly where asked (the final point above all), free of rounding.
         at_knot = np.isclose(u[:, 0], 1.0, rtol=0.0, atol=1e-12)
         pos[at_knot] = p1[at_knot]
