@@ -33,8 +33,9 @@ def assign_arms(
     if len(names) == 2:
         if xs[0] is not None and xs[1] is not None and xs[0] != xs[1]:
             return ["left", "right"] if xs[0] < xs[1] else ["right", "left"]
-        sides = [_side_from_name(n) for n in names]
-        return ["right", "left"] if sides == ["right", "left"] or sides[1] == "left" else ["left", "right"]
+        score = {"left": -1, None: 0, "right": 1}
+        first, second = (score[_side_from_name(n)] for n in names)
+        return ["right", "left"] if first > second else ["left", "right"]
     if len(names) == 1:
         if len(free_arms) == 1:
             return [free_arms[0]]

@@ -1,0 +1,88 @@
+"""What a primitive produces: phases the executor plays in order (motions, gripper ops, settling)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from clasp_cli.dsl.primitive_spec import PrimitiveSpec
+from clasp_cli.primitives.grounding import Grounding
+
+ARMS = ("left", "right")
+# Where the arms wait, out of the camera's view (the robot stands at the image bottom, -y).
+HOME = {"left": np.array([-0.30, -0.60, 0.30]), "right": np.array([0.30, -0.60, 0.30])}
+
+
+class PrimitiveError(ValueError):
+    """A step that cannot be turned into motion (e.g. no implementation, a target out of reach)."""
+
+
+@dataclass
+class Motion:
+    """Each listed arm moves through its waypoints (K, 3); arms not listed hold still. Arms end together."""
+
+    waypoints: dict[str, np.ndarray]
+    label: str = ""
+
+
+@dataclass
+class GripperOp:
+    arm: str
+    action: Literal["close", "open"]
+    point: np.ndarray  # where the gripper closes (the contact point) or opens
+    radius: float = 0.0  # close: cloth nodes within this distance are held
+
+
+@dataclass
+class Settle:
+    seconds: float
+
+
+Phase = Motion | GripperOp | Settle
+
+
+@dataclass
+class ArmState:
+    """Where each gripper is and what it holds (the contact's label), as the plan unfolds."""
+
+    positions: dict[str, np.ndarray] = field(default_factory=lambda: {a: HOME[a].copy() for a in ARMS})
+    held: dict[str, str] = field(default_factory=dict)  # arm -> contact label, in grasp order
+
+    def free_arms(self) -> list[str]:
+        return [a for a in ARMS if a not in self.held]
+
+    def held_arms(self) -> list[str]:
+        return list(self.held)
+
+
+@dataclass
+class ExpandContext:
+    """Everything a primitive may read: its spec (parameters), the grounding, the arm state."""
+
+    spec: PrimitiveSpec
+    grounding: Grounding
+    state: ArmState
+
+    def param(self, name: str) -> float:
+        return self.spec.param(name)
+
+
+def lifted(point: np.ndarray, height: float) -> np.ndarray:
+    out = np.array(point, dtype=float)
+    out[2] = height
+    return out
+
+
+def arc(start: np.ndarray, end: np.ndarray, peak: float, samples: int = 9) -> np.ndarray:
+    """Waypoints along a half-ellipse from start to end rising `peak` above the straight line.
+
+    Folding along an arc (rather than dragging straight across) keeps the held edge from sweeping
+    the cloth beneath it.
+    """
+    theta = np.linspace(0.0, np.pi, samples)
+    blend = ((1 - np.cos(theta)) / 2)[:, None]
+    points = start[None, :] * (1 - blend) + end[None, :] * blend
+    points[:, 2] += peak * np.sin(theta)
+    return points

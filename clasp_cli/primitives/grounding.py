@@ -1,0 +1,51 @@
+"""Grounding: from the plan's symbolic arguments to 3-D points in the world frame."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from clasp_cli.dsl.models import BetweenArg, KeypointArg, ReceptacleArg
+from clasp_cli.dsl.scene import SceneSpec
+
+
+@dataclass
+class Grounding:
+    """Keypoint positions (metres, world frame) from detection or ground truth, plus the scene."""
+
+    points: dict[str, np.ndarray]
+    scene: SceneSpec
+
+    def point(self, arg) -> np.ndarray:
+        if isinstance(arg, KeypointArg):
+            return self._named(arg.name)
+        if isinstance(arg, BetweenArg):
+            a, b = self._named(arg.start), self._named(arg.end)
+            return a + (b - a) * arg.fraction
+        if isinstance(arg, ReceptacleArg):
+            return self.receptacle_centre(arg.name)
+        raise TypeError(f"cannot ground {arg!r} to a point")
+
+    def _named(self, name: str) -> np.ndarray:
+        if name not in self.points:
+            from clasp_cli.primitives.base import PrimitiveError
+
+            raise PrimitiveError(f'keypoint "{name}" is not available (not detected)')
+        return np.asarray(self.points[name], dtype=float)
+
+    def receptacle_centre(self, name: str) -> np.ndarray:
+        if name == "hanger" and self.scene.hanger is not None:
+            return np.array(self.scene.hanger.position, dtype=float)
+        if name == "box" and self.scene.box is not None:
+            x, y = self.scene.box.position
+            return np.array([x, y, 0.0])
+        from clasp_cli.primitives.base import PrimitiveError
+
+        raise PrimitiveError(f"the scene has no {name}")
+
+    def extent_from(self, origin: np.ndarray) -> float:
+        """The largest horizontal distance from `origin` to any keypoint: how far the garment hangs
+        below a gripper that lifts it at `origin`."""
+        pts = np.array(list(self.points.values()), dtype=float)
+        return float(np.max(np.linalg.norm(pts[:, :2] - origin[None, :2], axis=1))) if len(pts) else 0.0

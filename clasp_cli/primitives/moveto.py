@@ -1,0 +1,104 @@
+"""moveto: carry the held points to their targets (keypoints, between points, or a receptacle)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from clasp_cli.dsl.models import ReceptacleArg, Step
+from clasp_cli.primitives.base import ExpandContext, Motion, Phase, PrimitiveError, arc, lifted
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v / n if n > 1e-9 else np.zeros_like(v)
+
+
+def _to_points(step: Step, ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
+    """A fold: each held edge point travels on an arc and is laid just above its target."""
+    place = ctx.param("place_height")
+    out: dict[str, np.ndarray] = {}
+    for arm, arg in zip(arms, step.args, strict=True):
+        start = ctx.state.positions[arm]
+        target = ctx.grounding.point(arg)
+        end = lifted(target, max(float(target[2]), 0.0) + place)
+        travel = float(np.linalg.norm((end - start)[:2]))
+        peak = max(ctx.param("arc_height"), ctx.param("arc_height_ratio") * travel)
+        out[arm] = arc(start, end, peak - max(0.0, float(start[2] - end[2])) / 2)
+        ctx.state.positions[arm] = end
+    return out
+
+
+def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
+    """Over the bar and down its far side, so that the garment balances across the bar."""
+    hanger = ctx.grounding.scene.hanger
+    if hanger is None:
+        raise PrimitiveError("the scene has no hanger")
+    centre = np.array(hanger.position, dtype=float)
+    yaw = np.radians(hanger.yaw_deg)
+    along = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    starts = np.array([ctx.state.positions[a] for a in arms])
+    mid = starts.mean(axis=0)
+    foot = centre + along * float(np.dot(mid - centre, along))
+    across = _unit((foot - mid) * np.array([1.0, 1.0, 0.0]))
+    across -= along * float(np.dot(across, along))
+    across = _unit(across) if np.linalg.norm(across) > 1e-9 else np.array([-along[1], along[0], 0.0])
+    bar_top = centre[2] + hanger.radius
+    above = bar_top + 0.08
+    # Hang the garment by half its length on the far side, but never lower than the table allows.
+    extent = ctx.grounding.extent_from(mid)
+    drop = min(extent / 2, bar_top - 0.05)
+    out: dict[str, np.ndarray] = {}
+    for arm, start in zip(arms, starts, strict=True):
+        offset = along * float(np.dot(start - mid, along))
+        near = lifted(foot + offset - across * 0.10, above)
+        over = lifted(foot + offset + across * ctx.param("hang_clearance"), above)
+        down = lifted(over, bar_top - drop)
+        out[arm] = np.array([start, lifted(start, above), near, over, down])
+        ctx.state.positions[arm] = down
+    return out
+
+
+def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
+    """Lift so the garment hangs free, carry it over the box's near side, then lower it while moving
+    toward the far side, so that it lies down flat along the floor from its hanging end."""
+    box = ctx.grounding.scene.box
+    if box is None:
+        raise PrimitiveError("the scene has no box")
+    centre = np.array([box.position[0], box.position[1], 0.0])
+    starts = np.array([ctx.state.positions[a] for a in arms])
+    mid = starts.mean(axis=0)
+    direction = _unit((centre - mid) * np.array([1.0, 1.0, 0.0]))
+    yaw = np.radians(box.yaw_deg)
+    box_x, box_y = np.array([np.cos(yaw), np.sin(yaw), 0.0]), np.array([-np.sin(yaw), np.cos(yaw), 0.0])
+    half_depth = (
+        0.5 * abs(float(np.dot(direction, box_x))) * box.inner_size[0]
+        + 0.5 * abs(float(np.dot(direction, box_y))) * box.inner_size[1]
+    )
+    extent = ctx.grounding.extent_from(mid)
+    floor = box.wall_thickness / 2  # the box floor's top surface
+    top = max(extent + 0.06, box.wall_height + 0.10)
+    margin = 0.04
+    lay = min(extent, 2 * half_depth - 2 * margin)
+    entry = centre - direction * (half_depth - margin)
+    side = np.cross(np.array([0.0, 0.0, 1.0]), direction)
+    out: dict[str, np.ndarray] = {}
+    for arm, start in zip(arms, starts, strict=True):
+        offset = side * float(np.dot(start - mid, side))
+        over = lifted(entry + offset, top)
+        rest = lifted(entry + offset + direction * lay, floor + ctx.param("box_drop_height"))
+        out[arm] = np.array([start, lifted(start, top), over, rest])
+        ctx.state.positions[arm] = rest
+    return out
+
+
+def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
+    arms = ctx.state.held_arms()
+    if not arms:
+        raise PrimitiveError("moveto while nothing is held")
+    if len(step.args) == 1 and isinstance(step.args[0], ReceptacleArg):
+        name = step.args[0].name
+        waypoints = _to_hanger(ctx, arms) if name == "hanger" else _to_box(ctx, arms)
+        return [Motion(waypoints, f"to {name}")]
+    if len(step.args) != len(arms):
+        raise PrimitiveError(f"moveto has {len(step.args)} targets for {len(arms)} held points")
+    return [Motion(_to_points(step, ctx, arms), "carry")]

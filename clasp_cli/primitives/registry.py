@@ -1,0 +1,31 @@
+"""Primitive name -> implementation. A spec in primitives/ without an entry here validates but cannot run."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from clasp_cli.dsl.models import Step
+from clasp_cli.primitives import grasp, moveto, press, pull, release, rotate
+from clasp_cli.primitives.base import ExpandContext, Phase, PrimitiveError
+
+Expander = Callable[[Step, ExpandContext], list[Phase]]
+
+IMPLEMENTATIONS: dict[str, Expander] = {
+    "grasp": grasp.expand,
+    "moveto": moveto.expand,
+    "press": press.expand,
+    "release": release.expand,
+    "rotate": rotate.expand,
+    "pull": pull.expand,
+}
+
+
+def expand_step(step: Step, ctx: ExpandContext) -> list[Phase]:
+    """The phases of one validated step; updates ctx.state to where the arms end and what they hold."""
+    implementation = IMPLEMENTATIONS.get(step.primitive)
+    if implementation is None:
+        raise PrimitiveError(
+            f"primitive {step.primitive!r} has a spec but no implementation in clasp_cli.primitives; "
+            "register one in clasp_cli/primitives/registry.py"
+        )
+    return implementation(step, ctx)

@@ -1,0 +1,25 @@
+"""release: open one or both grippers, retreat upward, let the cloth settle."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from clasp_cli.dsl.models import ArmArg, Step
+from clasp_cli.primitives.base import ExpandContext, GripperOp, Motion, Phase, Settle, lifted
+
+
+def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
+    named = [a.name for a in step.args if isinstance(a, ArmArg)]
+    arms = [a for a in ctx.state.held_arms() if not named or a in named]
+    phases: list[Phase] = [GripperOp(arm, "open", ctx.state.positions[arm].copy()) for arm in arms]
+    retreat = ctx.param("retreat_height")
+    moves = {}
+    for arm in arms:
+        start = ctx.state.positions[arm]
+        moves[arm] = np.array([start, lifted(start, start[2] + retreat)])
+        ctx.state.positions[arm] = moves[arm][-1]
+        del ctx.state.held[arm]
+    if moves:
+        phases.append(Motion(moves, "retreat"))
+    phases.append(Settle(ctx.param("settle_time")))
+    return phases

@@ -1,0 +1,136 @@
+"""Primitive expansion: waypoints computed from grounded keypoints follow each primitive's heuristic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clasp_cli.dsl.models import Step
+from clasp_cli.dsl.plan_text import parse_plan_text
+from clasp_cli.dsl.primitive_spec import default_primitives
+from clasp_cli.dsl.scene import BoxSpec, HangerSpec, SceneSpec
+from clasp_cli.primitives import ArmState, ExpandContext, GripperOp, Grounding, Motion, PrimitiveError, Settle
+from clasp_cli.primitives.registry import expand_step
+
+TOWEL = {  # a 0.4 m towel centred at the origin, resting at z = 3 mm
+    "top left": [-0.2, 0.2, 0.003], "top right": [0.2, 0.2, 0.003], "bottom left": [-0.2, -0.2, 0.003],
+    "bottom right": [0.2, -0.2, 0.003], "top middle": [0.0, 0.2, 0.003], "bottom middle": [0.0, -0.2, 0.003],
+    "left middle": [-0.2, 0.0, 0.003], "right middle": [0.2, 0.0, 0.003], "center": [0.0, 0.0, 0.003],
+}  # fmt: skip
+
+
+def expand_plan(text: str, scene: SceneSpec | None = None):
+    plan = parse_plan_text(text)
+    grounding = Grounding({k: np.array(v) for k, v in TOWEL.items()}, scene or SceneSpec())
+    state = ArmState()
+    library = default_primitives()
+    phases = [expand_step(s, ExpandContext(library[s.primitive], grounding, state)) for s in plan.steps]
+    return phases, state
+
+
+def test_grasp_descends_closes_and_lifts_with_uncrossed_arms():
+    (phases,), state = expand_plan('garment towel\ngrasp("top right", "top left")\n')
+    approach, close_a, close_b, lift = phases
+    assert isinstance(approach, Motion) and isinstance(lift, Motion)
+    closes = {op.arm: op for op in (close_a, close_b)}
+    assert all(isinstance(op, GripperOp) and op.action == "close" for op in closes.values())
+    assert closes["left"].point[0] < closes["right"].point[0]  # left arm takes the point further left
+    np.testing.assert_allclose(closes["left"].point[:2], TOWEL["top left"][:2])
+    for arm, wp in approach.waypoints.items():
+        np.testing.assert_allclose(wp[-1], closes[arm].point)
+        assert wp[-2][2] > wp[-1][2] and np.allclose(wp[-2][:2], wp[-1][:2])  # straight down at the end
+    lift_height = default_primitives()["grasp"].param("lift_height")
+    for arm, wp in lift.waypoints.items():
+        assert wp[-1][2] == pytest.approx(closes[arm].point[2] + lift_height)
+    assert state.held == {"right": "top right", "left": "top left"}
+    assert list(state.held) == ["right", "left"]  # in grasp order: moveto targets match it
+
+
+def test_fold_lays_each_held_point_over_its_target_along_an_arc():
+    phases, state = expand_plan(
+        'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
+    )
+    (carry,) = phases[1]
+    place = default_primitives()["moveto"].param("place_height")
+    ends = {arm: wp[-1] for arm, wp in carry.waypoints.items()}
+    np.testing.assert_allclose(ends["left"][:2], TOWEL["top right"][:2])
+    np.testing.assert_allclose(ends["right"][:2], TOWEL["bottom right"][:2])
+    assert ends["left"][2] == pytest.approx(0.003 + place)
+    assert all(wp[:, 2].max() > 0.15 for wp in carry.waypoints.values())  # arcs rise above the cloth
+    release = phases[2]
+    assert [type(p) for p in release] == [GripperOp, GripperOp, Motion, Settle]
+    assert state.held == {}
+
+
+def test_between_target_interpolates():
+    phases, _ = expand_plan(
+        'garment towel\ngrasp("top left")\nmoveto(between("top left", "top right", 0.25))\n'
+    )
+    (carry,) = phases[1]
+    (wp,) = carry.waypoints.values()
+    np.testing.assert_allclose(wp[-1][:2], [-0.1, 0.2])
+
+
+def test_hanger_path_crosses_the_bar_and_drapes_on_the_far_side():
+    hanger = HangerSpec(position=(0.0, 0.42, 0.40), length=0.8)
+    phases, _ = expand_plan(
+        'garment towel\ngrasp("top left", "top right")\nmoveto(hanger)\n', SceneSpec(hanger=hanger)
+    )
+    (motion,) = phases[1]
+    for wp in motion.waypoints.values():
+        crossing = wp[np.argmin(np.abs(wp[:, 1] - 0.42))]
+        assert wp[:, 2].max() > 0.41  # above the bar
+        assert wp[-1][1] > 0.42  # ends beyond it
+        assert wp[-1][2] < 0.40  # and below its top: the garment hangs over the bar
+        assert crossing is not None
+
+
+def test_box_path_ends_low_inside_the_box():
+    box = BoxSpec(position=(0.85, 0.0), inner_size=(0.5, 0.5), wall_height=0.1)
+    phases, _ = expand_plan(
+        'garment towel\ngrasp("top left", "top right")\nmoveto(box)\n', SceneSpec(box=box)
+    )
+    (motion,) = phases[1]
+    for wp in motion.waypoints.values():
+        end = wp[-1]
+        assert 0.85 - 0.25 < end[0] < 0.85 + 0.25 and -0.25 < end[1] < 0.25
+        assert end[2] < 0.1
+        assert wp[:, 2].max() > 0.4  # lifted so the garment hangs free before lowering
+
+
+def test_pull_stretches_by_the_ratio():
+    phases, state = expand_plan('garment towel\ngrasp("left middle", "right middle")\npull()\n')
+    before = np.linalg.norm(np.subtract(TOWEL["right middle"], TOWEL["left middle"])[:2])
+    after = np.linalg.norm((state.positions["right"] - state.positions["left"])[:2])
+    assert after == pytest.approx(before * 1.10)
+
+
+def test_rotate_turns_about_the_centre():
+    phases, state = expand_plan('garment towel\ngrasp("left middle", "right middle")\nrotate(90)\n')
+    left, right = state.positions["left"], state.positions["right"]
+    np.testing.assert_allclose(left[:2], [0.0, -0.2], atol=1e-9)
+    np.testing.assert_allclose(right[:2], [0.0, 0.2], atol=1e-9)
+    (motion,) = phases[1]
+    assert len(motion.waypoints["left"]) >= 7  # at most 15 degrees apart
+
+
+def test_press_at_points_goes_down_by_the_press_depth():
+    (phases,), _ = expand_plan('garment towel\npress("center")\n')
+    presses = [p for p in phases if isinstance(p, Motion) and p.label == "press"]
+    (press,) = presses
+    (wp,) = press.waypoints.values()
+    assert wp[0][2] - wp[-1][2] == pytest.approx(0.01)
+
+
+def test_unimplemented_primitive_is_a_clear_error():
+    grounding = Grounding({}, SceneSpec())
+    ctx = ExpandContext(default_primitives()["grasp"], grounding, ArmState())
+    with pytest.raises(PrimitiveError, match="no implementation"):
+        expand_step(Step(primitive="fling"), ctx)
+
+
+def test_missing_keypoint_is_a_clear_error():
+    grounding = Grounding({}, SceneSpec())
+    plan = parse_plan_text('garment towel\ngrasp("top left")\n')
+    with pytest.raises(PrimitiveError, match="not available"):
+        expand_step(plan.steps[0], ExpandContext(default_primitives()["grasp"], grounding, ArmState()))
