@@ -78,11 +78,9 @@ def test_hanger_path_crosses_the_bar_and_drapes_on_the_far_side():
     )
     (motion,) = phases[1]
     for wp in motion.waypoints.values():
-        crossing = wp[np.argmin(np.abs(wp[:, 1] - 0.42))]
         assert wp[:, 2].max() > 0.41  # above the bar
         assert wp[-1][1] > 0.42  # ends beyond it
         assert wp[-1][2] < 0.40  # and below its top: the garment hangs over the bar
-        assert crossing is not None
 
 
 def test_box_path_ends_low_inside_the_box():
