@@ -1,0 +1,97 @@
+"""A task's success criterion, as declared in its task file, evaluated on the final cloth state.
+
+The bridge between task files (clasp_cli/dsl/task_spec.py) and the pure metric functions
+(clasp_cli/metrics/): it turns fold lines over keypoints of the flat garment into table points, the
+scene's hanger and box into metric geometry, and picks the right criterion.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from clasp_cli import metrics
+from clasp_cli.dsl.task_spec import (
+    FlattenCriterion,
+    FoldCriterion,
+    HangCriterion,
+    PlaceCriterion,
+    PointRef,
+    TaskSpec,
+)
+
+
+def table_point(ref: PointRef, keypoints: dict[str, np.ndarray]) -> tuple[float, float]:
+    """(x, y) of a descriptor or a between(...) point of the flat garment."""
+    if isinstance(ref, str):
+        p = np.asarray(keypoints[ref], dtype=float)
+    else:
+        a, b, t = ref.between
+        p = np.asarray(keypoints[a], dtype=float) * (1 - t) + np.asarray(keypoints[b], dtype=float) * t
+    return float(p[0]), float(p[1])
+
+
+def fold_lines(criterion: FoldCriterion, flat_keypoints: dict[str, np.ndarray]) -> list[metrics.FoldLine]:
+    return [
+        metrics.FoldLine(
+            p=table_point(f.through[0], flat_keypoints),
+            q=table_point(f.through[1], flat_keypoints),
+            moving_side=table_point(f.moving, flat_keypoints),
+        )
+        for f in criterion.folds
+    ]
+
+
+def _symmetries(flat_nodes: np.ndarray) -> list[np.ndarray]:
+    """Left-right (and for square-ish meshes top-bottom) mirror permutations, where the mesh has them."""
+    out = []
+    for axis in (0, 1):
+        try:
+            out.append(metrics.mirror_permutation(flat_nodes, axis))
+        except ValueError:
+            continue  # not symmetric about this axis: no such equivalence
+    return out
+
+
+def evaluate(
+    task: TaskSpec,
+    nodes: np.ndarray,
+    flat_nodes: np.ndarray,
+    flat_keypoints: dict[str, np.ndarray],
+    box_floor_z: float = 0.0,
+) -> metrics.MetricResult:
+    """Judge the final node positions (N, 3) against the task's criterion.
+
+    flat_nodes / flat_keypoints: the same garment lying flat in its canonical pose (the reference for
+    coverage and the source of fold targets); never derived from the plan that was executed.
+    """
+    criterion = task.success
+    if isinstance(criterion, FlattenCriterion):
+        radius = metrics.particle_radius_for(flat_nodes)
+        return metrics.flatten_success(nodes, flat_nodes, radius, threshold=criterion.threshold)
+    if isinstance(criterion, FoldCriterion):
+        target = metrics.fold_target(flat_nodes, fold_lines(criterion, flat_keypoints))
+        symmetries = _symmetries(flat_nodes) if criterion.symmetric else []
+        return metrics.fold_success(
+            nodes, target, metrics.garment_size(flat_nodes), criterion.threshold, symmetries=symmetries
+        )
+    if isinstance(criterion, HangCriterion):
+        hanger = task.scene.hanger
+        assert hanger is not None  # the task model guarantees a hanger for hanging tasks
+        bar = metrics.Hanger.from_yaw(
+            hanger.position, math.radians(hanger.yaw_deg), hanger.length, hanger.radius
+        )
+        return metrics.hang_success(nodes, bar, clearance=criterion.clearance)
+    if isinstance(criterion, PlaceCriterion):
+        spec = task.scene.box
+        assert spec is not None  # the task model guarantees a box for placing tasks
+        box = metrics.Box(
+            spec.position, spec.inner_size, spec.wall_height, math.radians(spec.yaw_deg), box_floor_z
+        )
+        radius = metrics.particle_radius_for(flat_nodes)
+        flat_area = metrics.coverage_area(flat_nodes, radius)
+        return metrics.place_success(
+            nodes, box, radius, criterion.min_floor_coverage, criterion.max_height, flat_area=flat_area
+        )
+    raise TypeError(f"no evaluation for criterion {criterion!r}")
