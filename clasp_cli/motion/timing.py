@@ -7,6 +7,7 @@ Cartesian axes here, a robot's joints in a joint-space model; nothing below assu
 
 from __future__ import annotations
 
+import functools
 import logging
 
 import numpy as np
@@ -55,11 +56,18 @@ def _knots(piece: toppra.SplineInterpolator, gridpoints: np.ndarray, sd: np.ndar
     )
 
 
-def _time_piece(piece: toppra.SplineInterpolator, limits: MotionLimits, linear: bool) -> Trajectory:
-    constraints = [
+@functools.lru_cache(maxsize=16)
+def _constraints(limits: MotionLimits) -> tuple[toppra.constraint.Constraint, ...]:
+    """toppra's constraint objects for `limits`; they hold no path state, so one pair serves every path
+    (building them formats the limits into strings, a good part of a short segment's timing cost)."""
+    return (
         toppra.constraint.JointVelocityConstraint(np.asarray(limits.v_max)),
         toppra.constraint.JointAccelerationConstraint(np.asarray(limits.a_max)),
-    ]
+    )
+
+
+def _time_piece(piece: toppra.SplineInterpolator, limits: MotionLimits, linear: bool) -> Trajectory:
+    constraints = list(_constraints(limits))
     s0, s1 = (float(x) for x in piece.path_interval)
     # Splines: let toppra place grid points by curvature (its default); lines need only a few.
     grid = np.linspace(s0, s1, LINEAR_GRIDPOINTS) if linear else None
