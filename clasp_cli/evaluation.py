@@ -33,14 +33,19 @@ def table_point(ref: PointRef, keypoints: dict[str, np.ndarray]) -> tuple[float,
 
 
 def fold_lines(criterion: FoldCriterion, flat_keypoints: dict[str, np.ndarray]) -> list[metrics.FoldLine]:
-    return [
-        metrics.FoldLine(
-            p=table_point(f.through[0], flat_keypoints),
-            q=table_point(f.through[1], flat_keypoints),
-            moving_side=table_point(f.moving, flat_keypoints),
-        )
-        for f in criterion.folds
-    ]
+    lines = []
+    for fold in criterion.folds:
+        p = np.array(table_point(fold.through[0], flat_keypoints))
+        q = np.array(table_point(fold.through[1], flat_keypoints))
+        moving = np.array(table_point(fold.moving, flat_keypoints))
+        if fold.shift:
+            # Slide the line along its normal toward the moving side (a margin left uncovered).
+            d = (q - p) / np.linalg.norm(q - p)
+            normal = np.array([-d[1], d[0]])
+            normal *= np.sign(np.dot(moving - p, normal)) or 1.0
+            p, q = p + normal * fold.shift, q + normal * fold.shift
+        lines.append(metrics.FoldLine(p=tuple(p), q=tuple(q), moving_side=tuple(moving)))
+    return lines
 
 
 def _symmetries(flat_nodes: np.ndarray) -> list[np.ndarray]:

@@ -60,3 +60,10 @@ def test_place_criterion_inside_and_outside_the_box():
     centre = np.array([*task.scene.box.position, 0.0])
     assert evaluate(task, flat + centre, flat, kps).success
     assert not evaluate(task, flat, flat, kps).success
+
+
+def test_margin_fold_line_is_shifted_toward_the_moving_side():
+    task = default_tasks()["fold-towel-margin"].task
+    _, kps = towel_grid()
+    (line,) = fold_lines(task.success, kps)
+    assert line.p[1] == line.q[1] == 0.025  # 5 cm margin: the line moves 2.5 cm toward the top

@@ -88,3 +88,13 @@ def test_file_name_must_match_id(repo, tmp_path):
     with pytest.raises(DslError) as info:
         load_task(path)
     assert info.value.diagnostics[0].code == "task-file-name"
+
+
+def test_unseen_requirement_tasks_cover_direction_position_times():
+    library = default_tasks()
+    requirement = [t.task for t in library if t.task.requirement]
+    assert len(requirement) >= 14 and len(library) >= 30
+    assert all(
+        t.split == "unseen" and t.family == "fold" and t.garment in ("towel", "tshirt") for t in requirement
+    )
+    assert {t.requirement for t in requirement} == {"direction", "position", "times"}

@@ -43,6 +43,10 @@ class FoldLine(_Strict):
 
     through: tuple[PointRef, PointRef] = Field(description="Two points the fold line passes through.")
     moving: PointRef = Field(description="A point on the side of the line that is folded over.")
+    shift: float = Field(
+        0.0,
+        description="Metres to move the line toward the moving side (a margin m left uncovered is m/2).",
+    )
 
 
 class FoldCriterion(_Strict):
