@@ -38,13 +38,14 @@ def trajectory_document(plan: ArmPlan, joint_names: Sequence[str] = CARTESIAN_JO
             raise ValueError(f"arm {arm!r} has {traj.dof} coordinates but {len(joint_names)} joint names")
         points = []
         for k, t in enumerate(traj.times):
+            # "+ 0.0" turns -0.0 (from scaling a zero) into 0.0, so files read cleanly.
             point = {
                 "time_from_start": float(t),
-                "positions": traj.positions[k].tolist(),
-                "velocities": traj.velocities[k].tolist(),
+                "positions": (traj.positions[k] + 0.0).tolist(),
+                "velocities": (traj.velocities[k] + 0.0).tolist(),
             }
             if traj.accelerations is not None:
-                point["accelerations"] = traj.accelerations[k].tolist()
+                point["accelerations"] = (traj.accelerations[k] + 0.0).tolist()
             points.append(point)
         arms[arm] = {"joint_names": list(joint_names), "points": points}
     return {

@@ -28,8 +28,9 @@ class MotionLimits:
     """Symmetric per-coordinate limits |dq_i/dt| <= v_max[i], |d2q_i/dt2| <= a_max[i].
 
     The defaults describe a tabletop arm's end effector in Cartesian space (x, y, z), in m/s and m/s^2:
-    0.5 m/s and 1.5 m/s^2 per axis are within what the Kinova Gen3 (the paper's robot) allows for its
-    tool and slow enough that a held cloth follows the gripper without whipping. Per-axis (box) limits
+    0.5 m/s and 1.5 m/s^2 per axis are moderate for a tabletop arm and slow enough that a held cloth
+    follows the gripper without whipping. A real robot's own limits replace them (the paper's two
+    Kinova Mico arms are planned with MoveIt, which applies the arms' limits). Per-axis (box) limits
     rather than a bound on the speed's norm because TOPP-RA's joint constraints are per coordinate;
     the same class then holds joint limits (rad/s, rad/s^2) for a joint-space model: pass d values.
 
