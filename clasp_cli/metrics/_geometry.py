@@ -27,15 +27,19 @@ def nearest(
     With exclude_self (queries is points) a point's own index is skipped, giving neighbour spacing.
     """
     rows = max(1, _BLOCK // max(1, len(points)))
+    sq_points = (points**2).sum(axis=1)
     idx = np.empty(len(queries), dtype=np.int64)
     dist = np.empty(len(queries))
     for start in range(0, len(queries), rows):
         q = queries[start : start + rows]
-        d2 = ((q[:, None, :] - points[None, :, :]) ** 2).sum(axis=2)
+        # |q - p|^2 = |q|^2 + |p|^2 - 2 q.p: one matrix product instead of an (n, N, D) difference array.
+        d2 = (q**2).sum(axis=1)[:, None] + sq_points[None, :] - 2.0 * q @ points.T
         if exclude_self:
             d2[np.arange(len(q)), np.arange(start, start + len(q))] = np.inf
-        idx[start : start + rows] = np.argmin(d2, axis=1)
-        dist[start : start + rows] = np.sqrt(d2[np.arange(len(q)), idx[start : start + rows]])
+        best = np.argmin(d2, axis=1)
+        idx[start : start + rows] = best
+        # Recompute the winners' distances directly: the expanded form loses precision near zero.
+        dist[start : start + rows] = np.linalg.norm(q - points[best], axis=1)
     return idx, dist
 
 

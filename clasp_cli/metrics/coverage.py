@@ -53,7 +53,12 @@ def covered_cells(
         centres = (cells + 0.5) * cell
         inside = ((centres - xy[start : start + chunk, None, :]) ** 2).sum(axis=2) <= particle_radius**2
         found.append(cells[inside])
-    cells = np.unique(np.concatenate(found), axis=0)
+    cells = np.concatenate(found)
+    # Deduplicate through one int64 key per cell (much faster than np.unique over rows).
+    lo = cells.min(axis=0)
+    span = cells[:, 1].max() - lo[1] + 1
+    keys = np.unique((cells[:, 0] - lo[0]) * span + (cells[:, 1] - lo[1]))
+    cells = np.stack([keys // span + lo[0], keys % span + lo[1]], axis=1)
     if bounds is not None:
         x0, x1, y0, y1 = bounds
         c = (cells + 0.5) * cell
