@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scenes import TOWEL
 
 from clasp_cli.dsl.models import Step
 from clasp_cli.dsl.plan_text import parse_plan_text
@@ -11,12 +12,6 @@ from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.scene import BoxSpec, HangerSpec, SceneSpec
 from clasp_cli.primitives import ArmState, ExpandContext, GripperOp, Grounding, Motion, PrimitiveError, Settle
 from clasp_cli.primitives.registry import expand_step
-
-TOWEL = {  # a 0.4 m towel centred at the origin, resting at z = 3 mm
-    "top left": [-0.2, 0.2, 0.003], "top right": [0.2, 0.2, 0.003], "bottom left": [-0.2, -0.2, 0.003],
-    "bottom right": [0.2, -0.2, 0.003], "top middle": [0.0, 0.2, 0.003], "bottom middle": [0.0, -0.2, 0.003],
-    "left middle": [-0.2, 0.0, 0.003], "right middle": [0.2, 0.0, 0.003], "center": [0.0, 0.0, 0.003],
-}  # fmt: skip
 
 
 def expand_plan(text: str, scene: SceneSpec | None = None):

@@ -5,6 +5,8 @@ Waypoints are computed from keypoints, so one plan adapts to any garment size an
 """
 
 from clasp_cli.primitives.base import (
+    ARMS_ORDER,
+    HOME,
     ArmState,
     ExpandContext,
     GripperOp,
@@ -17,6 +19,8 @@ from clasp_cli.primitives.grounding import Grounding
 from clasp_cli.primitives.registry import IMPLEMENTATIONS, expand_step
 
 __all__ = [
+    "ARMS_ORDER",
+    "HOME",
     "IMPLEMENTATIONS",
     "ArmState",
     "ExpandContext",

@@ -11,6 +11,7 @@ from clasp_cli.dsl.primitive_spec import PrimitiveSpec
 from clasp_cli.primitives.grounding import Grounding
 
 ARMS = ("left", "right")
+ARMS_ORDER = ARMS  # the order arms are driven and exported in
 # Where the arms wait, out of the camera's view (the robot stands at the image bottom, -y).
 HOME = {"left": np.array([-0.30, -0.60, 0.30]), "right": np.array([0.30, -0.60, 0.30])}
 

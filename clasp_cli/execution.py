@@ -1,0 +1,95 @@
+"""Playing primitive phases on a scene: TOPP-RA timing, gripper ops, settling, frames, the export record.
+
+The scene is anything with ClothScene's executor interface (follow, grasp, release, settle, status,
+dt, gripper positions): the PyBullet backend today, a real robot's driver tomorrow.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from clasp_cli.motion import ArmPlan, MotionLimits, Trajectory, plan_step
+from clasp_cli.primitives import ARMS_ORDER, GripperOp, Motion, Phase, Settle
+
+
+class ExecutionFailed(RuntimeError):
+    """The episode cannot go on: no cloth to grasp, an unstable simulation, an infeasible motion."""
+
+
+@dataclass
+class Executor:
+    scene: object
+    limits: MotionLimits = field(default_factory=MotionLimits.uniform)
+    frame_every: int = 0  # record a frame every N simulation steps (0: none)
+    on_frame: Callable[[], None] | None = None
+    record: list[ArmPlan] = field(default_factory=list)  # what was played, for trajectory export
+    sim_steps: int = 0
+
+    def positions(self) -> dict[str, np.ndarray]:
+        return {arm: np.asarray(p, dtype=float) for arm, p in self.scene.gripper_positions().items()}
+
+    def _follow(self, samples: dict[str, np.ndarray]) -> None:
+        total = len(next(iter(samples.values())))
+        chunk = self.frame_every or total
+        for start in range(0, total, chunk):
+            self.scene.follow({arm: s[start : start + chunk] for arm, s in samples.items()})
+            self.sim_steps += min(chunk, total - start)
+            if self.on_frame is not None and self.frame_every:
+                self.on_frame()
+            self._check()
+
+    def _check(self) -> None:
+        status = self.scene.status
+        if not status.ok:
+            raise ExecutionFailed(f"simulation failed: {status.reason}")
+
+    def motion(self, phase: Motion) -> None:
+        current = self.positions()
+        waypoints = {arm: phase.waypoints.get(arm, current[arm][None, :]) for arm in ARMS_ORDER}
+        for arm in phase.waypoints:  # start exactly where the gripper is, whatever the plan assumed
+            waypoints[arm] = np.vstack([current[arm], phase.waypoints[arm][1:]])
+        try:
+            plan = plan_step(waypoints, self.scene.dt, self.limits)
+        except ValueError as exc:  # InfeasibleMotion is a ValueError
+            raise ExecutionFailed(f"{phase.label or 'motion'}: {exc}") from None
+        self.record.append(plan)
+        if len(plan.times) > 1:
+            self._follow({arm: plan.positions(arm)[1:] for arm in plan.arms})
+
+    def gripper(self, op: GripperOp) -> None:
+        if op.action == "close":
+            result = self.scene.grasp(op.arm, op.point, op.radius)
+            if not result.ok:
+                raise ExecutionFailed(f"grasp with the {op.arm} arm failed: {result.reason}")
+        else:
+            self.scene.release(op.arm)
+        if self.record:
+            self.record[-1] = self.record[-1].with_gripper(op.arm, op.action)
+        self._check()
+
+    def settle(self, phase: Settle) -> None:
+        steps = int(round(phase.seconds / self.scene.dt))
+        if steps <= 0:
+            return
+        current = self.positions()
+        hold = {
+            arm: Trajectory.still(current[arm], steps * self.scene.dt).sample(self.scene.dt)
+            for arm in ARMS_ORDER
+        }
+        self.record.append(ArmPlan(self.scene.dt, hold))
+        self._follow({arm: np.repeat(current[arm][None, :], steps, axis=0) for arm in ARMS_ORDER})
+
+    def play(self, phases: list[Phase]) -> None:
+        for phase in phases:
+            if isinstance(phase, Motion):
+                self.motion(phase)
+            elif isinstance(phase, GripperOp):
+                self.gripper(phase)
+            else:
+                self.settle(phase)
+
+    def exported_plan(self) -> ArmPlan | None:
+        return ArmPlan.concat(self.record) if self.record else None

@@ -1,0 +1,97 @@
+"""The executor on a kinematic stand-in scene: timing, gripper ops, failures, the export record."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pytest
+from scenes import TOWEL
+
+from clasp_cli.dsl.plan_text import parse_plan_text
+from clasp_cli.dsl.primitive_spec import default_primitives
+from clasp_cli.dsl.scene import SceneSpec
+from clasp_cli.execution import ExecutionFailed, Executor
+from clasp_cli.primitives import HOME, ArmState, ExpandContext, Grounding, expand_step
+
+
+@dataclass
+class Status:
+    ok: bool = True
+    reason: str = ""
+
+
+@dataclass
+class KinematicScene:
+    """Grippers go exactly where they are told; grasps succeed unless told otherwise."""
+
+    dt: float = 1 / 120
+    grasp_ok: bool = True
+    status: Status = field(default_factory=Status)
+    pos: dict = field(default_factory=lambda: {a: p.copy() for a, p in HOME.items()})
+    trace: list = field(default_factory=list)
+    events: list = field(default_factory=list)
+
+    def gripper_positions(self):
+        return {a: p.copy() for a, p in self.pos.items()}
+
+    def follow(self, samples):
+        for k in range(len(next(iter(samples.values())))):
+            for arm, s in samples.items():
+                self.pos[arm] = np.array(s[k])
+            self.trace.append({a: p.copy() for a, p in self.pos.items()})
+
+    def grasp(self, arm, point, radius):
+        self.events.append(("close", arm, np.array(point)))
+        return Status(self.grasp_ok, "" if self.grasp_ok else "no cloth within 2.5 cm")
+
+    def release(self, arm):
+        self.events.append(("open", arm, self.pos[arm].copy()))
+
+    def settle(self, seconds):
+        pass
+
+
+def play(text: str, scene: KinematicScene) -> Executor:
+    plan = parse_plan_text(text)
+    grounding = Grounding({k: np.array(v) for k, v in TOWEL.items()}, SceneSpec())
+    state = ArmState(positions=scene.gripper_positions())
+    executor = Executor(scene)
+    library = default_primitives()
+    for step in plan.steps:
+        executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
+    return executor
+
+
+FOLD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
+
+
+def test_fold_closes_at_the_corners_and_opens_over_the_targets():
+    scene = KinematicScene()
+    executor = play(FOLD, scene)
+    closes = {arm: p for action, arm, p in scene.events if action == "close"}
+    opens = {arm: p for action, arm, p in scene.events if action == "open"}
+    assert set(closes) == set(opens) == {"left", "right"}
+    corners = {tuple(np.round(p[:2], 6)) for p in closes.values()}
+    assert corners == {(-0.2, 0.2), (-0.2, -0.2)}
+    targets = {tuple(np.round(p[:2], 6)) for p in opens.values()}
+    assert targets == {(0.2, 0.2), (0.2, -0.2)}
+    # Played at the simulation rate and within the default limits (0.5 m/s per axis).
+    positions = np.array([[t["left"], t["right"]] for t in scene.trace])
+    speed = np.abs(np.diff(positions, axis=0)) / scene.dt
+    assert speed.max() <= 0.5 * 1.01
+    plan = executor.exported_plan()
+    assert plan is not None and len(plan.events) == 4
+    assert plan.duration == pytest.approx(len(scene.trace) * scene.dt, abs=2 * scene.dt)
+
+
+def test_failed_grasp_stops_with_a_reason():
+    with pytest.raises(ExecutionFailed, match="no cloth"):
+        play(FOLD, KinematicScene(grasp_ok=False))
+
+
+def test_unstable_simulation_stops_with_a_reason():
+    scene = KinematicScene()
+    scene.status = Status(False, "NaN in node positions")
+    with pytest.raises(ExecutionFailed, match="NaN"):
+        play(FOLD, scene)
