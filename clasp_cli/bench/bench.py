@@ -1,0 +1,71 @@
+"""A benchmark run: trials -> records (appended durably) -> summary, table and plot in the output folder."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+from clasp_cli.bench.report import markdown_table, plot, summary
+from clasp_cli.bench.runner import TrialConfig, TrialFn, run_local, run_ray, run_trial
+from clasp_cli.bench.store import ResultStore
+from clasp_cli.bench.trials import Trial, make_trials
+from clasp_cli.io_utils import write_text_atomic
+
+RESULTS = "results.jsonl"
+
+
+def pending_trials(trials: list[Trial], store: ResultStore, resume: bool) -> list[Trial]:
+    if not resume:
+        store.reset()
+        return trials
+    done = store.load()
+    return [t for t in trials if t.key not in done]
+
+
+def run_bench(
+    tasks,
+    n_trials: int,
+    out_dir: Path,
+    config: TrialConfig | None = None,
+    workers: int = 1,
+    resume: bool = False,
+    executor: str = "local",
+    ray_address: str | None = None,
+    base_seed: int = 0,
+    fn: TrialFn = run_trial,
+    on_start: Callable[[int, int], None] | None = None,
+    on_record: Callable[[dict], None] | None = None,
+) -> dict:
+    """Run (or resume) the bench; returns the summary. Files: results.jsonl, summary.json, table.md, plot."""
+    config = config or TrialConfig()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    store = ResultStore(out_dir / RESULTS)
+    trials = make_trials(tasks, n_trials, base_seed)
+    todo = pending_trials(trials, store, resume)
+    if on_start is not None:
+        on_start(len(trials), len(trials) - len(todo))
+    if executor == "ray":
+        stream = run_ray(todo, config, ray_address, fn)
+    elif executor == "local":
+        stream = run_local(todo, config, workers, fn)
+    else:
+        raise ValueError(f"unknown executor {executor!r}: use local or ray")
+    for record in stream:
+        store.append(record)
+        if on_record is not None:
+            on_record(record)
+    return write_reports(out_dir, tasks, trials)
+
+
+def write_reports(out_dir: Path, tasks, trials: list[Trial] | None = None) -> dict:
+    records = list(ResultStore(out_dir / RESULTS).load().values())
+    if trials is not None:  # only this bench's trials, even if the folder holds more
+        keys = {t.key for t in trials}
+        records = [r for r in records if (r["task"], int(r["trial"])) in keys]
+    requirements = {t.task.id: t.task.requirement for t in tasks if t.task.requirement}
+    summ = summary(records, requirements)
+    write_text_atomic(out_dir / "summary.json", json.dumps(summ, indent=2) + "\n")
+    write_text_atomic(out_dir / "table.md", markdown_table(summ) + "\n")
+    plot(summ, out_dir / "table_ii.png")
+    return summ

@@ -1,0 +1,144 @@
+"""Running trials: in this process, in a local process pool (default), or on a Ray cluster."""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from typing import Any
+
+from clasp_cli.bench.trials import Trial
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """What every trial shares: keypoint source, planner and its options, extra task folders."""
+
+    keypoints: str = "oracle"
+    planner: str = "embedded"
+    planner_options: dict[str, Any] = field(default_factory=dict)
+
+
+def run_trial(trial: Trial, config: TrialConfig) -> dict:
+    """One trial as a result record. Never raises: a crash is a failed trial with its reason."""
+    start = time.perf_counter()
+    record = trial.to_dict()
+    try:
+        from clasp_cli.dsl.task_library import default_tasks
+        from clasp_cli.episode import EpisodeSpec, run_episode
+
+        loaded = default_tasks()[trial.task]
+        spec = EpisodeSpec(
+            task=loaded,
+            instruction=loaded.task.instructions[0],
+            seed=trial.seed,
+            variant=trial.variant,
+            keypoints=config.keypoints,
+            planner=config.planner,
+            planner_options=dict(config.planner_options),
+        )
+        result = run_episode(spec)
+        episode = result.record()
+        record.update(
+            success=bool(result.success),
+            reason=result.reason,
+            stage=result.stage,
+            metric=episode["metric"],
+            timings=episode["timings"],
+            sim_steps=result.sim_steps,
+            plan=result.plan_text,
+        )
+    except BaseException as exc:  # noqa: BLE001 - a trial must never stop the bench
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        record.update(
+            success=False,
+            stage="crash",
+            reason=f"crash: {type(exc).__name__}: {exc}",
+            metric={},
+            timings={},
+            traceback=traceback.format_exc(limit=8),
+        )
+    record["wall_time"] = round(time.perf_counter() - start, 3)
+    return record
+
+
+TrialFn = Callable[[Trial, TrialConfig], dict]
+
+
+def run_local(
+    trials: Iterable[Trial], config: TrialConfig, workers: int, fn: TrialFn = run_trial
+) -> Iterator[dict]:
+    """Records as trials finish, from `workers` processes (1: in this process)."""
+    trials = list(trials)
+    if workers <= 1:
+        for trial in trials:
+            yield fn(trial, config)
+        return
+    import multiprocessing
+
+    # spawn, not fork: a forked child would inherit torch's thread pools and pybullet state.
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init
+    ) as pool:
+        pending = {pool.submit(fn, trial, config): trial for trial in trials[: workers * 2]}
+        queue = iter(trials[workers * 2 :])
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                trial = pending.pop(future)
+                try:
+                    yield future.result()
+                except Exception as exc:  # the worker process itself died
+                    yield trial.to_dict() | {
+                        "success": False,
+                        "stage": "crash",
+                        "metric": {},
+                        "timings": {},
+                        "reason": f"crash: worker died: {type(exc).__name__}: {exc}",
+                    }
+                nxt = next(queue, None)
+                if nxt is not None:
+                    pending[pool.submit(fn, nxt, config)] = nxt
+
+
+def _worker_init() -> None:
+    # One thread per worker: W workers on W cores, no oversubscription.
+    import os
+
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:  # pragma: no cover - torch is a dependency
+        pass
+
+
+def run_ray(
+    trials: Iterable[Trial], config: TrialConfig, address: str | None = None, fn: TrialFn = run_trial
+) -> Iterator[dict]:
+    """The same trials as Ray tasks (`pip install "clasp[ray]"`), for clusters."""
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError('the ray executor needs Ray: pip install "clasp[ray]"') from None
+    if not ray.is_initialized():
+        ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
+    remote = ray.remote(num_cpus=1)(fn)
+    refs = {remote.remote(trial, config): trial for trial in trials}
+    pending = list(refs)
+    while pending:
+        done, pending = ray.wait(pending, num_returns=1)
+        try:
+            yield ray.get(done[0])
+        except Exception as exc:  # a lost node or worker: record it, keep going
+            yield refs[done[0]].to_dict() | {
+                "success": False,
+                "stage": "crash",
+                "metric": {},
+                "timings": {},
+                "reason": f"crash: ray task failed: {type(exc).__name__}: {exc}",
+            }

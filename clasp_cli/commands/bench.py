@@ -1,0 +1,133 @@
+"""`clasp bench`: run tasks for many trials and report a Table II-style summary."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from clasp_cli.commands._common import EXIT_USAGE, console, fail, fail_dsl, print_json
+
+
+def bench(
+    tasks: str | None = typer.Option(
+        None,
+        "--tasks",
+        help="Glob(s) over task ids, comma-separated (default: all), e.g. 'fold-*,hang-towel'.",
+    ),
+    trials: int = typer.Option(120, "--trials", "-n", min=1, help="Trials per task (the paper used 120)."),
+    workers: int = typer.Option(1, "--workers", "-w", min=1, help="Worker processes."),
+    keypoints: str = typer.Option("oracle", "--keypoints", help="oracle or model."),
+    planner: str = typer.Option("embedded", "--planner", help="embedded or llm."),
+    model: str | None = typer.Option(None, "--model", help="LLM model name (with --planner llm)."),
+    llm_url: str | None = typer.Option(None, "--llm-url", help="OpenAI-compatible server URL."),
+    outdir: Path = typer.Option(Path("results"), "-o", "--outdir", help="Output folder."),
+    resume: bool = typer.Option(
+        False, "--resume", help="Continue a killed bench in OUTDIR: finished trials are kept, the rest run."
+    ),
+    executor: str = typer.Option(
+        "local", "--executor", help="local (process pool) or ray (needs clasp[ray])."
+    ),
+    ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address."),
+    seed: int = typer.Option(
+        0, "--seed", help="Base seed: trial seeds derive from it, the task and the index."
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+) -> None:
+    """Run each task for N trials with distinct seeds and garment instances (test instances for
+    unseen-object tasks); report success rates with 95% confidence intervals laid out like the paper's
+    Table II, beside the paper's numbers (measured on a different simulator).
+
+    Writes OUTDIR/results.jsonl (one line per trial, fsync'd as it finishes), summary.json, table.md and
+    table_ii.png. A killed bench continues with --resume: no trial lost or counted twice.
+
+    [bold]Examples[/]
+
+      clasp bench --trials 3
+
+      clasp bench --tasks 'fold-towel*' --trials 20 --workers 2 -o results/fold
+
+      clasp bench --trials 120 --workers 2 --resume -o results/full
+    """
+    if keypoints not in ("oracle", "model") or planner not in ("embedded", "llm"):
+        raise fail("--keypoints is oracle|model and --planner embedded|llm", code=EXIT_USAGE)
+    if executor not in ("local", "ray"):
+        raise fail(f"--executor must be local or ray, not {executor!r}", code=EXIT_USAGE)
+    from clasp_cli.bench.bench import run_bench
+    from clasp_cli.bench.report import markdown_table
+    from clasp_cli.bench.runner import TrialConfig
+    from clasp_cli.dsl.diagnostics import DslError
+    from clasp_cli.dsl.task_library import default_tasks
+
+    try:
+        selected = default_tasks().select(tasks)
+    except DslError as exc:
+        raise fail_dsl(exc) from None
+    if not selected:
+        raise fail(f"no task matches {tasks!r}", "see `clasp tasks list`", code=EXIT_USAGE)
+    options = {k: v for k, v in {"model": model, "llm_url": llm_url}.items() if v is not None}
+    config = TrialConfig(keypoints=keypoints, planner=planner, planner_options=options)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    tally = {"ok": 0, "n": 0}
+    with Progress(
+        TextColumn("[bold]bench"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.description}"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        disable=as_json,
+    ) as progress:
+        bar = progress.add_task("", total=None)
+
+        def on_start(total: int, done: int) -> None:
+            progress.update(bar, total=total, completed=done)
+
+        def on_record(record: dict) -> None:
+            tally["n"] += 1
+            tally["ok"] += bool(record.get("success"))
+            progress.update(
+                bar,
+                advance=1,
+                description=f"{record['task']} #{record['trial']}: "
+                f"{'ok' if record.get('success') else 'fail'}  ({tally['ok']}/{tally['n']} ok)",
+            )
+
+        try:
+            summ = run_bench(
+                selected,
+                trials,
+                outdir,
+                config,
+                workers,
+                resume,
+                executor,
+                ray_address,
+                seed,
+                on_start=on_start,
+                on_record=on_record,
+            )
+        except RuntimeError as exc:
+            raise fail(str(exc)) from None
+    if as_json:
+        print_json(summ)
+        return
+    console.print(markdown_table(summ), markup=False)
+    console.print(
+        f"{summ['successes']}/{summ['trials']} trials succeeded; mean episode wall time "
+        f"{summ['mean_episode_wall_time_s']} s; files in {outdir}/",
+        markup=False,
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.command(rich_help_panel="Episodes")(bench)
