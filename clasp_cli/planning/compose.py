@@ -1,0 +1,294 @@
+"""Composing a plan: the retrieved example adapted to the intent, on the garment's geometry.
+
+Folds are computed, not copied: the fold line follows from the direction and where the edge must land,
+the contact points are the moving side's far edge, and the targets are their mirror images across the fold
+line (so the edge lands where the task's fold criterion expects it). After each fold the cloth state is
+folded too, so the next fold grasps the new edge (after a left-to-right half fold, the crease lies where
+"top middle" and "bottom middle" were). The retrieved example supplies what the instruction leaves open:
+the default direction (the towel's example folds left to right, the T-shirt's bottom to top).
+
+Flattening, hanging and placing reuse the example's steps with its contact points carried over to the
+garment at hand: by name when it has the same keypoint, else the keypoint at the same place in the
+garment's unit box (the T-shirt example's "left shoulder" is the towel's "top left").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, Step
+from clasp_cli.garments.ontology import DESCRIPTORS
+from clasp_cli.planning.folding import ClothState, FoldLine, Vertex, contact_points
+from clasp_cli.planning.grounding import Grounded, ground, location
+from clasp_cli.planning.intent import FoldSpec, Motion, Target
+from clasp_cli.planning.layout import APPENDAGES, Layout, normalised_position
+
+
+class CompositionError(Exception):
+    def __init__(self, message: str, hint: str | None = None):
+        super().__init__(message)
+        self.message, self.hint = message, hint
+
+
+@dataclass(frozen=True)
+class FoldOp:
+    motion: Motion
+    target: Target
+    single: bool  # one arm (corner / diagonal folds)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v / n if n > 1e-12 else v
+
+
+# A sequence of folds halves the width first (left onto right), then the length (bottom onto top), and
+# alternates: the convention of the task files (fold-towel-twice, fold-tshirt-twice, fold-tshirt-thirds).
+SEQUENCE_START: Motion = (1, 0)
+SEQUENCE_NEXT: Motion = (0, -1)
+
+
+def perpendicular(motion: Motion) -> Motion:
+    """The next fold of an alternation: across the previous one."""
+    return SEQUENCE_NEXT if motion[1] == 0 else SEQUENCE_START
+
+
+def example_motion(example: Plan) -> tuple[Motion, bool] | None:
+    """The direction of an example's first fold (grasp -> moveto), snapped to the 8 garment directions."""
+    layout = Layout.nominal(example.garment)
+    steps = example.steps
+    for first, second in zip(steps, steps[1:], strict=False):
+        if first.primitive != "grasp" or second.primitive != "moveto":
+            continue
+        points = [a for a in first.args if isinstance(a, KeypointArg | BetweenArg)]
+        targets = [a for a in second.args if isinstance(a, KeypointArg | BetweenArg)]
+        if not points or len(points) != len(targets):
+            continue
+        shift = np.mean([location(t, layout) for t in targets], axis=0) - np.mean(
+            [location(p, layout) for p in points], axis=0
+        )
+        d = _unit(shift)
+        motion = (int(np.sign(d[0])) if abs(d[0]) > 0.4 else 0, int(np.sign(d[1])) if abs(d[1]) > 0.4 else 0)
+        if motion != (0, 0):
+            return motion, len(points) == 1
+    return None
+
+
+def fold_ops(spec: FoldSpec, default: Motion, previous: Motion | None, layout: Layout) -> list[FoldOp]:
+    """The folds one fold clause asks for, with the directions it leaves open filled in.
+
+    `default` is the retrieved example's direction (for a single fold); sequences ("twice", "in thirds")
+    without a direction start with SEQUENCE_START instead.
+    """
+    motion = spec.motion
+    if motion is None and spec.axis is not None:
+        motion = _axis_motion(spec.axis, default, layout)
+    if motion is None:
+        if spec.again and previous:
+            motion = perpendicular(previous)
+        elif spec.times > 1 or spec.pattern is not None:
+            motion = SEQUENCE_START
+        else:
+            motion = default
+    opposite = (-motion[0], -motion[1])
+    if spec.pattern == "thirds":
+        # A letter fold: the first third over (its edge to two thirds), then the opposite side onto it.
+        return [FoldOp(motion, Target("absolute", 2 / 3), False), FoldOp(opposite, Target(), False)]
+    if spec.pattern == "gate":
+        # Both sides to the middle: each edge lands on the centre line.
+        return [
+            FoldOp(motion, Target("absolute", 0.5), False),
+            FoldOp(opposite, Target("absolute", 0.5), False),
+        ]
+    diagonal = motion[0] != 0 and motion[1] != 0
+    if spec.times <= 1:
+        return [FoldOp(motion, spec.target, diagonal)]
+    # "In quarters" halves the same way twice (a strip); "twice" alternates unless a direction is given.
+    same = not spec.counted or spec.motion is not None
+    ops, current = [], motion
+    for _ in range(spec.times):
+        ops.append(FoldOp(current, Target(), current[0] != 0 and current[1] != 0))
+        if not same:
+            current = perpendicular(current)
+    return ops
+
+
+def _axis_motion(axis: str, default: Motion, layout: Layout) -> Motion:
+    """ "Lengthwise": the fold line runs along the garment's long side, so the motion crosses it."""
+    xs = [float(np.dot(p, layout.x_axis())) for p in layout.points.values()]
+    ys = [float(np.dot(p, layout.y_axis())) for p in layout.points.values()]
+    width, height = max(xs) - min(xs), max(ys) - min(ys)
+    if abs(width - height) < 0.05 * max(width, height):
+        return default  # square: either way is lengthwise
+    tall = height > width
+    across_x = tall if axis == "length" else not tall
+    return (1, 0) if across_x else (0, 1)
+
+
+class Composer:
+    """Builds steps over a layout while tracking the folded cloth state."""
+
+    def __init__(self, layout: Layout):
+        self.layout = layout
+        appendages = set(APPENDAGES.get(layout.garment, ()))
+        outline = [Vertex(layout.points[n], n in appendages) for n in layout.outline()]
+        self.flat = ClothState([outline])
+        self.state = ClothState([list(outline)])
+        self.notes: list[str] = []
+        self.tolerance = 0.02 * layout.size()
+
+    # --- folds -----------------------------------------------------------------------------------------
+    def _direction(self, motion: Motion) -> np.ndarray:
+        u = self.layout.direction(motion)
+        if motion[0] != 0 and motion[1] != 0:
+            # Diagonal: from the corner furthest against the motion to the one furthest along it.
+            verts = [v.point for v in self.state.vertices() if not v.appendage] or [
+                v.point for v in self.state.vertices()
+            ]
+            values = [float(np.dot(p, u)) for p in verts]
+            start, end = verts[int(np.argmin(values))], verts[int(np.argmax(values))]
+            return _unit(end - start)
+        return u
+
+    def _groundable(self, vertex: Vertex) -> bool:
+        return ground(vertex.point, self.layout, allow_approximate=False) is not None
+
+    def _name(self, point: np.ndarray, along: np.ndarray, what: str) -> Grounded:
+        grounded = ground(point, self.layout, along)
+        if grounded is None:
+            raise CompositionError(
+                f"no visible keypoint marks the {what}",
+                "visible keypoints: " + ", ".join(self.layout.usable),
+            )
+        if grounded.approximate:
+            self.notes.append(
+                f"the {what} is approximated by {grounded.label!r} "
+                f"({grounded.error * self.layout.metres_per_unit * 100:.1f} cm away)"
+            )
+        return grounded
+
+    def fold(self, op: FoldOp) -> list[Step]:
+        d = self._direction(op.motion)
+        low, high = self.state.extent(d)
+        flat_low, flat_high = self.flat.extent(d)
+        land = self._landing(op.target, low, high, flat_low, flat_high)
+        if land <= low + self.tolerance:
+            raise CompositionError("the fold would move nothing: its edge already lies there")
+        if land > high + self.tolerance:
+            raise CompositionError(
+                "the fold would carry the edge past the far edge of the garment",
+                "ask for at most a half fold, or a smaller margin",
+            )
+        line = FoldLine(d, (low + land) / 2.0)
+        contacts = contact_points(self.state, line, op.single, self._groundable)
+        if not contacts:
+            raise CompositionError(
+                "no visible keypoint lies on the edge that this fold must move",
+                "visible keypoints: " + ", ".join(self.layout.usable),
+            )
+        return self._fold_steps(line, contacts)
+
+    def _landing(self, target: Target, low: float, high: float, flat_low: float, flat_high: float) -> float:
+        per_metre = 1.0 / self.layout.metres_per_unit
+        if target.kind == "relative":
+            return low + target.value * (high - low)
+        if target.kind == "absolute":
+            return flat_low + target.value * (flat_high - flat_low)
+        if target.kind == "margin":
+            return high - target.value * per_metre
+        return low + 2.0 * target.value * per_metre  # depth: the fold line lies `value` in
+
+    def _fold_steps(self, line: FoldLine, contacts: list[Vertex]) -> list[Step]:
+        grasp = [self._name(v.point, line.direction, "contact point") for v in contacts]
+        targets = [self._name(line.reflect(v.point), line.direction, "fold target") for v in contacts]
+        self.state = self.state.fold(line)
+        return [
+            Step(primitive="grasp", args=[g.arg for g in grasp]),
+            Step(primitive="moveto", args=[t.arg for t in targets]),
+            Step(primitive="release", args=[]),
+        ]
+
+    def corner(self, source: str, target: str) -> list[Step]:
+        """One keypoint laid onto another, with one arm."""
+        p, q = self.layout.points[source], self.layout.points[target]
+        d = _unit(q - p)
+        line = FoldLine(d, float(np.dot((p + q) / 2.0, d)))
+        for name, what in ((source, "corner"), (target, "corner's target")):
+            if name not in self.layout.usable:
+                self.notes.append(f"{name!r} is not visible; the {what} is named by its position instead")
+        return self._fold_steps(line, [Vertex(p)])
+
+    def sleeves(self, sides: tuple[str, ...]) -> list[Step]:
+        """Each sleeve folded over the body along the line through its armpit, one arm each."""
+        if self.layout.garment != "tshirt":
+            raise CompositionError(f"a {self.layout.garment} has no sleeves")
+        steps: list[Step] = []
+        for side in sides:
+            inward = self.layout.x_axis() * (1.0 if side == "left" else -1.0)
+            armpit = self.layout.points[f"{side} armpit"]
+            line = FoldLine(inward, float(np.dot(armpit, inward)))
+            contacts = contact_points(self.state, line, True, self._groundable)
+            if not contacts:
+                raise CompositionError(f"the {side} sleeve is not visible")
+            steps += self._fold_steps(line, contacts)
+        return steps
+
+    # --- flatten / hang / place: the example's steps, carried over ---------------------------------------
+    def transfer(self, example: Plan) -> list[Step]:
+        mapping: dict[str, str] = {}
+        steps: list[Step] = []
+        for step in example.steps:
+            args = []
+            used: list[str] = []
+            for arg in step.args:
+                if isinstance(arg, KeypointArg | BetweenArg):
+                    name = self._carry(arg, example.garment, mapping, used)
+                    grounded = self._on_cloth(name, used)
+                    used.append(grounded.label)
+                    args.append(grounded.arg)
+                else:
+                    args.append(arg.model_copy())
+            steps.append(Step(primitive=step.primitive, args=args))
+        return steps
+
+    def _carry(self, arg, garment: str, mapping: dict[str, str], used: list[str]) -> str:
+        """The keypoint of this garment that plays the example's contact point's part."""
+        label = arg.name if isinstance(arg, KeypointArg) else arg.label
+        if label in mapping:
+            return mapping[label]
+        names = DESCRIPTORS[self.layout.garment]
+        if isinstance(arg, KeypointArg) and arg.name in names:
+            mapping[label] = arg.name
+            return arg.name
+        example_layout = Layout.nominal(garment)
+        where = example_layout.normalised(location(arg, example_layout))
+        ranked = sorted(
+            (n for n in names if n not in used),
+            key=lambda n: float(np.linalg.norm(normalised_position(self.layout.garment, n) - where)),
+        )
+        mapping[label] = ranked[0]
+        return ranked[0]
+
+    def _on_cloth(self, name: str, used: list[str]) -> Grounded:
+        """Name a contact point that is on the cloth now and visible, substituting the nearest if needed."""
+        point = self.layout.points[name]
+        if not self.state.covers(point, self.tolerance):
+            # Folded away: hold the cloth at its nearest corner instead.
+            verts = [v.point for v in self.state.vertices() if self._groundable(v)]
+            if verts:
+                point = min(verts, key=lambda p: float(np.linalg.norm(p - point)))
+        grounded = ground(point, self.layout, allow_approximate=False)
+        if grounded is not None and grounded.label not in used:
+            if grounded.label != name:
+                self.notes.append(f"{name!r} is folded away or hidden; using {grounded.label!r}")
+            return grounded
+        candidates = [n for n in self.layout.usable if n not in used]
+        if not candidates:
+            raise CompositionError(f"{name!r} is not visible and no other keypoint is")
+        substitute = min(candidates, key=lambda n: float(np.linalg.norm(self.layout.points[n] - point)))
+        self.notes.append(f"{name!r} is not visible; using the nearest visible keypoint {substitute!r}")
+        return Grounded(
+            KeypointArg(name=substitute), float(np.linalg.norm(self.layout.points[substitute] - point)), True
+        )

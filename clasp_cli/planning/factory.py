@@ -1,0 +1,34 @@
+"""make_planner: a planner by name, for `clasp plan` and `clasp run` (--planner embedded|llm)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from clasp_cli.planning.base import Planner
+
+PLANNERS: tuple[str, ...] = ("embedded", "llm")
+
+
+def make_planner(name: str = "embedded", **options: Any) -> Planner:
+    """A planner by name; options go to its constructor (None values mean "use the default").
+
+    embedded: embed (bool: sentence-embedding retrieval, needs the [embed] extra), embed_threshold,
+    camera_width_m. llm: url, model, api_key, constrain, max_repairs, reasoning, timeout_s, retries,
+    temperature, examples (see LLMPlanner).
+    """
+    options = {k: v for k, v in options.items() if v is not None}
+    if name == "embedded":
+        from clasp_cli.planning.embedded import EmbeddedPlanner
+
+        similarity = None
+        threshold = options.pop("embed_threshold", None)
+        if options.pop("embed", False):
+            from clasp_cli.planning.embedding import EmbeddingSimilarity
+
+            similarity = EmbeddingSimilarity(**({"threshold": threshold} if threshold is not None else {}))
+        return EmbeddedPlanner(similarity=similarity, **options)
+    if name == "llm":
+        from clasp_cli.planning.llm import LLMPlanner
+
+        return LLMPlanner(**options)
+    raise ValueError(f"unknown planner {name!r}; choose one of: {', '.join(PLANNERS)}")

@@ -1,0 +1,94 @@
+"""Naming a location in the plan language: a keypoint, or a point between two keypoints.
+
+The planner's geometry produces locations (where an edge lands, where the crease now lies); a plan can
+only say them with the usable keypoints. In order of preference: a keypoint at that location; a point on
+the segment between two keypoints (the longest such segment, which is the garment's edge or a line across
+it, as a person would measure "two thirds of the way from the left edge to the right edge"); the nearest
+keypoint if it is close, reported as an approximation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from clasp_cli.dsl.models import BetweenArg, KeypointArg
+from clasp_cli.planning.folding import segment_distance
+from clasp_cli.planning.layout import Layout
+
+EXACT = 0.04  # fraction of the garment size within which a keypoint *is* the location
+ON_SEGMENT = 0.02  # how far off a segment a location may lie and still be "between" its ends
+APPROXIMATE = 0.15  # the nearest keypoint within this fraction stands in, with a note
+
+
+@dataclass
+class Grounded:
+    arg: KeypointArg | BetweenArg
+    error: float  # distance from the wanted location, in frame units
+    approximate: bool
+
+    @property
+    def label(self) -> str:
+        return self.arg.label if isinstance(self.arg, BetweenArg) else self.arg.name
+
+
+def ground(
+    point: np.ndarray,
+    layout: Layout,
+    along: np.ndarray | None = None,
+    allow_approximate: bool = True,
+) -> Grounded | None:
+    """The plan argument for a location, or None when the usable keypoints cannot express it.
+
+    `along` orders a between(...)'s ends: the end with the smaller projection on it comes first, so that
+    a fold's target reads from the moving side ("2/3 of the way from top left to top right").
+    """
+    size = layout.size()
+    names = layout.usable
+    best_name, best_distance = None, float("inf")
+    for name in names:
+        distance = float(np.linalg.norm(layout.points[name] - point))
+        if distance < best_distance:
+            best_name, best_distance = name, distance
+    if best_name is not None and best_distance <= EXACT * size:
+        return Grounded(KeypointArg(name=best_name), best_distance, False)
+    segment = _best_segment(point, layout, along)
+    if segment is not None:
+        return segment
+    if allow_approximate and best_name is not None and best_distance <= APPROXIMATE * size:
+        return Grounded(KeypointArg(name=best_name), best_distance, True)
+    return None
+
+
+def _best_segment(point: np.ndarray, layout: Layout, along: np.ndarray | None) -> Grounded | None:
+    size = layout.size()
+    names = layout.usable
+    best: tuple[float, str, str, float, float] | None = None  # (length, start, end, fraction, error)
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            pa, pb = layout.points[a], layout.points[b]
+            length = float(np.linalg.norm(pb - pa))
+            if length < 0.2 * size:
+                continue
+            distance, t = segment_distance(point, pa, pb)
+            if distance > ON_SEGMENT * size or not 0.02 < t < 0.98:
+                continue
+            if best is None or length > best[0] + 1e-9:
+                best = (length, a, b, t, distance)
+    if best is None:
+        return None
+    _, start, end, t, error = best
+    if along is not None:
+        pa, pb = layout.points[start], layout.points[end]
+        if float(np.dot(pb - pa, along)) < -1e-9:
+            start, end, t = end, start, 1.0 - t
+    return Grounded(BetweenArg(start=start, end=end, fraction=round(t, 3)), error, False)
+
+
+def location(arg: KeypointArg | BetweenArg, layout: Layout) -> np.ndarray:
+    """Where an argument points in a layout's frame (the inverse of ground)."""
+    if isinstance(arg, KeypointArg):
+        return layout.points[arg.name]
+    a, b = layout.points[arg.start], layout.points[arg.end]
+    return a + arg.fraction * (b - a)
