@@ -1,0 +1,115 @@
+"""The keypoint detector as used by `clasp detect` and `clasp run --keypoints model`.
+
+    detector = Detector.load(None)            # the checkpoint shipped in the package
+    keypoints = detector.detect(depth, "tshirt", camera)   # KeypointSet in pixels of `depth`
+
+Detection runs on a single frame, as in the paper (the encoder was pre-trained on clips); a clip can
+be given as (T, H, W) where the model was fine-tuned on clips, and its last frame is detected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
+from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS, canonical_garment
+
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "keypoints-default.pt"
+VISIBLE_THRESHOLD = 0.5
+
+
+def default_checkpoint() -> Path:
+    return DEFAULT_CHECKPOINT
+
+
+@dataclass
+class Detection:
+    keypoints: KeypointSet
+    prepared: Any  # preprocess.Prepared of the (last) frame
+    category_scores: dict[str, float]
+
+
+class Detector:
+    def __init__(self, model, meta: dict[str, Any], path: Path, threads: int | None = None):
+        self.model = model
+        self.meta = meta
+        self.path = path
+        self.threads = threads
+
+    @classmethod
+    def load(cls, checkpoint: str | Path | None = None, threads: int | None = None) -> Detector:
+        """Load a keypoint checkpoint (None = the shipped default). Raises CheckpointError."""
+        from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, load_into
+        from clasp_cli.perception.model import KeypointModel
+
+        path = Path(checkpoint) if checkpoint is not None else DEFAULT_CHECKPOINT
+        if checkpoint is None and not path.is_file():
+            raise CheckpointError(f"the shipped checkpoint is missing ({path}); reinstall the package")
+        payload = load_checkpoint(path, kind="keypoints")
+        model = KeypointModel(payload["config"])
+        load_into(model, payload["state_dict"], path)
+        model.eval()
+        return cls(model, payload["meta"], path, threads)
+
+    @property
+    def config(self):
+        return self.model.config
+
+    def detect(self, depth: np.ndarray, garment: str | None, camera: Any = None) -> KeypointSet:
+        return self.detect_full(depth, garment, camera).keypoints
+
+    def detect_full(self, depth: np.ndarray, garment: str | None, camera: Any = None) -> Detection:
+        """``depth`` (H, W) metres (0 = missing) or a (T, H, W) clip; ``garment`` a category name or
+        None to pick the category whose heatmaps peak highest; ``camera`` (optional, with ``fx``)
+        lets the crop match the training images' metres per pixel."""
+        import torch
+
+        from clasp_cli.perception.channels import channel_layout
+        from clasp_cli.perception.preprocess import prepare_depth, validate_depth
+        from clasp_cli.perception.train.loop import predict
+
+        category = None
+        if garment is not None:
+            category = canonical_garment(garment)
+            if category is None:
+                raise ValueError(f"unknown garment {garment!r}; expected one of {', '.join(CATEGORIES)}")
+        depth = np.asarray(depth)
+        frames = depth[None] if depth.ndim == 2 else depth
+        if frames.ndim != 3:
+            raise ValueError(f"depth must be (H, W) or (T, H, W), got shape {depth.shape}")
+        frames = frames[-self.config.max_frames :]
+        fx = getattr(camera, "fx", None)
+        mpp = self.meta.get("metres_per_pixel")
+        prepared = [
+            prepare_depth(
+                validate_depth(f), self.config.image_size, metres_per_pixel=mpp, fx=fx, checked=True
+            )
+            for f in frames
+        ]
+        clip = torch.from_numpy(np.stack([p.input for p in prepared]))[None]
+        if self.threads:
+            torch.set_num_threads(self.threads)
+        uv, peak, prob = predict(self.model, clip)
+        layout = channel_layout()
+        scores = {c: float(np.clip(peak[0, layout[c]], 0, 1).mean()) for c in CATEGORIES}
+        if category is None:
+            category = max(scores, key=scores.get)
+        sl = layout[category]
+        last = prepared[-1]
+        source_uv = last.transform.to_source(uv[0, sl])
+        height, width = frames.shape[-2:]
+        keypoints = {
+            name: Keypoint(
+                u=float(source_uv[i, 0]),
+                v=float(source_uv[i, 1]),
+                visible=bool(prob[0, sl][i] >= VISIBLE_THRESHOLD),
+                score=float(np.clip(peak[0, sl][i], 0.0, 1.0)),
+            )
+            for i, name in enumerate(DESCRIPTORS[category])
+        }
+        result = KeypointSet(garment=category, image_size=(int(width), int(height)), keypoints=keypoints)
+        return Detection(result, last, scores)

@@ -1,0 +1,50 @@
+"""Keypoint metrics of the paper's Table I: AKD and AP@t over visible keypoints.
+
+AKD: mean pixel distance between predicted and ground-truth keypoints, over the keypoints that are
+visible in the ground truth. AP@t: the percentage of those within t pixels. Pixels at 224 x 224.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+THRESHOLDS: tuple[int, ...] = (8, 4, 2)
+
+
+@dataclass
+class KeypointErrors:
+    """Accumulates per-keypoint pixel errors, by category, for the summary table."""
+
+    errors: dict[str, list[np.ndarray]] = field(default_factory=dict)
+
+    def add(self, category: str, pred_uv: np.ndarray, true_uv: np.ndarray, visible: np.ndarray) -> None:
+        """pred_uv, true_uv (K, 2) or (N, K, 2) in pixels; visible (K,) or (N, K) bool."""
+        pred_uv, true_uv = np.asarray(pred_uv, float), np.asarray(true_uv, float)
+        distances = np.linalg.norm(pred_uv - true_uv, axis=-1)[np.asarray(visible, bool)]
+        self.errors.setdefault(category, []).append(distances.ravel())
+
+    def distances(self, category: str | None = None) -> np.ndarray:
+        keys = [category] if category is not None else sorted(self.errors)
+        parts = [d for key in keys for d in self.errors.get(key, [])]
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+    def summary(self) -> dict[str, dict[str, float]]:
+        """{category or "overall": {"akd", "median", "ap8", "ap4", "ap2", "count"}}."""
+        rows = {category: summarise(self.distances(category)) for category in sorted(self.errors)}
+        rows["overall"] = summarise(self.distances())
+        return rows
+
+
+def summarise(distances: np.ndarray) -> dict[str, float]:
+    distances = np.asarray(distances, float)
+    if distances.size == 0:
+        return {"akd": float("nan"), "median": float("nan"), "count": 0} | {
+            f"ap{t}": float("nan") for t in THRESHOLDS
+        }
+    result = {"akd": float(distances.mean()), "median": float(np.median(distances))}
+    for t in THRESHOLDS:
+        result[f"ap{t}"] = float(100.0 * np.mean(distances <= t))
+    result["count"] = int(distances.size)
+    return result

@@ -1,0 +1,1 @@
+"""Training of both stages: MAE pre-training and keypoint fine-tuning, resumable and deterministic."""

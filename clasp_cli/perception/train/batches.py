@@ -1,0 +1,55 @@
+"""Batches from a FrameStore: clips for pre-training, single frames with targets for fine-tuning."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from clasp_cli.perception.dataset.loader import FrameStore
+from clasp_cli.perception.heatmaps import gaussian_targets, image_to_heatmap
+
+
+def clip_batch(store: FrameStore, rng: np.random.Generator, batch: int, frames: int) -> torch.Tensor:
+    """(B, frames, S, S): consecutive frames from random sequences at random start frames."""
+    seq = rng.integers(0, len(store), size=batch)
+    start = rng.integers(0, store.frames - frames + 1, size=batch)
+    clips = np.stack([store.inputs[s, t : t + frames] for s, t in zip(seq, start, strict=True)])
+    return torch.from_numpy(clips.astype(np.float32))
+
+
+def sample_frames(store: FrameStore, rng: np.random.Generator, batch: int) -> tuple[np.ndarray, np.ndarray]:
+    return rng.integers(0, len(store), size=batch), rng.integers(0, store.frames, size=batch)
+
+
+def keypoint_batch(
+    store: FrameStore,
+    seq: np.ndarray,
+    frame: np.ndarray,
+    stride: float,
+    heatmap_size: int,
+    sigma: float,
+    occluded_weight: float,
+    frames: int = 1,
+) -> dict[str, torch.Tensor]:
+    """Inputs (B, frames, S, S) ending at ``frame``, Gaussian targets, per-channel loss weights."""
+    clips = []
+    for s, t in zip(seq, frame, strict=True):
+        first = max(0, t - frames + 1)
+        clip = store.inputs[s, first : t + 1]
+        if clip.shape[0] < frames:  # the start of a sequence: repeat its first frame
+            clip = np.concatenate([np.repeat(clip[:1], frames - clip.shape[0], axis=0), clip])
+        clips.append(clip)
+    uv = torch.from_numpy(store.uv[seq, frame])
+    visible = torch.from_numpy(store.visible[seq, frame])
+    in_image = torch.from_numpy(store.in_image[seq, frame])
+    xy = image_to_heatmap(uv, stride)
+    targets = gaussian_targets(xy, (heatmap_size, heatmap_size), sigma)
+    weight = torch.where(visible, 1.0, torch.where(in_image, occluded_weight, 0.0))
+    return {
+        "input": torch.from_numpy(np.stack(clips).astype(np.float32)),
+        "target": targets,
+        "weight": weight,
+        "xy": xy,
+        "visible": visible,
+        "in_image": in_image,
+    }
