@@ -13,8 +13,8 @@ def make_planner(name: str = "embedded", **options: Any) -> Planner:
     """A planner by name; options go to its constructor (None values mean "use the default").
 
     embedded: embed (bool: sentence-embedding retrieval, needs the [embed] extra), embed_threshold,
-    camera_width_m. llm: url, model, api_key, constrain, max_repairs, reasoning, timeout_s, retries,
-    temperature, examples (see LLMPlanner).
+    camera_width_m. llm: url (or llm_url), model, constrain, max_repairs, reasoning, timeout_s, retries,
+    backoff_s, temperature, examples, seed (see LLMPlanner; the API key comes from the environment only).
     """
     options = {k: v for k, v in options.items() if v is not None}
     if name == "embedded":
@@ -30,5 +30,7 @@ def make_planner(name: str = "embedded", **options: Any) -> Planner:
     if name == "llm":
         from clasp_cli.planning.llm import LLMPlanner
 
+        if "llm_url" in options:  # the spelling of `clasp run`'s option
+            options["url"] = options.pop("llm_url")
         return LLMPlanner(**options)
     raise ValueError(f"unknown planner {name!r}; choose one of: {', '.join(PLANNERS)}")
