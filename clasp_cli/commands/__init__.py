@@ -8,7 +8,7 @@ import importlib
 import typer
 
 # Command modules in the order `clasp --help` lists them. Each exposes `register(app)`.
-COMMAND_MODULES: tuple[str, ...] = ("validate", "fmt", "schema", "tasks")
+COMMAND_MODULES: tuple[str, ...] = ("validate", "fmt", "schema", "tasks", "plan")
 
 
 def register_all(app: typer.Typer) -> None:
