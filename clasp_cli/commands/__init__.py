@@ -8,7 +8,17 @@ import importlib
 import typer
 
 # Command modules in the order `clasp --help` lists them. Each exposes `register(app)`.
-COMMAND_MODULES: tuple[str, ...] = ("validate", "fmt", "schema", "tasks", "plan")
+COMMAND_MODULES: tuple[str, ...] = (
+    "validate",
+    "fmt",
+    "schema",
+    "tasks",
+    "plan",
+    "dataset",
+    "train",
+    "detect",
+    "evaluate",
+)
 
 
 def register_all(app: typer.Typer) -> None:

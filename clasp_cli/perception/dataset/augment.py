@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-LAYER = 0.004  # metres between stacked cloth layers (a layer's thickness plus the renderer's margin)
+LAYER = 0.006  # metres between stacked cloth layers (two of the simulator's 3 mm collision margins)
 
 
 def fold(vertices: np.ndarray, point: np.ndarray, direction: np.ndarray, angle: float) -> np.ndarray:

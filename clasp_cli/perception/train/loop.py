@@ -228,7 +228,7 @@ def train(
         optimizer.step()
         step += 1
         elapsed += time.monotonic() - started
-        running, count = running + float(loss), count + 1
+        running, count = running + float(loss.detach()), count + 1
         record: dict[str, Any] | None = None
         if step % 20 == 0 or step == cfg.steps:
             record = {

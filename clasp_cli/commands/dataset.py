@@ -1,0 +1,130 @@
+"""`clasp dataset generate` and `clasp dataset show`: the synthetic keypoint dataset."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from clasp_cli.commands._common import EXIT_USAGE, console, err_console, fail, print_json
+
+dataset_app = typer.Typer(
+    help="Synthetic depth sequences with semantic keypoint labels.", no_args_is_help=True
+)
+
+
+@dataset_app.command("generate")
+def generate(
+    out: Path = typer.Argument(..., help="Dataset folder (shards + manifest.json)."),
+    sequences: int = typer.Option(2000, help="Training sequences."),
+    val_sequences: int = typer.Option(160, help="Validation sequences (held-out training garments)."),
+    test_sequences: int = typer.Option(320, help="Test sequences (the garments' unseen test variants)."),
+    frames: int = typer.Option(4, help="Frames per sequence (T)."),
+    size: int = typer.Option(224, help="Image width and height in pixels."),
+    per_shard: int = typer.Option(8, help="Sequences per shard file."),
+    seed: int = typer.Option(0),
+    noise: float = typer.Option(1.0, help="Depth-sensor noise strength (0 = clean renders)."),
+    categories: str = typer.Option(
+        ",".join(("towel", "tshirt", "trousers", "skirt")), help="Comma-separated garment categories."
+    ),
+    workers: int = typer.Option(1, help="Worker processes."),
+    resume: bool = typer.Option(False, "--resume", help="Complete an interrupted dataset in OUT."),
+    json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
+) -> None:
+    """Generate depth sequences of garments being folded, crumpled, flattened and dragged."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from clasp_cli.garments.ontology import canonical_garment
+    from clasp_cli.perception.dataset.generate import GenerateConfig
+    from clasp_cli.perception.dataset.generate import generate as run
+    from clasp_cli.perception.dataset.shards import DatasetError
+
+    names = tuple(canonical_garment(c) or c for c in categories.split(",") if c.strip())
+    unknown = [c for c in names if canonical_garment(c) is None]
+    if unknown or not names:
+        raise fail(f"unknown garment categories: {', '.join(unknown) or '(none given)'}", code=EXIT_USAGE)
+    if min(sequences, val_sequences, test_sequences) < 0 or frames < 1 or per_shard < 1 or size < 32:
+        raise fail("sequence counts must be >= 0, frames and --per-shard >= 1, --size >= 32", code=EXIT_USAGE)
+    config = GenerateConfig(
+        sequences, val_sequences, test_sequences, frames, size, per_shard, seed, noise, categories=names
+    )
+    total = sequences + val_sequences + test_sequences
+    with Progress(
+        TextColumn("generating"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err_console,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("sequences", total=total)
+        try:
+            stats = run(
+                out, config, workers=workers, resume=resume, progress=lambda n, _: bar.advance(task, n)
+            )
+        except DatasetError as exc:
+            raise fail(str(exc)) from exc
+    if json_out:
+        print_json(stats)
+    else:
+        console.print(
+            f"{out}: {stats['sequences']} sequences in {stats['shards']} shards; made "
+            f"{stats['made']} in {stats['seconds']:.1f}s "
+            f"({stats['sequences_per_minute']:.0f} sequences/min, {workers} worker(s))"
+        )
+
+
+@dataset_app.command("show")
+def show(
+    path: Path = typer.Argument(..., help="Dataset folder."),
+    index: int = typer.Option(0, "--index", "-i", help="Sequence index within the split."),
+    split: str = typer.Option("train"),
+    output: Path = typer.Option(Path("sequence.png"), "--output", "-o", help="PNG to write."),
+) -> None:
+    """Write a PNG of one sequence: its depth frames with keypoints drawn and labelled."""
+    import numpy as np
+
+    from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.dataset.shards import DatasetError, manifest_specs, read_manifest, read_shard
+    from clasp_cli.perception.overlay import colourise, draw_keypoints, write_png
+
+    try:
+        specs = manifest_specs(read_manifest(path), split)
+    except DatasetError as exc:
+        raise fail(str(exc)) from exc
+    total = sum(s.sequences for s in specs)
+    if not 0 <= index < total:
+        raise fail(f"--index {index} out of range: the {split} split has {total} sequences")
+    for spec in specs:
+        if index < spec.sequences:
+            break
+        index -= spec.sequences
+    try:
+        shard = read_shard(path / spec.file)
+    except DatasetError as exc:
+        raise fail(str(exc)) from exc
+    names = DESCRIPTORS[spec.garment]
+    panels = []
+    for t in range(shard["depth"].shape[1]):
+        depth = shard["depth"][index, t].astype(np.float64) / 1000.0
+        kps = KeypointSet(
+            garment=spec.garment,
+            image_size=(depth.shape[1], depth.shape[0]),
+            keypoints={
+                n: Keypoint(u=float(u), v=float(v), visible=bool(vis))
+                for n, (u, v), vis in zip(
+                    names, shard["uv"][index, t], shard["visible"][index, t], strict=True
+                )
+            },
+        )
+        panels.append(draw_keypoints(colourise(depth), kps, scale=2))
+    write_png(output, np.concatenate(panels, axis=1))
+    program = str(shard["program"][index]) if "program" in shard else "?"
+    console.print(
+        f"{output}: {spec.garment} variant {spec.variant} ({spec.split}), {program}, {len(panels)} frames"
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.add_typer(dataset_app, name="dataset")

@@ -1,0 +1,70 @@
+"""`clasp eval keypoints`: AKD and AP@8/4/2 of a checkpoint on a dataset split (Table I's metrics)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from clasp_cli.commands._common import console, fail
+
+eval_app = typer.Typer(help="Evaluate components on held-out data.", no_args_is_help=True)
+
+
+@eval_app.command("keypoints")
+def keypoints(
+    data: Path = typer.Option(..., "--data", help="Dataset folder from `clasp dataset generate`."),
+    checkpoint: Path | None = typer.Option(None, help="Keypoint checkpoint (default: the shipped one)."),
+    split: str = typer.Option("test", help="train, val or test (test = unseen garment shapes)."),
+    limit: int | None = typer.Option(None, help="Evaluate only the first N sequences."),
+    json_path: Path | None = typer.Option(None, "--json", help="Also write the results as JSON here."),
+    threads: int = typer.Option(1, help="torch threads."),
+) -> None:
+    """Keypoint accuracy over visible keypoints, per category and overall, at 224 x 224."""
+    import torch
+    from rich.table import Table
+
+    from clasp_cli.io_utils import write_text_atomic
+    from clasp_cli.perception.checkpoint import CheckpointError
+    from clasp_cli.perception.dataset.loader import load_split
+    from clasp_cli.perception.dataset.shards import DatasetError
+    from clasp_cli.perception.detector import Detector
+    from clasp_cli.perception.train.loop import evaluate_store
+
+    torch.set_num_threads(threads)
+    try:
+        detector = Detector.load(checkpoint)
+        store = load_split(data, split, limit=limit)
+    except (CheckpointError, DatasetError) as exc:
+        raise fail(str(exc)) from exc
+    frames = int(detector.meta.get("train_config", {}).get("frames", 1))
+    rows = evaluate_store(detector.model, store, frames=frames).summary()
+    table = Table(title=f"keypoints on {data} [{split}]: {len(store)} sequences x {store.frames} frames")
+    for column in ("category", "AKD px", "median px", "AP@8 %", "AP@4 %", "AP@2 %", "keypoints"):
+        table.add_column(column, justify="left" if column == "category" else "right")
+    for name, row in rows.items():
+        table.add_row(
+            name,
+            f"{row['akd']:.2f}",
+            f"{row['median']:.2f}",
+            f"{row['ap8']:.1f}",
+            f"{row['ap4']:.1f}",
+            f"{row['ap2']:.1f}",
+            str(row["count"]),
+        )
+    console.print(table)
+    if json_path is not None:
+        report = {
+            "checkpoint": str(detector.path),
+            "data": str(data),
+            "split": split,
+            "sequences": len(store),
+            "frames": store.frames,
+            "metrics": rows,
+        }
+        write_text_atomic(json_path, json.dumps(report, indent=2) + "\n")
+
+
+def register(app: typer.Typer) -> None:
+    app.add_typer(eval_app, name="eval")

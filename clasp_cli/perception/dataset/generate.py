@@ -1,0 +1,212 @@
+"""`clasp dataset generate`: sharded synthetic depth sequences with keypoint labels.
+
+Work plan: shard i holds ``sequences_per_shard`` sequences of one garment instance; shards cycle
+through the categories and through each split's instances, so every split covers all four categories
+evenly. Splits are by garment instance: test = the garments' test variants (unseen shapes); val = a
+fixed fifth of the training variants; train = the rest. Every shard's randomness comes from
+SeedSequence([seed, shard index]), so a shard is the same whether made first, last, in another worker,
+or after a resume.
+
+Cost per frame (one core): deformation well under 1 ms, numpy render a few ms, sensor noise ~1 ms.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
+from clasp_cli.perception.dataset import augment
+from clasp_cli.perception.dataset.labels import apply_permutation, mirror_permutation, towel_permutation
+from clasp_cli.perception.dataset.noise import sensor_noise, to_millimetres
+from clasp_cli.perception.dataset.sequences import sample_sequence
+from clasp_cli.perception.dataset.shards import (
+    DatasetError,
+    ShardSpec,
+    read_manifest,
+    shard_is_complete,
+    write_manifest,
+    write_shard,
+)
+
+SPLITS: tuple[str, ...] = ("train", "val", "test")
+REST_HEIGHT = 0.003  # a lying cloth's nodes rest this high (the simulator's collision margin)
+
+
+@dataclass(frozen=True)
+class GenerateConfig:
+    train_sequences: int = 2000
+    val_sequences: int = 160
+    test_sequences: int = 320
+    frames: int = 4
+    size: int = 224
+    sequences_per_shard: int = 8
+    seed: int = 0
+    noise: float = 1.0  # sensor-noise strength (0 = clean renders)
+    resolution: float = 0.03  # mesh node spacing, metres: coarse is enough for a 4 mm pixel
+    categories: tuple[str, ...] = CATEGORIES
+
+    @property
+    def metres_per_pixel(self) -> float:
+        from clasp_cli.sim.camera import DEFAULT_VIEW
+
+        return DEFAULT_VIEW / self.size
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self) | {"categories": list(self.categories), "metres_per_pixel": self.metres_per_pixel}
+
+
+def split_variants(category: str) -> dict[str, list[int]]:
+    from clasp_cli.garments.mesh import variants
+
+    train = variants(category, "train")
+    val = [v for v in train if v % 5 == 3]
+    return {"train": [v for v in train if v % 5 != 3], "val": val, "test": variants(category, "test")}
+
+
+def plan_shards(config: GenerateConfig) -> list[ShardSpec]:
+    specs: list[ShardSpec] = []
+    per = config.sequences_per_shard
+    for split in SPLITS:
+        total = getattr(config, f"{split}_sequences")
+        pools = {c: split_variants(c)[split] for c in config.categories}
+        for k in range((total + per - 1) // per):
+            category = config.categories[k % len(config.categories)]
+            pool = pools[category]
+            variant = pool[(k // len(config.categories)) % len(pool)]
+            index = len(specs)
+            seed = int(np.random.SeedSequence([config.seed, index]).generate_state(1)[0])
+            specs.append(ShardSpec(index, category, variant, split, seed, min(per, total - k * per)))
+    return specs
+
+
+def render_sequence(
+    mesh, camera, rng: np.random.Generator, frames: int, noise: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+    """One sequence: clean geometry -> pose -> render -> labels -> sensor noise."""
+    from clasp_cli.sim.render import project_keypoints, render_depth
+
+    category = mesh.category
+    names = DESCRIPTORS[category]
+    kp_index = np.array([mesh.keypoint_vertices[n] for n in names])
+    flat = mesh.vertices.copy()
+    # Shape and size augmentation beyond the procedural variants: anisotropic scale.
+    scale = rng.uniform(0.88, 1.06) * np.exp(rng.normal(0.0, 0.04, 2))
+    mirrored = rng.random() < 0.5
+    if mirrored:
+        flat = augment.mirror_x(flat)
+    program, states = sample_sequence(flat, rng, frames)
+    angle = rng.uniform(0.0, 2.0 * np.pi)
+    shift = rng.uniform(-0.08, 0.08, 2)
+    drift_angle = np.cumsum(rng.normal(0.0, 0.03, frames))
+    drift_shift = np.cumsum(rng.normal(0.0, 0.006, (frames, 2)), axis=0)
+    posed_flat = augment.rigid(flat, angle, shift, scale)
+    perm = np.arange(len(names))
+    if category == "towel":
+        perm = towel_permutation(posed_flat[kp_index, :2])
+    elif mirrored:
+        perm = mirror_permutation(category)
+    depth = np.zeros((frames, camera.height, camera.width), np.uint16)
+    uv = np.zeros((frames, len(names), 2), np.float32)
+    visible = np.zeros((frames, len(names)), bool)
+    for t, state in enumerate(states):
+        posed = augment.rigid(state, angle + drift_angle[t], shift + drift_shift[t], scale)
+        posed[:, 2] = np.maximum(posed[:, 2], 0.0) + REST_HEIGHT
+        clean = render_depth(camera, posed, mesh.faces)
+        points = {n: posed[kp_index[i]] for i, n in enumerate(names)}
+        labelled = project_keypoints(camera, clean, points, category)
+        raw_uv = np.array([[labelled.keypoints[n].u, labelled.keypoints[n].v] for n in names])
+        raw_vis = np.array([labelled.keypoints[n].visible for n in names])
+        uv[t] = apply_permutation(raw_uv, perm)
+        visible[t] = apply_permutation(raw_vis, perm)
+        depth[t] = to_millimetres(sensor_noise(clean, rng, noise) if noise > 0 else clean)
+    return depth, uv, visible, program
+
+
+def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str, Any]:
+    """Generate and write one shard (atomically); returns its statistics."""
+    from clasp_cli.garments.mesh import make_garment
+    from clasp_cli.sim.camera import Camera
+
+    started = time.perf_counter()
+    rng = np.random.default_rng(spec.seed)
+    mesh = make_garment(spec.garment, spec.variant, resolution=config.resolution)
+    camera = Camera.top_down(size=config.size)
+    parts = [render_sequence(mesh, camera, rng, config.frames, config.noise) for _ in range(spec.sequences)]
+    arrays = {
+        "depth": np.stack([p[0] for p in parts]),
+        "uv": np.stack([p[1] for p in parts]),
+        "visible": np.stack([p[2] for p in parts]),
+        "program": np.array([p[3] for p in parts]),
+        "table_depth": np.float32(camera.camera_height),
+        "garment": np.array(spec.garment),
+        "variant": np.int64(spec.variant),
+    }
+    write_shard(root, spec, arrays)
+    return {"index": spec.index, "seconds": time.perf_counter() - started}
+
+
+def _work(job: tuple[str, ShardSpec, GenerateConfig]) -> dict[str, Any]:
+    root, spec, config = job
+    return make_shard(Path(root), spec, config)
+
+
+def generate(
+    root: str | Path,
+    config: GenerateConfig,
+    workers: int = 1,
+    resume: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]:
+    """Make (or, with ``resume``, complete) a dataset folder. Returns its statistics."""
+    root = Path(root)
+    specs = plan_shards(config)
+    done: list[ShardSpec] = []
+    if (root / "manifest.json").exists():
+        if not resume:
+            raise DatasetError(f"{root} holds a dataset already: pass --resume to complete it")
+        manifest = read_manifest(root)
+        if manifest["config"] != config.to_dict():
+            raise DatasetError(f"{root}: --resume with other settings than the dataset was started with")
+    # Shards already on disk (finished before an interruption, listed or not) are kept as they are.
+    done = [s for s in specs if shard_is_complete(root, s)] if resume else []
+    if not resume and root.exists() and any(root.glob("shard-*.npz")):
+        raise DatasetError(f"{root} holds shards already: pass --resume to complete the dataset")
+    root.mkdir(parents=True, exist_ok=True)
+    pending = [s for s in specs if s not in done]
+    started = time.perf_counter()
+    stats = {"shards": len(specs), "sequences": sum(s.sequences for s in specs)}
+    write_manifest(root, config.to_dict(), done, stats | {"complete": not pending})
+    made = 0
+    for result in _run(root, pending, config, workers):
+        done.append(specs[result["index"]])
+        made += specs[result["index"]].sequences
+        complete = len(done) == len(specs)
+        elapsed = time.perf_counter() - started
+        rate = {"sequences_per_minute": round(60.0 * made / max(elapsed, 1e-9), 1), "workers": workers}
+        write_manifest(root, config.to_dict(), done, stats | {"complete": complete} | rate)
+        if progress is not None:
+            progress(specs[result["index"]].sequences, made)
+    elapsed = time.perf_counter() - started
+    return stats | {
+        "made": made,
+        "seconds": elapsed,
+        "sequences_per_minute": 60.0 * made / max(elapsed, 1e-9),
+    }
+
+
+def _run(root: Path, pending: list[ShardSpec], config: GenerateConfig, workers: int) -> Iterator[dict]:
+    jobs = [(str(root), spec, config) for spec in pending]
+    if workers <= 1:
+        for job in jobs:
+            yield _work(job)
+        return
+    import multiprocessing
+
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        yield from pool.imap_unordered(_work, jobs)
