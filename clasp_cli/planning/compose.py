@@ -156,7 +156,8 @@ class Composer:
         return ground(vertex.point, self.layout, allow_approximate=False) is not None
 
     def _name(self, point: np.ndarray, along: np.ndarray, what: str) -> Grounded:
-        grounded = ground(point, self.layout, along)
+        beyond = not self.flat.covers(point, self.tolerance)
+        grounded = ground(point, self.layout, along, beyond=beyond)
         if grounded is None:
             raise CompositionError(
                 f"no visible keypoint marks the {what}",
@@ -240,16 +241,20 @@ class Composer:
         mapping: dict[str, str] = {}
         steps: list[Step] = []
         for step in example.steps:
-            args = []
-            used: list[str] = []
-            for arg in step.args:
-                if isinstance(arg, KeypointArg | BetweenArg):
-                    name = self._carry(arg, example.garment, mapping, used)
-                    grounded = self._on_cloth(name, used)
-                    used.append(grounded.label)
-                    args.append(grounded.arg)
-                else:
-                    args.append(arg.model_copy())
+            points = [a for a in step.args if isinstance(a, KeypointArg | BetweenArg)]
+            carried: list[str] = []
+            for arg in points:
+                carried.append(self._carry(arg, example.garment, mapping, carried))
+            grounded: list[Grounded] = []
+            for index, name in enumerate(carried):
+                # The step's other points are taken: a substitute must not collide with them.
+                taken = [g.label for g in grounded] + carried[index + 1 :]
+                grounded.append(self._on_cloth(name, taken))
+            named = iter(grounded)
+            args = [
+                next(named).arg if isinstance(a, KeypointArg | BetweenArg) else a.model_copy()
+                for a in step.args
+            ]
             steps.append(Step(primitive=step.primitive, args=args))
         return steps
 
@@ -272,7 +277,7 @@ class Composer:
         return ranked[0]
 
     def _on_cloth(self, name: str, used: list[str]) -> Grounded:
-        """Name a contact point that is on the cloth now and visible, substituting the nearest if needed."""
+        """Name a contact point that is on the cloth now and visible, substituting a neighbour if needed."""
         point = self.layout.points[name]
         if not self.state.covers(point, self.tolerance):
             # Folded away: hold the cloth at its nearest corner instead.
@@ -284,11 +289,39 @@ class Composer:
             if grounded.label != name:
                 self.notes.append(f"{name!r} is folded away or hidden; using {grounded.label!r}")
             return grounded
-        candidates = [n for n in self.layout.usable if n not in used]
-        if not candidates:
-            raise CompositionError(f"{name!r} is not visible and no other keypoint is")
-        substitute = min(candidates, key=lambda n: float(np.linalg.norm(self.layout.points[n] - point)))
-        self.notes.append(f"{name!r} is not visible; using the nearest visible keypoint {substitute!r}")
-        return Grounded(
-            KeypointArg(name=substitute), float(np.linalg.norm(self.layout.points[substitute] - point)), True
-        )
+        substitute = self._neighbour(name, used)
+        if substitute is None:
+            raise CompositionError(
+                f"{name!r} is not visible and neither is a neighbouring keypoint",
+                "visible keypoints: " + ", ".join(self.layout.usable),
+            )
+        self.notes.append(f"{name!r} is not visible; using its neighbour on the outline {substitute!r}")
+        error = float(np.linalg.norm(self.layout.points[substitute] - point))
+        return Grounded(KeypointArg(name=substitute), error, True)
+
+    def _neighbour(self, name: str, used: list[str]) -> str | None:
+        """The nearest visible, unused keypoint next to `name` along the outline (either way round)."""
+        outline = self.layout.outline()
+        if name not in outline:
+            return None
+        i, n = outline.index(name), len(outline)
+        options = []
+        for step in (1, -1):
+            for k in range(1, n):
+                other = outline[(i + step * k) % n]
+                if other in self.layout.usable and other not in used:
+                    options.append((k, other))
+                    break
+        if not options:
+            return None
+        point = self.layout.points[name]
+        partners = [self.layout.points[u] for u in used if u in self.layout.points]
+
+        def key(option: tuple[int, str]) -> tuple:
+            k, other = option
+            distance = float(np.linalg.norm(self.layout.points[other] - point))
+            # Ties (a corner between two edges): the one nearer the other held point, along the same edge.
+            near = min((float(np.linalg.norm(self.layout.points[other] - p)) for p in partners), default=0.0)
+            return (k, round(distance / self.layout.size(), 3), near)
+
+        return min(options, key=key)[1]

@@ -20,6 +20,7 @@ from clasp_cli.planning.layout import Layout
 EXACT = 0.04  # fraction of the garment size within which a keypoint *is* the location
 ON_SEGMENT = 0.02  # how far off a segment a location may lie and still be "between" its ends
 APPROXIMATE = 0.15  # the nearest keypoint within this fraction stands in, with a note
+BEYOND = 0.25  # ... and this far for a location outside the garment (a wide hem folded onto a narrow waist)
 
 
 @dataclass
@@ -38,11 +39,14 @@ def ground(
     layout: Layout,
     along: np.ndarray | None = None,
     allow_approximate: bool = True,
+    beyond: bool = False,
 ) -> Grounded | None:
     """The plan argument for a location, or None when the usable keypoints cannot express it.
 
     `along` orders a between(...)'s ends: the end with the smaller projection on it comes first, so that
-    a fold's target reads from the moving side ("2/3 of the way from top left to top right").
+    a fold's target reads from the moving side ("2/3 of the way from top left to top right"). `beyond`:
+    the location lies outside the garment, where no between(...) reaches; the nearest keypoint is the
+    closest the plan can get.
     """
     size = layout.size()
     names = layout.usable
@@ -56,7 +60,8 @@ def ground(
     segment = _best_segment(point, layout, along)
     if segment is not None:
         return segment
-    if allow_approximate and best_name is not None and best_distance <= APPROXIMATE * size:
+    limit = (BEYOND if beyond else APPROXIMATE) * size
+    if allow_approximate and best_name is not None and best_distance <= limit:
         return Grounded(KeypointArg(name=best_name), best_distance, True)
     return None
 

@@ -167,8 +167,8 @@ _VERB_RE = re.compile(
 )
 # Verbs whose family depends on where the garment goes: the receptacle decides, else this default.
 _WEAK_VERBS: dict[str, str | None] = {
-    "put": None, "move": None, "carry": None, "place": "place", "drop": "place", "transfer": "place",
-    "throw": "place", "toss": "place", "deposit": "place", "lay": "flatten",
+    "put": None, "move": None, "carry": None, "bring": None, "place": "place", "drop": "place",
+    "transfer": "place", "throw": "place", "toss": "place", "deposit": "place", "lay": "flatten",
 }  # fmt: skip
 # Explicit sequencing always starts a new clause; "and" or a comma only when a verb follows.
 _SPLIT_RE = re.compile(
@@ -211,7 +211,11 @@ def _receptacle(clause: str) -> str | None:
 # --- fold requirements -----------------------------------------------------------------------------
 _SIDE = _alternation(lx.SIDE_VECTORS)
 _NOUN = _alternation(lx.PART_NOUNS)
-_TO = r"(?:over to|across to|on top of|to meet|up to|down to|onto|on to|over|towards|toward|to|into|across)"
+# "onto", "over to", and the same after an adverb ("up over the upper half", "back to the left").
+_TO = (
+    r"(?:(?:up|down|back|across|over|all the way) )?"
+    r"(?:over to|across to|on top of|to meet|up to|down to|onto|on to|over|towards|toward|to|into|across)"
+)
 _ADVERBS = "upwards|upward|up|downwards|downward|down|over|across|in"
 _CENTER = (
     r"(?:to|onto|towards|toward|at|over|into) the (?:center|middle)(?: line| of the \w+)?"
@@ -232,7 +236,7 @@ def _side_alternation(garment: str | None) -> str:
 
 def _side_vector(word: str, garment: str | None) -> Motion:
     word = lx.PART_SIDES.get(garment or "", {}).get(word, word)
-    return lx.SIDE_VECTORS[word]
+    return lx.SIDE_VECTORS.get(word) or {"up": (0, -1), "down": (0, 1)}[word]
 
 
 def _sign(value: int) -> int:

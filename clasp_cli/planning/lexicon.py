@@ -9,7 +9,7 @@ from __future__ import annotations
 FAMILY_VERBS: dict[str, tuple[str, ...]] = {
     "fold": (
         "fold up", "fold over", "fold in", "fold", "folds", "folding", "refold", "crease", "double over",
-        "tuck in", "tuck", "halve", "make a triangle", "trifold", "tri fold",
+        "tuck in", "tuck", "halve", "make a triangle", "trifold", "tri fold", "double", "flip over", "flip",
     ),
     "flatten": (
         "flatten", "flatten out", "smooth out", "smooth", "spread out", "spread", "unfold", "unwrinkle",
@@ -20,7 +20,7 @@ FAMILY_VERBS: dict[str, tuple[str, ...]] = {
     "hang": ("hang up", "hang", "drape", "hook"),
     "place": (
         "put away", "pack away", "store", "stow", "pack", "place", "put", "drop", "deposit", "move",
-        "carry", "transfer", "tuck away", "throw", "toss",
+        "carry", "transfer", "tuck away", "throw", "toss", "bring",
     ),
 }  # fmt: skip
 
@@ -54,7 +54,7 @@ RECEPTACLE_FAMILY: dict[str, str] = {"hanger": "hang", "box": "place"}
 # Side words -> a unit motion in the garment's frame: (x, y), x to the right, y toward the bottom.
 SIDE_VECTORS: dict[str, tuple[int, int]] = {
     "left": (-1, 0), "right": (1, 0), "top": (0, -1), "bottom": (0, 1),
-    "upper": (0, -1), "lower": (0, 1), "up": (0, -1), "down": (0, 1),
+    "upper": (0, -1), "lower": (0, 1),
     "top left": (-1, -1), "upper left": (-1, -1), "left top": (-1, -1),
     "top right": (1, -1), "upper right": (1, -1), "right top": (1, -1),
     "bottom left": (-1, 1), "lower left": (-1, 1), "left bottom": (-1, 1),
