@@ -33,6 +33,9 @@ def keypoints(
     from clasp_cli.perception.train.loop import evaluate_store
 
     torch.set_num_threads(threads)
+    import cv2
+
+    cv2.setNumThreads(threads)  # the RANSAC/inpainting pre-processing, likewise
     try:
         detector = Detector.load(checkpoint)
         store = load_split(data, split, limit=limit)

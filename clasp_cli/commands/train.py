@@ -37,6 +37,7 @@ def _run(
     json_out: bool,
     settings: dict,
     sizes: dict,
+    device: str,
 ) -> None:
     import torch
 
@@ -47,6 +48,9 @@ def _run(
     from clasp_cli.perception.train.loop import TrainingError, train
 
     torch.set_num_threads(threads)
+    import cv2
+
+    cv2.setNumThreads(threads)  # the RANSAC/inpainting pre-processing, likewise
     try:
         manifest = read_manifest(data)
         cfg = TrainConfig(stage=stage, steps=steps, **settings)
@@ -90,6 +94,7 @@ def _run(
             minutes=minutes,
             meta=meta,
             report=report,
+            device=device,
         )
     except (TrainingError, CheckpointError) as exc:
         raise fail(str(exc)) from exc
@@ -109,6 +114,7 @@ _STEPS = typer.Option(2000, help="Total optimisation steps of the run (a resumed
 _MINUTES = typer.Option(None, help="Stop after this many minutes (state saved; continue with --resume).")
 _RESUME = typer.Option(False, "--resume", help="Continue the run in --out.")
 _THREADS = typer.Option(1, help="torch threads (1 leaves the other cores to others).")
+_DEVICE = typer.Option("cpu", help="torch device: cpu, or cuda on a GPU machine.")
 
 
 @train_app.command("pretrain")
@@ -119,6 +125,7 @@ def pretrain(
     minutes: float | None = _MINUTES,
     resume: bool = _RESUME,
     threads: int = _THREADS,
+    device: str = _DEVICE,
     batch_size: int = typer.Option(16),
     lr: float = typer.Option(1e-3),
     seed: int = typer.Option(0),
@@ -135,7 +142,7 @@ def pretrain(
         raise fail("--mask-ratio must be in [0, 1)")
     settings = {"batch_size": batch_size, "lr": lr, "seed": seed, "frames": frames, "mask_ratio": mask_ratio}
     sizes = {"patch_size": patch_size, "dim": dim, "depth": depth, "heads": heads}
-    _run("pretrain", data, out, steps, minutes, resume, threads, None, json_out, settings, sizes)
+    _run("pretrain", data, out, steps, minutes, resume, threads, None, json_out, settings, sizes, device)
 
 
 @train_app.command("keypoints")
@@ -151,6 +158,7 @@ def keypoints(
     minutes: float | None = _MINUTES,
     resume: bool = _RESUME,
     threads: int = _THREADS,
+    device: str = _DEVICE,
     batch_size: int = typer.Option(16),
     lr: float = typer.Option(1e-3),
     seed: int = typer.Option(0),
@@ -177,7 +185,7 @@ def keypoints(
     sizes = {"patch_size": patch_size, "dim": dim, "depth": depth, "heads": heads}
     if init is not None and any(v is not None for v in sizes.values()):
         raise fail("model sizes come from --init; drop --patch-size/--dim/--depth/--heads")
-    _run("keypoints", data, out, steps, minutes, resume, threads, init, json_out, settings, sizes)
+    _run("keypoints", data, out, steps, minutes, resume, threads, init, json_out, settings, sizes, device)
 
 
 def register(app: typer.Typer) -> None:

@@ -93,7 +93,7 @@ def crop_to_square(
     height, width = depth.shape
     side = min(height, width)
     if fx is not None and metres_per_pixel is not None:
-        z = float(np.median(depth[depth > 0]))
+        z = float(np.percentile(depth[depth > 0], 90))  # the table, mostly: garments lie above it
         side = int(round(min(side, size * metres_per_pixel * fx / z)))
     x0, y0 = (width - side) // 2, (height - side) // 2
     crop = depth[y0 : y0 + side, x0 : x0 + side]

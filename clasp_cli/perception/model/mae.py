@@ -56,7 +56,8 @@ class MaskedAutoencoder(nn.Module):
         """Returns (loss, reconstruction (B, N, p*p) in target units, mask (B, N))."""
         target = self.encoder.patchify(clip)
         batch, tokens, _ = target.shape
-        keep, mask = random_masking(batch, tokens, ratio, generator)
+        keep, mask = random_masking(batch, tokens, ratio, generator)  # drawn on the CPU: device-independent
+        keep, mask = keep.to(clip.device), mask.to(clip.device)
         latent = self.encoder(clip, keep)
         x = self.decoder_embed(latent)
         full = self.mask_token.expand(batch, tokens, -1).clone()

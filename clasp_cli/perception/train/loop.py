@@ -66,7 +66,8 @@ def keypoint_loss(model: KeypointModel, batch: dict[str, torch.Tensor], cfg: Tra
 @torch.no_grad()
 def predict(model: KeypointModel, inputs: torch.Tensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Model-input clips (B, T, S, S) -> uv (B, C, 2) pixels, peak (B, C), visibility prob (B, C)."""
-    heat, vis = model(inputs)
+    heat, vis = model(inputs.to(next(model.parameters()).device))
+    heat, vis = heat.float().cpu(), vis.float().cpu()
     xy, peak = decode_heatmaps(heat)
     size = heat.shape[-1]
     cell = xy.round().long().clamp(0, size - 1)
@@ -121,6 +122,7 @@ def train(
     minutes: float | None = None,
     meta: dict[str, Any] | None = None,
     report: Callable[[dict[str, Any]], None] | None = None,
+    device: str = "cpu",
 ) -> dict[str, Any]:
     """Train until ``cfg.steps`` (or the time budget) and export the model; returns the summary."""
     work_dir = Path(work_dir)
@@ -169,6 +171,7 @@ def train(
             model = build_model(cfg, model_cfg)
             load_into(model.encoder, encoder, init)
             init_meta = {"path": str(init), "meta": pre["meta"]}
+    model.to(device)
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     if state_path.exists() and resume:
         optimizer.load_state_dict(state["extra"]["optimizer"])
@@ -207,7 +210,7 @@ def train(
         for group in optimizer.param_groups:
             group["lr"] = learning_rate(cfg, step)
         if cfg.stage == "pretrain":
-            clip = clip_batch(train_store, rng, cfg.batch_size, cfg.frames)
+            clip = clip_batch(train_store, rng, cfg.batch_size, cfg.frames).to(device)
             loss, _, _ = model(clip, cfg.mask_ratio, mask_gen)
         else:
             seq, frame = sample_frames(train_store, rng, cfg.batch_size)
@@ -221,6 +224,7 @@ def train(
                 cfg.occluded_weight,
                 cfg.frames,
             )
+            batch = {k: v.to(device) for k, v in batch.items()}
             loss = keypoint_loss(model, batch, cfg)
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
