@@ -176,6 +176,13 @@ class Composer:
         flat_low, flat_high = self.flat.extent(d)
         land = self._landing(op.target, low, high, flat_low, flat_high)
         if land <= low + self.tolerance:
+            if op.target.kind == "margin":
+                size_cm = (high - low) * self.layout.metres_per_unit * 100
+                raise CompositionError(
+                    f"a {op.target.value * 100:g} cm margin leaves nothing to fold: "
+                    f"the garment is about {size_cm:.0f} cm across",
+                    "with --keypoints the size comes from the detection (see --camera-width)",
+                )
             raise CompositionError("the fold would move nothing: its edge already lies there")
         if land > high + self.tolerance:
             raise CompositionError(

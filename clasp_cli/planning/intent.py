@@ -289,7 +289,9 @@ def fold_spec(clause: str, garment: str | None, problems: list[str]) -> FoldSpec
 
     # Sleeves folded in (T-shirt): one-arm folds of each sleeve over the body.
     sleeves = _find(r"(?:(?P<which>left|right|both) )?sleeves?", text)
-    if sleeves and garment in (None, "tshirt"):
+    if sleeves and garment not in (None, "tshirt"):
+        problems.append(f"a {garment} has no sleeves")
+    elif sleeves:
         which = sleeves.group("which")
         return FoldSpec(kind="sleeves", sides=("left", "right") if which in (None, "both") else (which,))
 
@@ -342,7 +344,7 @@ def fold_spec(clause: str, garment: str | None, problems: list[str]) -> FoldSpec
             spec = replace(spec, pattern=pattern, times=folds, counted=folds > 2)
     elif _find(r"trifold|tri fold|letter fold", text):
         spec = replace(spec, pattern="thirds", times=2)
-    count = _find(r"(?P<c>once|twice|thrice|(?:one|two|three|four|five|\d+) times)", text)
+    count = _find(rf"(?P<c>once|twice|thrice|(?:{_alternation(lx.NUMBER_WORDS)}|\d+) times)", text)
     if count:
         word = count.group("c").split()[0]
         n = lx.NUMBER_WORDS.get(word)

@@ -83,7 +83,7 @@ PART_NOUNS: tuple[str, ...] = (
 
 NUMBER_WORDS: dict[str, int] = {
     "once": 1, "one": 1, "a": 1, "two": 2, "twice": 2, "three": 3, "thrice": 3, "four": 4, "five": 5,
-    "2": 2, "3": 3, "4": 4, "5": 5,
+    "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10,
 }  # fmt: skip
 
 # "in quarters" means two perpendicular half folds; "in thirds" a letter fold (two opposite folds).

@@ -1,0 +1,80 @@
+"""Accuracy of the embedded planner on the hand-written cases in tests/data/planner_cases.yaml.
+
+    python benchmarks/planner_accuracy.py                 # lexical retrieval (default)
+    python benchmarks/planner_accuracy.py --embed         # MiniLM retrieval (needs the [embed] extra)
+    python benchmarks/planner_accuracy.py --write-docs    # also update the table in docs/planning.md
+
+Prints, per category: cases, the fraction that validate (a checked plan, or a refusal where one is
+expected) and the fraction whose plan matches the expected plan (same steps modulo arm order). With
+--verbose, each mismatch.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = ROOT / "tests" / "data" / "planner_cases.yaml"
+DOCS = ROOT / "docs" / "planning.md"
+BEGIN, END = "<!-- planner-accuracy:begin -->", "<!-- planner-accuracy:end -->"
+
+
+def table(rows, command: str, seconds: float, similarity: str) -> str:
+    lines = [
+        f"Command: `{command}` (retrieval: {similarity}; {seconds:.1f} s for all cases)",
+        "",
+        "| category | cases | validate | match expected |",
+        "|---|---:|---:|---:|",
+    ]
+    for category, n, valid, match in rows:
+        name = f"**{category}**" if category == "all" else category
+        lines.append(f"| {name} | {n} | {valid:.1%} | {match:.1%} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--cases", type=Path, default=CASES)
+    parser.add_argument("--embed", action="store_true", help="sentence-embedding retrieval")
+    parser.add_argument("--write-docs", action="store_true", help=f"update the table in {DOCS.name}")
+    parser.add_argument("--verbose", "-v", action="store_true", help="show each mismatch")
+    args = parser.parse_args(argv)
+
+    from clasp_cli.dsl.plan_text import plan_to_text
+    from clasp_cli.planning import make_planner
+    from clasp_cli.planning.accuracy import load_cases, run_case, summarise
+
+    planner = make_planner("embedded", embed=args.embed)
+    cases = load_cases(args.cases)
+    started = time.perf_counter()
+    outcomes = [run_case(planner, case) for case in cases]
+    seconds = time.perf_counter() - started
+    command = "python benchmarks/planner_accuracy.py" + (" --embed" if args.embed else "")
+    text = table(summarise(outcomes), command, seconds, planner.similarity.name)
+    print(text)
+    if args.verbose:
+        for outcome in outcomes:
+            if not outcome.match:
+                print(
+                    f"\n{outcome.case.id}: {outcome.case.instruction!r}: {outcome.error or 'different plan'}"
+                )
+                if outcome.plan is not None:
+                    print(plan_to_text(outcome.plan), end="")
+    if args.write_docs:
+        docs = DOCS.read_text()
+        if BEGIN not in docs or END not in docs:
+            print(f"{DOCS}: no {BEGIN} ... {END} markers", file=sys.stderr)
+            return 1
+        block = f"{BEGIN}\n{text}\n{END}"
+        DOCS.write_text(re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda _: block, docs, flags=re.S))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
