@@ -111,7 +111,7 @@ class EmbeddedPlanner:
             except CompositionError as exc:
                 raise PlanningError(f"cannot plan {instruction!r}: {exc.message}", exc.hint) from None
             steps += new_steps
-        record.notes = list(composer.notes)
+        record.notes += composer.notes
         plan = Plan(garment=intent.garment, instruction=instruction, steps=steps)
         task = resolve_task(instruction, intent.garment, library)
         record.family = intent.family

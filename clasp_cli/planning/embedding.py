@@ -50,7 +50,7 @@ class EmbeddingSimilarity:
 
     name = "embedding"
 
-    def __init__(self, threshold: float = 0.55):
+    def __init__(self, threshold: float = 0.5):
         self.threshold = threshold
         self._cache: dict[str, np.ndarray] = {}
 

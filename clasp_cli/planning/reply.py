@@ -18,7 +18,8 @@ from clasp_cli.dsl.yaml_source import parse_yaml
 
 REPLY_NAME = "<reply>"
 _FENCE = re.compile(r"```[ \t]*([A-Za-z0-9_+-]*)[ \t]*\n(.*?)```", re.DOTALL)
-_PLAN_LINE = re.compile(r"^\s*(?:garment\s+\S+|[A-Za-z_][A-Za-z0-9_\-]*\s*\(.*\)\s*,?)\s*(?:#.*)?$")
+# A garment line or anything that starts like a call: a broken call is kept, so the parser reports it.
+_PLAN_LINE = re.compile(r"^\s*(?:garment\s+\S+\s*(?:#.*)?|[A-Za-z_][A-Za-z0-9_\-]*\s*\(.*)$")
 
 
 def extract_plan_text(reply: str) -> str:

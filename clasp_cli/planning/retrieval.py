@@ -20,7 +20,7 @@ from typing import Protocol
 from clasp_cli.dsl.files import LoadedTask
 from clasp_cli.garments.ontology import GARMENT_ALIASES
 from clasp_cli.planning import lexicon as lx
-from clasp_cli.planning.intent import normalise
+from clasp_cli.planning.intent import normalise, strip_garment
 
 # Which garments' examples transfer best to a garment without its own example, most similar first.
 # A skirt and trousers share the layout (waist on top, hems or legs below); a towel is a plain quad, closest
@@ -95,10 +95,23 @@ class LexicalSimilarity:
 
 
 # --- ranking -----------------------------------------------------------------------------------------
+def _without_garment(text: str) -> str:
+    return strip_garment(normalise(text)) or text
+
+
 def score_tasks(query: str, tasks: list[LoadedTask], similarity: TextSimilarity) -> list[Retrieved]:
-    """Each task with its best-matching phrasing's similarity to the query."""
+    """Each task with its best-matching phrasing's similarity to the query.
+
+    Garment words are left out on both sides: the rules decide the garment, and a shared garment noun
+    would otherwise dominate ("do something with the towel" is 0.83 from "hang up the towel" in MiniLM,
+    0.32 once "towel" is out), making a threshold on the action meaningless.
+    """
     phrasings = [(t, p) for t in tasks for p in t.task.instructions]
-    values = similarity.scores(query, [p for _, p in phrasings]) if phrasings else []
+    values = (
+        similarity.scores(_without_garment(query), [_without_garment(p) for _, p in phrasings])
+        if phrasings
+        else []
+    )
     best: dict[str, Retrieved] = {}
     for (task, phrasing), value in zip(phrasings, values, strict=True):
         current = best.get(task.task.id)

@@ -677,7 +677,7 @@ cases:
       release()
   - id: paraphrase-19
     category: paraphrase
-    instruction: fold the skirt
+    instruction: fold the skirt up neatly
     garment: skirt
     expected: |
       grasp("left waist", "left hem")
@@ -914,7 +914,7 @@ cases:
       release()
   - id: keypoints-01
     category: keypoints
-    instruction: fold the towel
+    instruction: fold this towel
     garment: towel
     hidden: [bottom left]
     expected: |
@@ -923,7 +923,7 @@ cases:
       release()
   - id: keypoints-02
     category: keypoints
-    instruction: fold the towel in half
+    instruction: fold the towel over in half
     garment: towel
     hidden: [center, top middle]
     expected: |
@@ -941,7 +941,7 @@ cases:
       release()
   - id: keypoints-04
     category: keypoints
-    instruction: hang the T-shirt on the hanger
+    instruction: hang the T-shirt over the hanger
     garment: tshirt
     hidden: [left hem]
     expected: |
@@ -950,7 +950,7 @@ cases:
       release()
   - id: keypoints-05
     category: keypoints
-    instruction: place the towel in the box
+    instruction: place the towel inside the box
     garment: towel
     hidden: [top left]
     expected: |
@@ -959,7 +959,7 @@ cases:
       release()
   - id: keypoints-06
     category: keypoints
-    instruction: fold the T-shirt
+    instruction: fold this T-shirt
     garment: tshirt
     hidden: [left shoulder]
     expected: null
