@@ -18,14 +18,14 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-CASES = ROOT / "tests" / "data" / "planner_cases.yaml"
+CASES = [ROOT / "tests" / "data" / "planner_cases.yaml", ROOT / "tests" / "data" / "planner_cases_blind.yaml"]
 DOCS = ROOT / "docs" / "planning.md"
 BEGIN, END = "<!-- planner-accuracy:begin -->", "<!-- planner-accuracy:end -->"
 
 
-def table(rows, command: str, seconds: float, similarity: str) -> str:
+def table(rows, name: str, seconds: float) -> str:
     lines = [
-        f"Command: `{command}` (retrieval: {similarity}; {seconds:.1f} s for all cases)",
+        f"`{name}` ({seconds:.1f} s)",
         "",
         "| category | cases | validate | match expected |",
         "|---|---:|---:|---:|",
@@ -40,7 +40,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--cases", type=Path, default=CASES)
+    parser.add_argument(
+        "--cases", type=Path, action="append", help="case file(s); default: both in tests/data"
+    )
     parser.add_argument("--embed", action="store_true", help="sentence-embedding retrieval")
     parser.add_argument("--write-docs", action="store_true", help=f"update the table in {DOCS.name}")
     parser.add_argument("--verbose", "-v", action="store_true", help="show each mismatch")
@@ -51,21 +53,24 @@ def main(argv: list[str] | None = None) -> int:
     from clasp_cli.planning.accuracy import load_cases, run_case, summarise
 
     planner = make_planner("embedded", embed=args.embed)
-    cases = load_cases(args.cases)
-    started = time.perf_counter()
-    outcomes = [run_case(planner, case) for case in cases]
-    seconds = time.perf_counter() - started
     command = "python benchmarks/planner_accuracy.py" + (" --embed" if args.embed else "")
-    text = table(summarise(outcomes), command, seconds, planner.similarity.name)
+    parts = [f"Command: `{command}` (retrieval: {planner.similarity.name})"]
+    mismatches = []
+    for path in args.cases or CASES:
+        cases = load_cases(path)
+        started = time.perf_counter()
+        outcomes = [run_case(planner, case) for case in cases]
+        seconds = time.perf_counter() - started
+        name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+        parts.append(table(summarise(outcomes), str(name), seconds))
+        mismatches += [o for o in outcomes if not o.match]
+    text = "\n\n".join(parts)
     print(text)
     if args.verbose:
-        for outcome in outcomes:
-            if not outcome.match:
-                print(
-                    f"\n{outcome.case.id}: {outcome.case.instruction!r}: {outcome.error or 'different plan'}"
-                )
-                if outcome.plan is not None:
-                    print(plan_to_text(outcome.plan), end="")
+        for outcome in mismatches:
+            print(f"\n{outcome.case.id}: {outcome.case.instruction!r}: {outcome.error or 'different plan'}")
+            if outcome.plan is not None:
+                print(plan_to_text(outcome.plan), end="")
     if args.write_docs:
         docs = DOCS.read_text()
         if BEGIN not in docs or END not in docs:

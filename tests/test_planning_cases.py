@@ -11,19 +11,21 @@ from clasp_cli.planning.accuracy import load_cases, run_case, same_steps, summar
 from clasp_cli.planning.embedded import EmbeddedPlanner
 from clasp_cli.planning.intent import normalise
 
-CASES = load_cases(Path(__file__).parent / "data" / "planner_cases.yaml")
+DATA = Path(__file__).parent / "data"
+CASES = load_cases(DATA / "planner_cases.yaml")
+BLIND = load_cases(DATA / "planner_cases_blind.yaml")
 
 
 def test_at_least_100_cases_none_of_them_a_task_phrasing():
     assert len(CASES) >= 100
     phrasings = {normalise(p) for t in default_tasks() for p in t.task.instructions}
-    assert not [c.id for c in CASES if normalise(c.instruction) in phrasings]
-    assert len({c.id for c in CASES}) == len(CASES)
+    assert not [c.id for c in CASES + BLIND if normalise(c.instruction) in phrasings]
+    assert len({c.id for c in CASES + BLIND}) == len(CASES + BLIND)
     assert {"direction", "position", "times", "refuse", "keypoints"} <= {c.category for c in CASES}
 
 
 def test_embedded_planner_accuracy():
-    outcomes = [run_case(EmbeddedPlanner(), case) for case in CASES]
+    outcomes = [run_case(EmbeddedPlanner(), case) for case in CASES + BLIND]
     rows = {row[0]: row for row in summarise(outcomes)}
     _, n, valid, match = rows["all"]
     assert valid == 1.0, [o.case.id for o in outcomes if not o.valid]
