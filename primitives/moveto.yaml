@@ -17,3 +17,4 @@ parameters:
   place_height: {default: 0.012, unit: m, description: Height above the target at which a fold lays the held edge (cloth thickness plus margin).}
   hang_clearance: {default: 0.06, unit: m, description: How far beyond the hanger bar the held points are carried.}
   box_drop_height: {default: 0.06, unit: m, description: Height above the box floor at which the garment is lowered.}
+  hang_stretch: {default: 1.25, unit: "1", description: "How much longer a garment hangs from one held edge than it lies (measured in the simulator: 0.35 m towel hung 0.42 m)."}

@@ -3,14 +3,14 @@ id: place-towel
 family: place
 garment: towel
 split: seen
-description: Carry the towel into the open box beside the table's work area and lay it flat inside.
+description: Carry the towel into the open box behind the work area (beyond the image top) and lay it flat inside.
 instructions:
   - place the towel in the box
   - put the towel into the box
   - put away the towel in the box
 initial_state: flat
 scene:
-  box: {position: [0.85, 0.0], yaw_deg: 0, inner_size: [0.50, 0.50], wall_height: 0.10, wall_thickness: 0.04}
+  box: {position: [0.0, 0.58], yaw_deg: 0, inner_size: [0.62, 0.58], wall_height: 0.10, wall_thickness: 0.04}
 success:
   criterion: place
   min_floor_coverage: 0.5

@@ -3,14 +3,14 @@ id: place-trousers
 family: place
 garment: trousers
 split: unseen
-description: Carry the trousers into the open box beside the table's work area and lay it flat inside.
+description: Carry the trousers into the open box behind the work area (beyond the image top) and lay it flat inside.
 instructions:
   - place the trousers in the box
   - put the trousers into the box
   - put away the trousers in the box
 initial_state: flat
 scene:
-  box: {position: [0.85, 0.0], yaw_deg: 0, inner_size: [0.60, 0.75], wall_height: 0.10, wall_thickness: 0.04}
+  box: {position: [0.0, 0.78], yaw_deg: 0, inner_size: [0.55, 0.78], wall_height: 0.10, wall_thickness: 0.04}
 success:
   criterion: place
   min_floor_coverage: 0.5

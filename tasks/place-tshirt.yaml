@@ -3,14 +3,14 @@ id: place-tshirt
 family: place
 garment: tshirt
 split: unseen
-description: Carry the T-shirt into the open box beside the table's work area and lay it flat inside.
+description: Carry the T-shirt into the open box behind the work area (beyond the image top) and lay it flat inside.
 instructions:
   - place the T-shirt in the box
   - put the T-shirt into the box
   - put away the T-shirt in the box
 initial_state: flat
 scene:
-  box: {position: [0.85, 0.0], yaw_deg: 0, inner_size: [0.75, 0.70], wall_height: 0.10, wall_thickness: 0.04}
+  box: {position: [0.0, 0.67], yaw_deg: 0, inner_size: [0.90, 0.68], wall_height: 0.10, wall_thickness: 0.04}
 success:
   criterion: place
   min_floor_coverage: 0.5

@@ -14,10 +14,13 @@ COMMAND_MODULES: tuple[str, ...] = (
     "schema",
     "tasks",
     "plan",
+    "run",
+    "bench",
     "dataset",
     "train",
     "detect",
     "evaluate",
+    "sim",
 )
 
 

@@ -115,7 +115,7 @@ SKELETON_SUCCESS = {
 }
 SKELETON_SCENE = {
     "hang": "scene:\n  hanger: {position: [0.0, 0.42, 0.40], yaw_deg: 0, length: 0.8, radius: 0.01}\n",
-    "place": "scene:\n  box: {position: [0.85, 0.0], inner_size: [0.6, 0.6], wall_height: 0.10}\n",
+    "place": "scene:\n  box: {position: [0.0, 0.70], inner_size: [0.8, 0.7], wall_height: 0.10}\n",
 }
 
 

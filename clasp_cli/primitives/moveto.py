@@ -6,6 +6,7 @@ import numpy as np
 
 from clasp_cli.dsl.models import ReceptacleArg, Step
 from clasp_cli.primitives.base import ExpandContext, Motion, Phase, PrimitiveError, arc, lifted
+from clasp_cli.sim.rigid import box_floor_z
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -59,34 +60,46 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
 
 
 def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
-    """Lift so the garment hangs free, carry it over the box's near side, then lower it while moving
-    toward the far side, so that it lies down flat along the floor from its hanging end."""
+    """Lift so the garment hangs free from the held edge, carry it over the box, then lower it while
+    moving across the box at right angles to the held edge: the garment lies down flat along the
+    floor from its hanging end, centred in the box."""
     box = ctx.grounding.scene.box
     if box is None:
         raise PrimitiveError("the scene has no box")
     centre = np.array([box.position[0], box.position[1], 0.0])
     starts = np.array([ctx.state.positions[a] for a in arms])
     mid = starts.mean(axis=0)
-    direction = _unit((centre - mid) * np.array([1.0, 1.0, 0.0]))
+    toward = _unit((centre - mid) * np.array([1.0, 1.0, 0.0]))
+    if len(arms) == 2 and np.linalg.norm((starts[1] - starts[0])[:2]) > 1e-6:
+        edge = _unit((starts[1] - starts[0]) * np.array([1.0, 1.0, 0.0]))
+        direction = np.array([-edge[1], edge[0], 0.0])
+        direction *= 1.0 if np.dot(direction, toward) >= 0 else -1.0
+    else:
+        direction = toward
     yaw = np.radians(box.yaw_deg)
     box_x, box_y = np.array([np.cos(yaw), np.sin(yaw), 0.0]), np.array([-np.sin(yaw), np.cos(yaw), 0.0])
-    half_depth = (
-        0.5 * abs(float(np.dot(direction, box_x))) * box.inner_size[0]
-        + 0.5 * abs(float(np.dot(direction, box_y))) * box.inner_size[1]
+    half_depth = 0.5 * (
+        abs(float(np.dot(direction, box_x))) * box.inner_size[0]
+        + abs(float(np.dot(direction, box_y))) * box.inner_size[1]
     )
-    extent = ctx.grounding.extent_from(mid)
-    floor = box.wall_thickness / 2  # the box floor's top surface
-    top = max(extent + 0.06, box.wall_height + 0.10)
-    margin = 0.04
-    lay = min(extent, 2 * half_depth - 2 * margin)
-    entry = centre - direction * (half_depth - margin)
+    # How far the garment hangs below the held edge: its extent at right angles to the edge.
+    points = np.array(list(ctx.grounding.points.values()), dtype=float)
+    hang = float(np.max(np.abs((points - mid) @ direction))) if len(points) else 0.3
+    floor = box_floor_z(ctx.grounding.scene)  # the surface the garment lies on inside the box
+    margin = 0.06
+    lay = min(hang, 2 * (half_depth - margin))
+    entry = centre - direction * lay / 2  # the laid garment ends up centred in the box
+    hanging = hang * ctx.param("hang_stretch")  # a garment held by one edge stretches under its weight
+    top = hanging + floor + box.wall_height + 0.04  # its free end clears the walls while carried
+    touch = floor + hanging + 0.01  # the hanging end just above the floor, well inside the near wall
     side = np.cross(np.array([0.0, 0.0, 1.0]), direction)
     out: dict[str, np.ndarray] = {}
     for arm, start in zip(arms, starts, strict=True):
         offset = side * float(np.dot(start - mid, side))
-        over = lifted(entry + offset, top)
+        over = lifted(entry + offset, max(top, touch))
+        down = lifted(over, touch)
         rest = lifted(entry + offset + direction * lay, floor + ctx.param("box_drop_height"))
-        out[arm] = np.array([start, lifted(start, top), over, rest])
+        out[arm] = np.array([start, lifted(start, max(top, touch)), over, down, rest])
         ctx.state.positions[arm] = rest
     return out
 

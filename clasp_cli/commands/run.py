@@ -1,0 +1,211 @@
+"""`clasp run`: one episode, end to end, with progress, pictures and a result record."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from clasp_cli.commands._common import (
+    EXIT_INVALID,
+    EXIT_OK,
+    EXIT_TASK_FAILED,
+    EXIT_USAGE,
+    console,
+    fail,
+    fail_dsl,
+    print_diagnostics,
+    print_json,
+    require_file,
+)
+
+
+def _resolve_task(instruction: str, task_id: str | None, garment: str | None, plan_garment: str | None):
+    from clasp_cli.dsl.diagnostics import DslError
+    from clasp_cli.dsl.task_library import default_tasks
+
+    try:
+        library = default_tasks()
+    except DslError as exc:
+        raise fail_dsl(exc) from None
+    if task_id is not None:
+        if task_id not in library:
+            import difflib
+
+            guess = difflib.get_close_matches(task_id, library.ids(), n=1)
+            raise fail(
+                f"unknown task {task_id!r}",
+                f"did you mean {guess[0]}?" if guess else "see `clasp tasks list`",
+                code=EXIT_USAGE,
+            )
+        return library[task_id]
+    from clasp_cli.planning import resolve_task
+
+    resolved = resolve_task(instruction, garment or plan_garment, library)
+    if resolved is None:
+        raise fail(
+            f"no task matches {instruction!r}",
+            'name one with --task (see `clasp tasks list`), or rephrase: e.g. "fold the towel"',
+        )
+    return library[resolved.id] if hasattr(resolved, "id") else resolved
+
+
+def run(
+    instruction: str = typer.Argument(None, help='What to do, e.g. "fold the towel". Optional with --task.'),
+    task: str | None = typer.Option(
+        None, "--task", "-t", help="Task id (default: resolved from the instruction)."
+    ),
+    garment: str | None = typer.Option(
+        None, "--garment", "-g", help="Garment category, when the instruction does not say."
+    ),
+    variant: int | None = typer.Option(
+        None, "--variant", help="Garment instance (default: drawn from the task's split with the seed)."
+    ),
+    seed: int = typer.Option(
+        0, "--seed", "-s", help="Seed for the garment, initial state and everything random."
+    ),
+    plan_file: Path | None = typer.Option(
+        None, "--plan", help="Run this hand-written plan (.clasp or .yaml) instead of planning."
+    ),
+    keypoints: str = typer.Option(
+        "oracle", "--keypoints", help="oracle (simulator ground truth) or model (the keypoint detector)."
+    ),
+    planner: str = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
+    llm_url: str | None = typer.Option(
+        None, "--llm-url", help="OpenAI-compatible server (default: $CLASP_LLM_URL)."
+    ),
+    model: str | None = typer.Option(None, "--model", help="LLM model name."),
+    outdir: Path = typer.Option(
+        Path("runs/latest"), "-o", "--outdir", help="Where to write the episode's files."
+    ),
+    export: Path | None = typer.Option(
+        None, "--export", help="Also write the executed trajectory (JSON, close to ROS JointTrajectory) here."
+    ),
+    gif: bool = typer.Option(True, "--gif/--no-gif", help="Record an animated GIF of the episode."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
+) -> None:
+    """Run one episode: observe, detect keypoints, plan, validate, execute in the cloth simulation, and
+    measure the task's success.
+
+    Writes to OUTDIR: plan.clasp, keypoints.json, result.json, before.png / after.png (depth with
+    keypoints) and episode.gif. Exit code 0 when the task succeeded, 3 when it ran but failed, 1 for bad
+    input or a plan that does not validate, 2 for usage errors.
+
+    [bold]Examples[/]
+
+      clasp run "fold the towel"
+
+      clasp run "hang the towel on the hanger" --seed 3 -o runs/hang
+
+      clasp run --task fold-tshirt --plan my_plan.clasp --export traj.json
+
+      clasp run "fold the towel from top to bottom" --planner llm --model qwen2.5:7b
+    """
+    if keypoints not in ("oracle", "model"):
+        raise fail(f"--keypoints must be oracle or model, not {keypoints!r}", code=EXIT_USAGE)
+    if planner not in ("embedded", "llm"):
+        raise fail(f"--planner must be embedded or llm, not {planner!r}", code=EXIT_USAGE)
+    if instruction is None and task is None and plan_file is None:
+        raise fail(
+            "give an instruction, --task ID or --plan FILE",
+            'e.g. clasp run "fold the towel"',
+            code=EXIT_USAGE,
+        )
+    from clasp_cli.dsl.diagnostics import DslError
+
+    plan = None
+    if plan_file is not None:
+        require_file(plan_file)
+        from clasp_cli.dsl.files import load_plan
+
+        try:
+            plan, _ = load_plan(plan_file)
+        except DslError as exc:
+            raise fail_dsl(exc) from None
+    loaded = _resolve_task(
+        instruction or (plan.instruction if plan else "") or "", task, garment, plan.garment if plan else None
+    )
+    if plan is not None and plan.garment != loaded.task.garment:
+        raise fail(f"the plan is for a {plan.garment}, the task {loaded.task.id} for a {loaded.task.garment}")
+    instruction = instruction or (
+        plan.instruction if plan and plan.instruction else loaded.task.instructions[0]
+    )
+
+    from clasp_cli.episode import EpisodeSpec, run_episode
+
+    options = {k: v for k, v in {"llm_url": llm_url, "model": model}.items() if v is not None}
+    spec = EpisodeSpec(
+        task=loaded,
+        instruction=instruction,
+        seed=seed,
+        variant=variant,
+        keypoints=keypoints,
+        planner=planner,
+        planner_options=options,
+        plan=plan,
+        record_frames=gif,
+    )
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total}"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+        disable=as_json,
+    ) as progress:
+        bar = progress.add_task(f"{loaded.task.id}: observing and planning", total=None)
+
+        def on_step(index, total, step):
+            from clasp_cli.dsl.plan_text import step_text
+
+            progress.update(
+                bar, total=total, completed=index, description=f"step {index + 1}/{total}: {step_text(step)}"
+            )
+
+        try:
+            result = run_episode(spec, on_step=on_step)
+        except DslError as exc:
+            raise fail_dsl(exc) from None
+    from clasp_cli.episode_files import write_episode
+
+    files = write_episode(result, outdir, export)
+    record = result.record() | {"instruction": instruction, "files": {k: str(v) for k, v in files.items()}}
+    if as_json:
+        print_json(record)
+    else:
+        _summary(result, instruction, files)
+    if result.stage in ("plan", "validate"):
+        print_diagnostics([d for d in result.diagnostics if d.is_error][:10])
+        raise typer.Exit(EXIT_INVALID)
+    raise typer.Exit(EXIT_OK if result.success else EXIT_TASK_FAILED)
+
+
+def _summary(result, instruction: str, files: dict) -> None:
+    from rich.table import Table
+
+    verdict = "[green]success[/]" if result.success else "[red]failed[/]"
+    console.print(
+        f"[bold]{result.task}[/] ({result.garment} #{result.variant}, {result.split}, seed {result.seed})"
+        f": {verdict}: {result.reason}",
+        markup=True,
+    )
+    console.print(f"instruction: {instruction}", markup=False)
+    if result.plan_text:
+        console.print(result.plan_text.rstrip(), markup=False)
+    table = Table(show_header=True, header_style="bold", box=None)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for name, value in result.metric.items():
+        table.add_row(name, f"{value:.4g}")
+    for stage, seconds in result.timings.items():
+        table.add_row(f"time: {stage}", f"{seconds:.2f} s")
+    table.add_row("simulation steps", str(result.sim_steps))
+    console.print(table)
+    console.print("files: " + ", ".join(str(p) for p in files.values()), markup=False)
+
+
+def register(app: typer.Typer) -> None:
+    app.command(rich_help_panel="Episodes")(run)

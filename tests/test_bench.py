@@ -1,0 +1,123 @@
+"""The benchmark machinery: trials, the durable store, resume after a kill, crashes, the report."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from bench_fakes import crashing, quick
+
+from clasp_cli.bench.bench import RESULTS, run_bench
+from clasp_cli.bench.report import markdown_table, wilson_interval
+from clasp_cli.bench.store import ResultStore
+from clasp_cli.bench.trials import make_trials
+from clasp_cli.dsl.task_library import default_tasks
+
+
+def tasks(pattern="fold-towel,hang-towel,fold-towel-diagonal"):
+    return default_tasks().select(pattern)
+
+
+def test_trials_have_distinct_seeds_and_split_matched_instances():
+    from clasp_cli.garments import variants
+
+    trials = make_trials(tasks(), 10)
+    assert len({t.seed for t in trials}) == len(trials)
+    for t in trials:
+        assert t.variant in variants(t.garment, "test" if t.split == "unseen" else "train")
+    assert make_trials(tasks(), 10) == trials  # reproducible
+
+
+def test_wilson_interval():
+    low, high = wilson_interval(0, 10)
+    assert low == 0 and 0.25 < high < 0.35
+    low, high = wilson_interval(10, 10)
+    assert high == 1 and 0.65 < low < 0.75
+    assert wilson_interval(5, 10)[0] < 0.5 < wilson_interval(5, 10)[1]
+
+
+def test_store_ignores_a_torn_last_line(tmp_path):
+    store = ResultStore(tmp_path / RESULTS)
+    store.append({"task": "a", "trial": 0, "success": True})
+    with open(store.path, "ab") as handle:
+        handle.write(b'{"task": "a", "trial": 1, "succ')  # killed mid-write
+    assert list(store.load()) == [("a", 0)]
+    store.append({"task": "a", "trial": 1, "success": False})
+    assert list(store.load()) == [("a", 0), ("a", 1)]
+    assert len(store.path.read_text().splitlines()) == 2
+
+
+def test_run_and_resume_in_process(tmp_path):
+    summ = run_bench(tasks(), 4, tmp_path, fn=quick)
+    assert summ["trials"] == 12 and summ["successes"] == 6
+    seen = []
+    again = run_bench(tasks(), 6, tmp_path, resume=True, fn=quick, on_record=seen.append)
+    assert len(seen) == 6 and again["trials"] == 18  # only the 6 new trials ran
+    assert (tmp_path / "table.md").read_text().startswith("| group")
+    assert (tmp_path / "table_ii.png").stat().st_size > 1000
+
+
+def test_crashing_trial_is_recorded_and_the_bench_goes_on(tmp_path):
+    summ = run_bench(tasks("fold-towel"), 3, tmp_path, fn=crashing)
+    records = ResultStore(tmp_path / RESULTS).load()
+    crashed = records[("fold-towel", 1)]
+    assert crashed["success"] is False and crashed["stage"] == "crash" and "no-such-planner" in crashed["reason"]
+    assert summ["trials"] == 3
+
+
+def test_worker_processes(tmp_path):
+    summ = run_bench(tasks("fold-towel"), 4, tmp_path, workers=2, fn=quick)
+    assert summ["trials"] == 4
+
+
+KILL_SCRIPT = """
+import sys
+sys.path.insert(0, {tests!r})
+from pathlib import Path
+from bench_fakes import slow
+from clasp_cli.bench.bench import run_bench
+from clasp_cli.dsl.task_library import default_tasks
+run_bench(default_tasks().select("fold-towel,hang-towel"), 10, Path({out!r}), resume={resume}, fn=slow)
+"""
+
+
+def _bench_process(tmp_path, resume: bool):
+    code = KILL_SCRIPT.format(tests=os.path.dirname(__file__), out=str(tmp_path), resume=resume)
+    return subprocess.Popen([sys.executable, "-c", code], env=os.environ | {"CLASP_FAKE_DELAY": "0.1"})
+
+
+def test_resume_after_kill_loses_and_duplicates_nothing(tmp_path):
+    proc = _bench_process(tmp_path, resume=False)
+    results = tmp_path / RESULTS
+    deadline = time.time() + 60
+    while time.time() < deadline and (not results.exists() or len(results.read_text().splitlines()) < 5):
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = len(ResultStore(results).load())
+    assert 5 <= partial < 20
+    assert _bench_process(tmp_path, resume=True).wait(timeout=120) == 0
+    lines = [json.loads(x) for x in results.read_text().splitlines() if x.strip()]
+    keys = [(r["task"], r["trial"]) for r in lines]
+    assert len(keys) == len(set(keys)) == 20  # every trial exactly once
+
+
+def test_markdown_table_has_paper_columns(tmp_path):
+    summ = run_bench(tasks(), 2, tmp_path, fn=quick)
+    table = markdown_table(summ)
+    assert "Folding Towel" in table and "100.0" in table and "Direction" in table
+    assert summ["table_ii"]["unseen_requirement"][1]["trials"] == 2  # fold-towel-diagonal pooled as direction
+
+
+@pytest.mark.parametrize("argv", [["bench", "--executor", "nope"], ["bench", "--tasks", "nothing-*"]])
+def test_bench_usage_errors(argv):
+    from typer.testing import CliRunner
+
+    from clasp_cli.cli import app
+
+    assert CliRunner().invoke(app, argv).exit_code == 2
