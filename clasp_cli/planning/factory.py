@@ -23,7 +23,10 @@ def make_planner(name: str = "embedded", **options: Any) -> Planner:
         similarity = None
         threshold = options.pop("embed_threshold", None)
         if options.pop("embed", False):
-            from clasp_cli.planning.embedding import EmbeddingSimilarity
+            from clasp_cli.planning.embedding import EmbeddingSimilarity, available
+
+            if not available():
+                raise ValueError("embed=True needs the optional extra: pip install 'clasp[embed]'")
 
             similarity = EmbeddingSimilarity(**({"threshold": threshold} if threshold is not None else {}))
         return EmbeddedPlanner(similarity=similarity, **options)
