@@ -7,6 +7,7 @@ package, in dependency order, so the walk reads top to bottom.
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -98,20 +99,26 @@ def _versions(clasp_version: str) -> dict[str, str]:
 
 
 class _Clock:
+    """Wall time per stage; a stage nested in another (re-observing during execution) is counted once,
+    under its own name, and not also under the enclosing stage."""
+
     def __init__(self) -> None:
         self.timings: dict[str, float] = {}
+        self._stack: list[str] = []
 
+    @contextmanager
     def stage(self, name: str):
-        clock = self
-
-        class _Stage:
-            def __enter__(self):
-                self.start = time.perf_counter()
-
-            def __exit__(self, *exc):
-                clock.timings[name] = clock.timings.get(name, 0.0) + time.perf_counter() - self.start
-
-        return _Stage()
+        start = time.perf_counter()
+        self._stack.append(name)
+        try:
+            yield
+        finally:
+            self._stack.pop()
+            elapsed = time.perf_counter() - start
+            self.timings[name] = self.timings.get(name, 0.0) + elapsed
+            if self._stack:
+                parent = self._stack[-1]
+                self.timings[parent] = self.timings.get(parent, 0.0) - elapsed
 
 
 def choose_variant(garment: str, split: str, seed: int) -> int:
