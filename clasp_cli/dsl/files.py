@@ -29,7 +29,19 @@ def parse_plan_source(
     if source.name.endswith(YAML_SUFFIXES) or (
         not source.name.endswith(PLAN_TEXT_SUFFIXES) and "steps:" in source.text
     ):
-        return plan_from_yaml_doc(parse_yaml(source.text, source.name), library, garment)
+        doc = parse_yaml(source.text, source.name)
+        if is_task_document(doc):
+            raise DslError(
+                [
+                    doc.diagnostic(
+                        "task-not-plan",
+                        "this is a task file, not a plan",
+                        (),
+                        hint="run a task with --task ID; `clasp tasks show ID` prints its example plan",
+                    )
+                ]
+            )
+        return plan_from_yaml_doc(doc, library, garment)
     return parse_plan_text(source.text, source.name, garment)
 
 
