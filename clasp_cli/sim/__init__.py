@@ -1,0 +1,38 @@
+"""The PyBullet cloth world: scenes (table, hanger, box), the garment soft body, two grippers, the
+stability guard, and the top-down depth camera with its numpy renderer.
+
+Names are loaded on first use (PEP 562), so `import clasp_cli.sim` costs nothing and the physics worker
+(clasp_cli/sim/worker.py) imports only numpy and pybullet. Neither pybullet nor cv2 is imported until a
+ClothScene is built or a picture is drawn.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+_EXPORTS = {
+    "ARMS": "grippers",
+    "HOME": "grippers",
+    "GraspResult": "grippers",
+    "GripperState": "grippers",
+    "MoveResult": "grippers",
+    "SimStatus": "guard",
+    "STATES": "initial",
+    "ClothParams": "params",
+    "GuardLimits": "params",
+    "Workspace": "params",
+    "choose_dt": "params",
+    "Camera": "camera",
+    "depth_to_png": "render",
+    "project_keypoints": "render",
+    "render_depth": "render",
+    "ClothScene": "scene",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(f"clasp_cli.sim.{_EXPORTS[name]}"), name)
+    raise AttributeError(f"module 'clasp_cli.sim' has no attribute {name!r}")

@@ -1,0 +1,155 @@
+"""The two grippers: kinematic points that hold cloth nodes through soft-body anchors.
+
+A gripper is a massless PyBullet body without a collision shape (so it never pushes the cloth), moved by
+resetBasePositionAndOrientation, which it tracks exactly. Grasping anchors the cloth nodes within a
+radius of the grasp point, nearest first; an anchor keeps the node at its offset from the gripper, so the
+held patch moves rigidly with it. Releasing removes the anchors.
+
+Only the patch of the nearest node is taken: the nodes within the radius that are connected to it through
+mesh edges inside the radius. On a crumpled pile a 3 cm ball also reaches nodes of the layers underneath;
+anchoring those together and lifting drags kinematic nodes through the layer between them, and the
+self-collision solve exploded (90 km/s within 6 steps). A pinch from above takes the top layer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from clasp_cli.sim.params import Workspace
+
+ARMS: tuple[str, ...] = ("left", "right")
+# Where the grippers start: off the cloth, toward the robot (-y), as clasp_cli/primitives' HOME.
+HOME: dict[str, tuple[float, float, float]] = {"left": (-0.30, -0.60, 0.30), "right": (0.30, -0.60, 0.30)}
+
+
+@dataclass(frozen=True)
+class GraspResult:
+    ok: bool
+    reason: str
+    nodes: list[int] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class MoveResult:
+    ok: bool
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class GripperState:
+    position: np.ndarray  # (3,)
+    nodes: tuple[int, ...]  # cloth nodes it holds, nearest to the grasp point first
+
+
+class Grippers:
+    """Both arms' gripper bodies and anchors in one PyBullet client."""
+
+    def __init__(self, p, client: int, cloth: int, workspace: Workspace, edges: np.ndarray):
+        self._p, self._client, self._cloth = p, client, cloth
+        self._edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+        self.workspace = workspace
+        self.positions = {arm: np.array(HOME[arm], dtype=float) for arm in ARMS}
+        self.held: dict[str, list[int]] = {arm: [] for arm in ARMS}
+        self._anchors: dict[str, list[int]] = {arm: [] for arm in ARMS}
+        self._bodies = {
+            arm: p.createMultiBody(
+                baseMass=0.0,
+                baseCollisionShapeIndex=-1,
+                baseVisualShapeIndex=-1,
+                basePosition=list(HOME[arm]),
+                physicsClientId=client,
+            )
+            for arm in ARMS
+        }
+        self._identity = [0.0, 0.0, 0.0, 1.0]
+
+    def check_arm(self, arm: str) -> None:
+        if arm not in self._bodies:
+            raise ValueError(f"unknown arm {arm!r}; expected one of {', '.join(ARMS)}")
+
+    def outside(self, arm: str, point: np.ndarray) -> str:
+        """Why `point` is not a valid gripper position ('' when it is)."""
+        if not np.all(np.isfinite(point)):
+            return f"{arm} gripper target {point.tolist()} is not finite"
+        if not self.workspace.contains(point):
+            x, y, z = (float(c) for c in point)
+            return (
+                f"{arm} gripper target ({x:.3f}, {y:.3f}, {z:.3f}) m is outside the workspace box "
+                f"{self.workspace.lo} .. {self.workspace.hi}"
+            )
+        return ""
+
+    def move(self, arm: str, point: np.ndarray) -> None:
+        """Place the gripper (no checks: the caller has validated the point)."""
+        self.positions[arm] = point
+        self._p.resetBasePositionAndOrientation(
+            self._bodies[arm], (float(point[0]), float(point[1]), float(point[2])), self._identity,
+            physicsClientId=self._client,
+        )  # fmt: skip
+
+    def grasp(self, arm: str, point: np.ndarray, radius: float, nodes: np.ndarray) -> GraspResult:
+        """Anchor the nodes (current positions `nodes`, (N, 3)) within `radius` of `point` to `arm`."""
+        self.check_arm(arm)
+        point = np.asarray(point, dtype=float).reshape(3)
+        if self.held[arm]:
+            return GraspResult(
+                False, f"the {arm} gripper already holds {len(self.held[arm])} nodes; release first"
+            )
+        if not radius > 0:
+            return GraspResult(False, f"grasp radius must be positive, got {radius}")
+        reason = self.outside(arm, point)
+        if reason:
+            return GraspResult(False, reason)
+        distance = np.linalg.norm(nodes - point, axis=1)
+        order = np.argsort(distance, kind="stable")
+        if distance[order[0]] > radius:
+            return GraspResult(
+                False,
+                f"no cloth within {radius * 100:.1f} cm of ({point[0]:.3f}, {point[1]:.3f}, {point[2]:.3f}); "
+                f"the nearest node is {distance[order[0]] * 100:.1f} cm away",
+            )
+        reach = distance <= radius
+        reach[self.held[_other(arm)]] = False  # a node held by the other arm stays with it
+        free = order[reach[order]]  # reachable nodes, nearest first
+        patch = _patch(int(free[0]), reach, self._edges) if len(free) else reach
+        within = [int(i) for i in free if patch[i]]
+        if not within:
+            return GraspResult(False, f"all cloth within reach is already held by the {_other(arm)} gripper")
+        self.move(arm, point)
+        for node in within:
+            anchor = self._p.createSoftBodyAnchor(
+                self._cloth, node, self._bodies[arm], -1, physicsClientId=self._client
+            )
+            self._anchors[arm].append(anchor)
+        self.held[arm] = within
+        return GraspResult(True, f"{arm} gripper holds {len(within)} nodes", list(within))
+
+    def release(self, arm: str) -> list[int]:
+        """Drop whatever the arm holds; returns the released nodes."""
+        self.check_arm(arm)
+        for anchor in self._anchors[arm]:
+            self._p.removeConstraint(anchor, physicsClientId=self._client)
+        released, self.held[arm], self._anchors[arm] = self.held[arm], [], []
+        return released
+
+    def state(self) -> dict[str, GripperState]:
+        return {arm: GripperState(self.positions[arm].copy(), tuple(self.held[arm])) for arm in ARMS}
+
+
+def _patch(seed: int, allowed: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Nodes reachable from `seed` along mesh edges whose both ends are `allowed` (bounded BFS)."""
+    usable = edges[allowed[edges[:, 0]] & allowed[edges[:, 1]]]
+    inside = np.zeros(len(allowed), dtype=bool)
+    inside[seed] = True
+    for _ in range(len(allowed)):  # each round adds at least one node or stops
+        grow = inside[usable[:, 0]] ^ inside[usable[:, 1]]
+        if not grow.any():
+            break
+        inside[usable[grow].ravel()] = True
+    return inside
+
+
+def _other(arm: str) -> str:
+    return ARMS[1 - ARMS.index(arm)]

@@ -1,0 +1,91 @@
+"""Initial cloth states by name: flat, rotated and crumpled, all reproducible from a numpy Generator.
+
+flat: the canonical pose (centred, opening toward the image top) resting on the table.
+rotated: flat, turned by a random yaw and shifted by a random translation that keeps the whole garment
+    inside the camera's view.
+crumpled: a rotated garment picked up by a random node, lifted, dragged and dropped, then picked and
+    dropped again (1 or 2 pick-and-drops in all), and left to settle. The physics does the crumpling;
+    this module only draws the actions (`crumple_actions`), which ClothScene plays with its grippers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from clasp_cli.sim.camera import Camera
+
+STATES: tuple[str, ...] = ("flat", "rotated", "crumpled")
+VIEW_MARGIN = 0.03  # metres kept between a placed garment and the edge of the camera's view
+
+
+def check_state(name: str) -> str:
+    if name not in STATES:
+        raise ValueError(f"unknown initial state {name!r}; expected one of {', '.join(STATES)}")
+    return name
+
+
+def flat_pose(vertices: np.ndarray, rest_z: float) -> np.ndarray:
+    out = np.asarray(vertices, dtype=float).copy()
+    out[:, 2] = rest_z
+    return out
+
+
+def random_placement(
+    vertices: np.ndarray, rng: np.random.Generator, camera: Camera, rest_z: float
+) -> np.ndarray:
+    """The flat garment turned by a uniform random yaw and shifted randomly, staying in view."""
+    yaw = float(rng.uniform(0.0, 2.0 * math.pi))
+    c, s = math.cos(yaw), math.sin(yaw)
+    xy = np.asarray(vertices, dtype=float)[:, :2] @ np.array([[c, s], [-s, c]])
+    view_lo, view_hi = camera.view_footprint()
+    lo = view_lo + VIEW_MARGIN - xy.min(axis=0)  # smallest shift keeping the low edge in view
+    hi = view_hi - VIEW_MARGIN - xy.max(axis=0)
+    shift = np.array([rng.uniform(a, b) if a < b else 0.5 * (a + b) for a, b in zip(lo, hi, strict=True)])
+    out = np.empty((len(xy), 3))
+    out[:, :2] = xy + shift
+    out[:, 2] = rest_z
+    return out
+
+
+@dataclass(frozen=True)
+class PickDrop:
+    """Pick a node seen from above, carry it to `target` (x, y, z) in `lift_seconds`, hold, release, let
+    it fall. `pick` in [0, 1) chooses among the visible nodes (a buried node lifted through the layer
+    above it made the self-collision solve explode)."""
+
+    pick: float
+    target: tuple[float, float, float]
+    lift_seconds: float
+    hold_seconds: float
+    fall_seconds: float
+
+
+def crumple_actions(rng: np.random.Generator) -> list[PickDrop]:
+    """1 or 2 pick-and-drops: the first lifts high (most of the garment hangs), the second drags low."""
+    actions = []
+    for i in range(int(rng.integers(1, 3))):
+        lift = rng.uniform(0.25, 0.40) if i == 0 else rng.uniform(0.10, 0.20)
+        r, a = 0.10 * math.sqrt(rng.uniform()), rng.uniform(0.0, 2.0 * math.pi)  # near the view centre
+        actions.append(
+            PickDrop(
+                pick=float(rng.uniform()),
+                target=(r * math.cos(a), r * math.sin(a), float(lift)),
+                lift_seconds=float(rng.uniform(0.3, 0.45)),
+                hold_seconds=0.05,
+                fall_seconds=0.4,
+            )
+        )
+    return actions
+
+
+def smooth_path(start: np.ndarray, end: np.ndarray, steps: int) -> np.ndarray:
+    """(steps, 3) positions from start (excluded) to end (included), with zero speed at both ends."""
+    t = np.arange(1, steps + 1, dtype=float) / max(steps, 1)
+    w = 0.5 - 0.5 * np.cos(math.pi * t)
+    return (
+        np.asarray(start, dtype=float)[None, :] * (1.0 - w[:, None])
+        + np.asarray(end, dtype=float)[None, :] * w[:, None]
+    )

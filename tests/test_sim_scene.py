@@ -1,0 +1,240 @@
+"""ClothScene physics: settling, grasps, hanger and box contact, determinism, the stability guard.
+
+Small coarse meshes (40 mm spacing, 60-160 nodes, dt 1/120) keep each test to a few seconds; the default
+25 mm meshes exercise the same code (benchmarks/sim_speed.py, `clasp sim render`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clasp_cli.dsl.scene import BoxSpec, HangerSpec, SceneSpec
+from clasp_cli.garments import make_garment
+from clasp_cli.sim import ClothParams, ClothScene, choose_dt
+
+COARSE = 0.04
+
+
+@pytest.fixture(scope="module")
+def towel():
+    return make_garment("towel", 0, resolution=COARSE)  # 0.37 m x 0.29 m
+
+
+def _lift_path(start: np.ndarray, height: float, steps: int) -> np.ndarray:
+    t = np.linspace(0.0, 1.0, steps + 1)[1:, None]
+    return start + t * np.array([0.0, 0.0, height])
+
+
+def test_coarse_meshes_get_the_large_step_and_fine_ones_a_smaller_one(towel):
+    assert choose_dt(ClothParams(), towel.area, towel.num_nodes) == pytest.approx(1 / 120)
+    fine = make_garment("towel", 0, resolution=0.018)
+    assert choose_dt(ClothParams(), fine.area, fine.num_nodes) == pytest.approx(1 / 240)
+
+
+def test_flat_towel_dropped_on_the_table_settles_without_exploding(towel):
+    with ClothScene(None, towel, "flat", seed=0) as scene:
+        start = scene.node_positions()
+        assert np.allclose(start[:, 2], scene.rest_height)
+        scene.set_node_positions(start + [0.0, 0.0, 0.05])
+        spent = scene.settle(max_seconds=2.0)
+        nodes = scene.node_positions()
+        assert scene.status.ok, scene.status.reason
+        assert 0.1 < spent < 2.0, "it falls, then comes to rest before the limit"
+        assert nodes[:, 2].min() > -0.002 and nodes[:, 2].max() < 0.01
+        assert np.abs(nodes[:, :2] - start[:, :2]).max() < 0.02, "lands where it was dropped"
+        assert scene.keypoints_3d()["center"] == pytest.approx(nodes[towel.keypoint_vertices["center"]])
+
+
+def test_grasp_lift_release_moves_the_held_corner_and_lets_it_fall(towel):
+    with ClothScene(None, towel, "flat", seed=0) as scene:
+        corner = scene.keypoints_3d()["top left"]
+        far = towel.keypoint_vertices["bottom right"]
+        result = scene.grasp("left", corner, radius=0.045)
+        assert result.ok and result.nodes[0] == towel.keypoint_vertices["top left"]
+        assert len(result.nodes) > 1 and scene.gripper_state()["left"].nodes == tuple(result.nodes)
+        scene.follow({"left": _lift_path(corner, 0.2, 60)})
+        scene.step(30)
+        nodes = scene.node_positions()
+        assert scene.status.ok, scene.status.reason
+        assert nodes[result.nodes[0], 2] == pytest.approx(corner[2] + 0.2, abs=0.005)
+        assert np.allclose(scene.gripper_positions()["left"], corner + [0, 0, 0.2])
+        assert nodes[far, 2] < 0.01, "the opposite corner still lies on the table"
+        assert scene.release("left") == result.nodes and scene.gripper_state()["left"].nodes == ()
+        scene.step(60)
+        assert scene.node_positions()[result.nodes[0], 2] < 0.02, "released: it fell back"
+        assert scene.status.ok
+
+
+def test_grasp_with_no_cloth_in_reach_fails_with_a_reason(towel):
+    with ClothScene(None, towel) as scene:
+        missed = scene.grasp("right", (0.4, 0.4, 0.003), radius=0.02)
+        assert not missed.ok and "no cloth within 2.0 cm" in missed.reason and missed.nodes == []
+        outside = scene.grasp("right", (0.0, 0.0, -0.5), radius=0.02)
+        assert not outside.ok and "workspace" in outside.reason
+        assert scene.status.ok and scene.gripper_state()["right"].nodes == ()
+        assert scene.grasp("left", towel.vertices[0] + [0, 0, 0.003], 0.02).ok
+        again = scene.grasp("left", towel.vertices[0], 0.02)
+        assert not again.ok and "already holds" in again.reason
+        with pytest.raises(ValueError, match="unknown arm"):
+            scene.grasp("middle", (0, 0, 0), 0.02)
+
+
+def test_the_two_arms_never_hold_the_same_node(towel):
+    with ClothScene(None, towel) as scene:
+        point = scene.keypoints_3d()["center"]
+        left = scene.grasp("left", point, 0.05)
+        right = scene.grasp("right", point, 0.09)
+        assert left.ok and right.ok and not set(left.nodes) & set(right.nodes)
+
+
+def test_cloth_dropped_over_the_hanger_drapes_over_the_bar(towel):
+    bar = HangerSpec(position=(0.0, 0.0, 0.25), length=0.6, radius=0.01)
+    with ClothScene(SceneSpec(hanger=bar), towel) as scene:
+        scene.set_node_positions(scene.node_positions() + [0.0, 0.0, 0.28])
+        scene.step(150)
+        nodes = scene.node_positions()
+        assert scene.status.ok, scene.status.reason
+        to_axis = np.hypot(nodes[:, 1], nodes[:, 2] - 0.25)
+        assert to_axis.min() > 0.01, "no node inside the bar"
+        assert nodes[:, 2].max() > 0.255, "the middle rests on top of the bar"
+        assert nodes[:, 2].min() < 0.2, "the sides hang down"
+
+
+def test_cloth_dropped_into_the_box_stays_inside_its_walls(towel):
+    box = BoxSpec(position=(0.05, -0.05), inner_size=(0.45, 0.40), wall_height=0.1, wall_thickness=0.04)
+    with ClothScene(SceneSpec(box=box), towel) as scene:
+        assert scene.box_floor_z == pytest.approx(0.01)
+        scene.set_node_positions(scene.node_positions() + [0.05, -0.05, 0.12])
+        scene.step(150)
+        nodes = scene.node_positions()
+        assert scene.status.ok, scene.status.reason
+        assert np.all(np.abs(nodes[:, 0] - 0.05) < 0.225) and np.all(np.abs(nodes[:, 1] + 0.05) < 0.2)
+        assert nodes[:, 2].min() > scene.box_floor_z - 0.002 and nodes[:, 2].max() < 0.03
+
+
+def _episode(towel, seed: int, isolated: bool = True) -> np.ndarray:
+    with ClothScene(None, towel, "rotated", seed=seed, isolated=isolated) as scene:
+        corner = scene.keypoints_3d()["top left"]
+        assert scene.grasp("left", corner, 0.045).ok
+        still = np.repeat([[0.3, -0.6, 0.3]], 30, axis=0)
+        scene.follow({"left": _lift_path(corner, 0.1, 30), "right": still})
+        scene.release("left")
+        scene.step(20)
+        return scene.node_positions()
+
+
+def test_same_seed_and_actions_give_bit_identical_nodes(towel):
+    a, b = _episode(towel, 11), _episode(towel, 11)
+    assert a.tobytes() == b.tobytes()
+    assert not np.array_equal(a, _episode(towel, 12))
+
+
+def test_the_in_process_engine_runs_the_same_physics(towel):
+    assert _episode(towel, 11, isolated=False).tobytes() == _episode(towel, 11).tobytes()
+
+
+def test_a_dead_physics_worker_fails_the_status_instead_of_raising(towel):
+    with ClothScene(None, towel) as scene:
+        scene._engine._process.kill()
+        status = scene.step(5)
+        assert not status.ok and "simulation process died" in status.reason
+        assert not scene.grasp("left", (0, 0, 0.003), 0.05).ok
+        assert scene.node_positions().shape == (towel.num_nodes, 3), "the last state stays readable"
+
+
+def test_rotated_state_is_turned_and_shifted_but_stays_in_view(towel):
+    with ClothScene(None, towel, "rotated", seed=3) as scene:
+        nodes = scene.node_positions()
+        lo, hi = scene.camera.view_footprint()
+        assert np.all(nodes[:, :2] > lo) and np.all(nodes[:, :2] < hi)
+        flat = towel.vertices
+        edges = [(0, 1), (5, 17), (30, 2)]
+        for i, j in edges:  # a rigid motion: distances kept
+            assert np.linalg.norm(nodes[i] - nodes[j]) == pytest.approx(np.linalg.norm(flat[i] - flat[j]))
+        assert not np.allclose(nodes[:, :2], flat[:, :2], atol=0.01)
+
+
+def test_crumpled_state_is_piled_up_settled_and_reproducible():
+    mesh = make_garment("towel", 2, resolution=COARSE)
+    with ClothScene(None, mesh, "crumpled", seed=5) as scene:
+        nodes = scene.node_positions()
+        assert scene.status.ok, scene.status.reason
+        assert nodes[:, 2].max() > 0.012, "layers lie on layers"
+        assert scene.gripper_state()["left"].nodes == (), "the crumpling gripper let go"
+        assert scene.mean_speed() < 0.05
+    with ClothScene(None, mesh, "crumpled", seed=5) as again:
+        assert again.node_positions().tobytes() == nodes.tobytes()
+
+
+def test_nan_injection_fails_the_status_and_further_steps_do_nothing(towel):
+    with ClothScene(None, towel) as scene:
+        nodes = scene.node_positions()
+        nodes[7] = np.nan
+        scene.set_node_positions(nodes)
+        status = scene.step(5)
+        assert not status.ok and "not finite" in status.reason
+        steps = scene.steps
+        assert not scene.step(100).ok and scene.steps == steps
+        assert not scene.follow({"left": np.zeros((50, 3)) + [0, 0, 0.3]}).ok and scene.steps == steps
+        assert scene.settle(max_seconds=5.0) == 0.0
+        assert not scene.grasp("left", (0, 0, 0.003), 0.05).ok
+
+
+def test_a_node_through_the_table_fails_the_status(towel):
+    with ClothScene(None, towel) as scene:
+        nodes = scene.node_positions()
+        nodes[3, 2] = -0.5
+        scene.set_node_positions(nodes)
+        status = scene.step()
+        assert not status.ok and "through the table" in status.reason
+
+
+def test_a_gripper_yank_is_caught_as_an_explosion(towel):
+    with ClothScene(None, towel) as scene:
+        corner = scene.keypoints_3d()["top left"]
+        assert scene.grasp("left", corner, 0.045).ok
+        status = scene.follow({"left": np.array([corner + [0.6, 0.0, 0.6]] * 3)})
+        assert not status.ok and "exploded" in status.reason and scene.steps <= 3
+
+
+def test_follow_stops_before_a_sample_outside_the_workspace(towel):
+    with ClothScene(None, towel) as scene:
+        path = np.linspace([0.0, -0.6, 0.3], [0.0, -0.6, 1.5], 20)
+        status = scene.follow({"right": path})
+        assert not status.ok and "outside the workspace" in status.reason
+        assert scene.gripper_positions()["right"][2] <= scene.workspace.hi[2]
+        assert 0 < scene.steps < 20
+
+
+def test_set_gripper_positions_rejects_unreachable_targets(towel):
+    with ClothScene(None, towel) as scene:
+        result = scene.set_gripper_positions({"left": (0.0, 0.0, 0.2), "right": (5.0, 0.0, 0.2)})
+        assert not result.ok and "right gripper" in result.reason
+        assert np.allclose(scene.gripper_positions()["left"], [0.0, 0.0, 0.2])
+        assert np.allclose(scene.gripper_positions()["right"], [0.3, -0.6, 0.3]), "unmoved"
+        assert scene.status.ok
+
+
+def test_follow_checks_its_samples(towel):
+    with ClothScene(None, towel) as scene:
+        with pytest.raises(ValueError, match="different lengths"):
+            scene.follow({"left": np.zeros((3, 3)), "right": np.zeros((4, 3))})
+        assert scene.follow({}).ok and scene.steps == 0
+
+
+def test_scenes_coexist_in_one_process_and_close_cleanly(towel):
+    first = ClothScene(None, towel)
+    with ClothScene(None, towel, "rotated", seed=1) as second:
+        first.step(3)
+        assert second.steps == 0 and first.steps == 3
+        depth = second.observe()
+        assert depth.shape == second.camera.shape and depth.dtype == np.float32
+        assert depth.min() < second.camera.camera_height - 0.002
+    first.close()
+    first.close()  # idempotent
+
+
+def test_unknown_state_is_an_error(towel):
+    with pytest.raises(ValueError, match="unknown initial state"):
+        ClothScene(None, towel, "folded")
