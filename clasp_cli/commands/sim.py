@@ -1,0 +1,79 @@
+"""`clasp sim render`: one garment in the PyBullet cloth world, seen by the top-down depth camera."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from clasp_cli.commands._common import console, fail
+
+sim_app = typer.Typer(help="The PyBullet cloth world: procedural garments, scenes, depth camera.", no_args_is_help=True)
+
+_RENDER_EPILOG = (
+    "Examples:\n\n"
+    "  clasp sim render --garment tshirt --variant 3 -o frame.png\n\n"
+    "  clasp sim render --garment towel --state crumpled --seed 7 -o towel.png --npy depth.npy --json kps.json\n\n"
+    "  clasp sim render --garment trousers --state rotated --resolution 1.7 -o fine.png\n\n"
+    "Same arguments, same files, byte for byte."
+)
+
+
+@sim_app.command("render", epilog=_RENDER_EPILOG)
+def render(
+    garment: str = typer.Option(..., "--garment", "-g", help="Garment category: tshirt, trousers, skirt, towel."),
+    variant: int = typer.Option(0, "--variant", help="Garment instance, 0-49 (every fifth, 4, 9, ..., is a test one)."),
+    state: str = typer.Option("flat", "--state", help="Initial state: flat, rotated or crumpled."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the rotated/crumpled initial state."),
+    out: Path = typer.Option(..., "--out", "-o", help="Colour-mapped depth picture (PNG) with keypoints labelled."),
+    npy: Path | None = typer.Option(None, "--npy", help="Also write the raw float32 depth (metres) as .npy."),
+    json_path: Path | None = typer.Option(None, "--json", help="Also write the keypoints (KeypointSet JSON)."),
+    resolution: float | None = typer.Option(
+        None, "--resolution", help="Mesh node spacing in cm (default 2.5; smaller is finer and slower)."
+    ),
+    size: int = typer.Option(224, "--size", help="Image width and height in pixels."),
+) -> None:
+    """Build a garment in its initial state, render its depth image and keypoints, write the files."""
+    import io
+
+    import numpy as np
+
+    from clasp_cli.garments.mesh import DEFAULT_SPACING, GarmentError, make_garment
+    from clasp_cli.garments.ontology import canonical_garment
+    from clasp_cli.io_utils import write_bytes_atomic, write_text_atomic
+    from clasp_cli.sim.camera import Camera
+    from clasp_cli.sim.initial import STATES
+    from clasp_cli.sim.render import depth_to_png, png_bytes, project_keypoints
+    from clasp_cli.sim.scene import ClothScene
+
+    if state not in STATES:
+        raise fail(f"unknown state {state!r}", hint=f"use one of {', '.join(STATES)}")
+    if not 32 <= size <= 2048:
+        raise fail(f"--size {size} is out of range", hint="use 32 to 2048 pixels")
+    spacing = DEFAULT_SPACING if resolution is None else resolution / 100.0
+    try:
+        mesh = make_garment(canonical_garment(garment) or garment, variant, resolution=spacing)
+    except GarmentError as exc:
+        raise fail(str(exc)) from None
+    camera = Camera.top_down(size=size)
+    with ClothScene(None, mesh, state, seed, camera=camera) as scene:
+        if not scene.status.ok:
+            raise fail(f"the simulation failed while preparing the {state} state: {scene.status.reason}")
+        depth = scene.observe()
+        keypoints = project_keypoints(camera, depth, scene.keypoints_3d(), mesh)
+    write_bytes_atomic(out, png_bytes(depth_to_png(depth, keypoints)))
+    if npy is not None:
+        buffer = io.BytesIO()
+        np.save(buffer, depth, allow_pickle=False)
+        write_bytes_atomic(npy, buffer.getvalue())
+    if json_path is not None:
+        write_text_atomic(json_path, keypoints.to_json())
+    visible = len(keypoints.visible_names())
+    console.print(
+        f"{out}: {mesh.category} variant {mesh.variant} ({mesh.split}), {state}, {mesh.num_nodes} nodes, "
+        f"{visible}/{len(keypoints.keypoints)} keypoints visible"
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.add_typer(sim_app, name="sim")
