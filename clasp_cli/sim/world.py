@@ -6,6 +6,7 @@ is passed in by the caller (imported inside ClothScene), keeping `import clasp_c
 
 from __future__ import annotations
 
+import itertools
 import math
 import tempfile
 from pathlib import Path
@@ -85,8 +86,10 @@ def load_cloth(p, client: int, obj_text: str, mass: float, params: ClothParams) 
 
 def read_nodes(p, client: int, body: int) -> np.ndarray:
     """Simulation node positions (N, 3), in the .obj's vertex order."""
-    _, positions = p.getMeshData(body, -1, flags=p.MESH_DATA_SIMULATION_MESH, physicsClientId=client)
-    return np.array(positions, dtype=np.float64)
+    count, positions = p.getMeshData(body, -1, flags=p.MESH_DATA_SIMULATION_MESH, physicsClientId=client)
+    # fromiter over the flattened tuples: half the time of np.array on a tuple of tuples (150 vs 320 us)
+    flat = np.fromiter(itertools.chain.from_iterable(positions), dtype=np.float64, count=3 * count)
+    return flat.reshape(count, 3)
 
 
 def write_nodes(p, client: int, body: int, positions: np.ndarray) -> None:
