@@ -153,6 +153,9 @@ def test_rotated_state_is_turned_and_shifted_but_stays_in_view(towel):
         for i, j in edges:  # a rigid motion: distances kept
             assert np.linalg.norm(nodes[i] - nodes[j]) == pytest.approx(np.linalg.norm(flat[i] - flat[j]))
         assert not np.allclose(nodes[:, :2], flat[:, :2], atol=0.01)
+        named = scene.keypoints_3d()  # a towel's corners are named by where they lie in the image
+        assert named["top left"][0] < named["center"][0] < named["bottom right"][0]
+        assert named["bottom left"][1] < named["center"][1] < named["top right"][1]
 
 
 def test_crumpled_state_is_piled_up_settled_and_reproducible():

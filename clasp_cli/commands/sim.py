@@ -8,12 +8,14 @@ import typer
 
 from clasp_cli.commands._common import console, fail
 
-sim_app = typer.Typer(help="The PyBullet cloth world: procedural garments, scenes, depth camera.", no_args_is_help=True)
+sim_app = typer.Typer(
+    help="The PyBullet cloth world: procedural garments, scenes, depth camera.", no_args_is_help=True
+)
 
 _RENDER_EPILOG = (
     "Examples:\n\n"
     "  clasp sim render --garment tshirt --variant 3 -o frame.png\n\n"
-    "  clasp sim render --garment towel --state crumpled --seed 7 -o towel.png --npy depth.npy --json kps.json\n\n"
+    "  clasp sim render --garment towel --state crumpled --seed 7 -o towel.png --npy d.npy --json k.json\n\n"
     "  clasp sim render --garment trousers --state rotated --resolution 1.7 -o fine.png\n\n"
     "Same arguments, same files, byte for byte."
 )
@@ -21,13 +23,21 @@ _RENDER_EPILOG = (
 
 @sim_app.command("render", epilog=_RENDER_EPILOG)
 def render(
-    garment: str = typer.Option(..., "--garment", "-g", help="Garment category: tshirt, trousers, skirt, towel."),
-    variant: int = typer.Option(0, "--variant", help="Garment instance, 0-49 (every fifth, 4, 9, ..., is a test one)."),
+    garment: str = typer.Option(
+        ..., "--garment", "-g", help="Garment category: tshirt, trousers, skirt, towel."
+    ),
+    variant: int = typer.Option(
+        0, "--variant", help="Garment instance, 0-49 (every fifth, 4, 9, ..., is a test one)."
+    ),
     state: str = typer.Option("flat", "--state", help="Initial state: flat, rotated or crumpled."),
     seed: int = typer.Option(0, "--seed", help="Seed of the rotated/crumpled initial state."),
-    out: Path = typer.Option(..., "--out", "-o", help="Colour-mapped depth picture (PNG) with keypoints labelled."),
+    out: Path = typer.Option(
+        ..., "--out", "-o", help="Colour-mapped depth picture (PNG) with keypoints labelled."
+    ),
     npy: Path | None = typer.Option(None, "--npy", help="Also write the raw float32 depth (metres) as .npy."),
-    json_path: Path | None = typer.Option(None, "--json", help="Also write the keypoints (KeypointSet JSON)."),
+    json_path: Path | None = typer.Option(
+        None, "--json", help="Also write the keypoints (KeypointSet JSON)."
+    ),
     resolution: float | None = typer.Option(
         None, "--resolution", help="Mesh node spacing in cm (default 2.5; smaller is finer and slower)."
     ),
@@ -40,7 +50,6 @@ def render(
 
     from clasp_cli.garments.mesh import DEFAULT_SPACING, GarmentError, make_garment
     from clasp_cli.garments.ontology import canonical_garment
-    from clasp_cli.io_utils import write_bytes_atomic, write_text_atomic
     from clasp_cli.sim.camera import Camera
     from clasp_cli.sim.initial import STATES
     from clasp_cli.sim.render import depth_to_png, png_bytes, project_keypoints
@@ -61,18 +70,23 @@ def render(
             raise fail(f"the simulation failed while preparing the {state} state: {scene.status.reason}")
         depth = scene.observe()
         keypoints = project_keypoints(camera, depth, scene.keypoints_3d(), mesh)
-    write_bytes_atomic(out, png_bytes(depth_to_png(depth, keypoints)))
+    _write(out, png_bytes(depth_to_png(depth, keypoints)))
     if npy is not None:
         buffer = io.BytesIO()
         np.save(buffer, depth, allow_pickle=False)
-        write_bytes_atomic(npy, buffer.getvalue())
+        _write(npy, buffer.getvalue())
     if json_path is not None:
-        write_text_atomic(json_path, keypoints.to_json())
+        _write(json_path, keypoints.to_json().encode())
     visible = len(keypoints.visible_names())
     console.print(
         f"{out}: {mesh.category} variant {mesh.variant} ({mesh.split}), {state}, {mesh.num_nodes} nodes, "
         f"{visible}/{len(keypoints.keypoints)} keypoints visible"
     )
+
+
+def _write(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
 
 
 def register(app: typer.Typer) -> None:

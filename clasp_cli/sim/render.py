@@ -165,7 +165,8 @@ def depth_to_png(depth: np.ndarray, keypoints: KeypointSet | None = None, scale:
             cv2.circle(bgr, centre, 4, (255, 255, 255), -1 if kp.visible else 1, lineType=cv2.LINE_AA)
             cv2.circle(bgr, centre, 4, (0, 0, 0), 1, lineType=cv2.LINE_AA)
             (tw, th), _ = cv2.getTextSize(name, font, _FONT_SCALE, 1)
-            org = (centre[0] + 7, centre[1] + th // 2)
+            x = centre[0] + 7 if centre[0] + 7 + tw < bgr.shape[1] - 2 else centre[0] - 7 - tw  # stay inside
+            org = (x, int(np.clip(centre[1] + th // 2, th + 3, bgr.shape[0] - 4)))
             cv2.rectangle(bgr, (org[0] - 2, org[1] - th - 2), (org[0] + tw + 1, org[1] + 3), (30, 30, 30), -1)
             cv2.putText(bgr, name, org, font, _FONT_SCALE, (255, 255, 255), 1, cv2.LINE_AA)
     return np.ascontiguousarray(bgr[:, :, ::-1])

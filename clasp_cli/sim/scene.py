@@ -17,6 +17,7 @@ import numpy as np
 
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.garments.mesh import GarmentMesh
+from clasp_cli.garments.naming import named_by_position
 from clasp_cli.garments.topology import edge_list
 from clasp_cli.sim import initial
 from clasp_cli.sim.camera import Camera
@@ -238,8 +239,14 @@ class ClothScene:
         return float(np.linalg.norm(self._snap.velocities, axis=1).mean())
 
     def keypoints_3d(self) -> dict[str, np.ndarray]:
-        """Every descriptor's current 3-D position (its mesh vertex)."""
-        return self.garment.keypoint_positions(self._snap.nodes)
+        """Every descriptor's current 3-D position, under the name its position gives it.
+
+        That is the mesh vertex bound to the descriptor, except for the towel, whose corner and edge
+        names follow the image (clasp_cli/garments/naming.py): a towel turned by 90 degrees has its
+        "top left" where the canonical "top right" vertex now lies. The fixed mesh binding is
+        `garment.keypoint_positions(scene.node_positions())`.
+        """
+        return named_by_position(self.garment.category, self.garment.keypoint_positions(self._snap.nodes))
 
     def observe(self) -> np.ndarray:
         """Depth image (H, W) float32, metres, from the scene's camera."""
