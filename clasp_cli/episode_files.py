@@ -20,15 +20,19 @@ def _png_bytes(rgb: np.ndarray) -> bytes:
     return buf.tobytes()
 
 
-def write_gif(frames: list[np.ndarray], path: Path, fps: int = 10) -> None:
-    """Animated GIF of colour-mapped depth frames (Pillow ships with matplotlib)."""
+def write_gif(frames: list[np.ndarray], path: Path, fps: int = 10, max_frames: int = 80) -> None:
+    """Animated GIF of colour-mapped depth frames (Pillow ships with matplotlib).
+
+    At most `max_frames` frames, evenly spaced, at the camera's resolution: encoding dominates the cost.
+    """
     import io
 
     from PIL import Image
 
     from clasp_cli.sim.render import depth_to_png
 
-    images = [Image.fromarray(depth_to_png(f)) for f in frames]
+    keep = np.unique(np.linspace(0, len(frames) - 1, min(len(frames), max_frames)).round().astype(int))
+    images = [Image.fromarray(depth_to_png(frames[i], scale=1)) for i in keep]
     buffer = io.BytesIO()
     images[0].save(
         buffer, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0

@@ -25,6 +25,7 @@ class Executor:
     limits: MotionLimits = field(default_factory=MotionLimits.uniform)
     frame_every: int = 0  # record a frame every N simulation steps (0: none)
     on_frame: Callable[[], None] | None = None
+    skip_free_travel: bool = True  # do not simulate empty-handed travel (see motion())
     record: list[ArmPlan] = field(default_factory=list)  # what was played, for trajectory export
     sim_steps: int = 0
 
@@ -56,8 +57,19 @@ class Executor:
         except ValueError as exc:  # InfeasibleMotion is a ValueError
             raise ExecutionFailed(f"{phase.label or 'motion'}: {exc}") from None
         self.record.append(plan)
-        if len(plan.times) > 1:
-            self._follow({arm: plan.positions(arm)[1:] for arm in plan.arms})
+        if len(plan.times) <= 1:
+            return
+        if self.skip_free_travel and not any(s.nodes for s in self.scene.gripper_state().values()):
+            # Nothing is held: the grippers cannot touch the cloth (they have no collision shape), so the
+            # resting cloth does not need simulating while they travel. Jump to the end; the recorded
+            # trajectory keeps the full timing for export. Saves about a third of an episode's steps.
+            moved = self.scene.set_gripper_positions({arm: plan.positions(arm)[-1] for arm in plan.arms})
+            if not moved.ok:
+                raise ExecutionFailed(f"{phase.label or 'motion'}: {moved.reason}")
+            if self.on_frame is not None and self.frame_every:
+                self.on_frame()
+            return
+        self._follow({arm: plan.positions(arm)[1:] for arm in plan.arms})
 
     def gripper(self, op: GripperOp) -> None:
         if op.action == "close":

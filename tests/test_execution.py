@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -32,8 +33,21 @@ class KinematicScene:
     trace: list = field(default_factory=list)
     events: list = field(default_factory=list)
 
+    held: set = field(default_factory=set)
+
     def gripper_positions(self):
         return {a: p.copy() for a, p in self.pos.items()}
+
+    def gripper_state(self):
+        return {
+            a: SimpleNamespace(position=p.copy(), nodes=(1, 2) if a in self.held else ())
+            for a, p in self.pos.items()
+        }
+
+    def set_gripper_positions(self, positions):
+        self.pos.update({a: np.array(p) for a, p in positions.items()})
+        self.trace.append({a: p.copy() for a, p in self.pos.items()})
+        return Status()
 
     def follow(self, samples):
         for k in range(len(next(iter(samples.values())))):
@@ -43,20 +57,23 @@ class KinematicScene:
 
     def grasp(self, arm, point, radius):
         self.events.append(("close", arm, np.array(point)))
+        if self.grasp_ok:
+            self.held.add(arm)
         return Status(self.grasp_ok, "" if self.grasp_ok else "no cloth within 2.5 cm")
 
     def release(self, arm):
         self.events.append(("open", arm, self.pos[arm].copy()))
+        self.held.discard(arm)
 
     def settle(self, seconds):
         pass
 
 
-def play(text: str, scene: KinematicScene) -> Executor:
+def play(text: str, scene: KinematicScene, skip_free_travel: bool = False) -> Executor:
     plan = parse_plan_text(text)
     grounding = Grounding({k: np.array(v) for k, v in TOWEL.items()}, SceneSpec())
     state = ArmState(positions=scene.gripper_positions())
-    executor = Executor(scene)
+    executor = Executor(scene, skip_free_travel=skip_free_travel)
     library = default_primitives()
     for step in plan.steps:
         executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
@@ -95,3 +112,12 @@ def test_unstable_simulation_stops_with_a_reason():
     scene.status = Status(False, "NaN in node positions")
     with pytest.raises(ExecutionFailed, match="NaN"):
         play(FOLD, scene)
+
+
+def test_empty_handed_travel_is_not_simulated_but_recorded():
+    full, fast = KinematicScene(), KinematicScene()
+    recorded = play(FOLD, full).exported_plan()
+    skipped = play(FOLD, fast, skip_free_travel=True).exported_plan()
+    assert len(fast.trace) < 0.8 * len(full.trace)  # fewer simulation steps
+    assert skipped.duration == pytest.approx(recorded.duration)  # the export keeps real timing
+    assert [e[:2] for e in fast.events] == [e[:2] for e in full.events]
