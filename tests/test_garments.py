@@ -179,3 +179,22 @@ def test_other_garments_keep_their_canonical_names_when_turned():
     mesh = make_garment("tshirt", 1)
     turned = _turned(mesh.keypoint_positions(mesh.vertices), np.pi)
     assert named_by_position("tshirt", turned) == turned
+
+
+@pytest.mark.parametrize(
+    ("vertices", "faces", "problem"),
+    [
+        ([[0, 0], [1, 0], [0, 1], [-1, 0], [0, -1]], [[0, 1, 2], [0, 3, 4]], "non-manifold vertices"),
+        ([[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 1, 2], [0, 3, 2]], "oppositely wound"),
+        (
+            [[0, 0], [1, 0], [0, 1], [0, -1], [1, 1]],
+            [[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+            "shared by 3 triangles",
+        ),
+        ([[0, 0], [1, 0], [0, 1], [5, 5], [6, 5], [5, 6]], [[0, 1, 2], [3, 4, 5]], "2 connected pieces"),
+        ([[0, 0], [1, 0], [2, 0], [0, 1]], [[0, 1, 2], [0, 1, 3]], "degenerate"),
+    ],
+)
+def test_the_mesh_checker_catches_defects(vertices, faces, problem):
+    report = check_mesh(np.array(vertices, dtype=float), np.array(faces))
+    assert any(problem in p for p in report.problems()), report.problems()

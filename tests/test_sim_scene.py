@@ -241,3 +241,22 @@ def test_scenes_coexist_in_one_process_and_close_cleanly(towel):
 def test_unknown_state_is_an_error(towel):
     with pytest.raises(ValueError, match="unknown initial state"):
         ClothScene(None, towel, "folded")
+
+
+def test_a_diagonal_fold_hides_the_centre_under_the_top_layer(towel):
+    from clasp_cli.sim.render import project_keypoints
+
+    with ClothScene(None, towel) as scene:
+        k = scene.keypoints_3d()
+        a, b = k["top left"], k["bottom right"]
+        assert scene.grasp("left", a, 0.03).ok
+        t = np.linspace(0.0, 1.0, 72)[:, None]
+        top = (a + b) / 2 + [0.0, 0.0, 0.12]
+        scene.follow({"left": np.concatenate([a + (top - a) * t, top + (b + [0, 0, 0.01] - top) * t])})
+        scene.release("left")
+        scene.settle(max_seconds=1.5)
+        assert scene.status.ok, scene.status.reason
+        bound = towel.keypoint_positions(scene.node_positions())
+        assert bound["top left"][2] > bound["bottom right"][2] + 0.003, "the moved corner lies on the other"
+        seen = project_keypoints(scene.camera, scene.observe(), bound, towel).keypoints
+        assert not seen["center"].visible and seen["top left"].visible

@@ -49,19 +49,13 @@ class MeshReport:
 
 
 def _components(n: int, pairs: np.ndarray) -> int:
-    parent = np.arange(n)
+    """Connected components of the graph on n nodes with edges `pairs` (E, 2)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
 
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for a, b in pairs:
-        ra, rb = find(int(a)), find(int(b))
-        if ra != rb:
-            parent[ra] = rb
-    return len({find(i) for i in range(n)})
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return int(connected_components(graph, directed=False)[0])
 
 
 def edge_list(faces: np.ndarray) -> np.ndarray:
@@ -81,26 +75,22 @@ def check_mesh(vertices: np.ndarray, faces: np.ndarray) -> MeshReport:
     undirected, counts = np.unique(np.sort(directed, axis=1), axis=0, return_counts=True)
     boundary = undirected[counts == 1]
 
-    # Vertex-manifold: around a vertex, the opposite edges of its triangles form one chain (or one cycle).
-    nonmanifold = 0
-    incident: list[list[int]] = [[] for _ in range(len(v))]
-    for i, tri in enumerate(f):
-        for k in tri:
-            incident[int(k)].append(i)
-    for k, tris in enumerate(incident):
-        if not tris:
-            continue
-        links = np.array([[x for x in f[t] if x != k] for t in tris])
-        nodes, local = np.unique(links, return_inverse=True)
-        if _components(len(nodes), local.reshape(-1, 2)) != 1:
-            nonmanifold += 1
+    # Vertex-manifold: one fan per vertex. With every edge in at most two triangles, a closed fan has as
+    # many edges as triangles and an open one (on the boundary, two boundary edges) one edge more; a
+    # second fan at a vertex shows up in these counts or, for two closed fans, in the Euler number.
+    n = len(v)
+    faces_at = np.bincount(f.ravel(), minlength=n)
+    edges_at = np.bincount(undirected.ravel(), minlength=n)
+    boundary_at = np.bincount(boundary.ravel(), minlength=n)
+    used_mask = faces_at > 0
+    fan_ok = np.where(boundary_at == 0, edges_at == faces_at, (boundary_at == 2) & (edges_at == faces_at + 1))
+    nonmanifold = int((used_mask & ~fan_ok).sum())
 
     # Boundary loops: components of the boundary-edge graph.
     loops = 0
     if len(boundary):
         nodes = np.unique(boundary)
-        index = {int(n): i for i, n in enumerate(nodes)}
-        loops = _components(len(nodes), np.vectorize(index.get)(boundary))
+        loops = _components(len(nodes), np.searchsorted(nodes, boundary))
 
     p = v[f]
     a, b, c = p[:, 1] - p[:, 0], p[:, 2] - p[:, 1], p[:, 0] - p[:, 2]
