@@ -40,6 +40,7 @@ class EpisodeSpec:
     record_frames: bool = False
     frame_every: int = 12  # simulation steps per recorded frame
     initial_state: str | None = None  # override the task's
+    resolution: float | None = None  # garment node spacing in metres (None: the garments' default)
 
 
 @dataclass
@@ -148,7 +149,11 @@ def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
         False, "", task.id, task.garment, variant, task.split, spec.seed, timings=clock.timings
     )
     with clock.stage("setup"):
-        mesh = make_garment(task.garment, variant)
+        mesh = (
+            make_garment(task.garment, variant)
+            if spec.resolution is None
+            else make_garment(task.garment, variant, spec.resolution)
+        )
         scene = ClothScene(task.scene, mesh, spec.initial_state or task.initial_state, seed=spec.seed)
     try:
         scene.set_gripper_positions({arm: pos for arm, pos in HOME.items()})

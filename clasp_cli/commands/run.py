@@ -82,6 +82,9 @@ def run(
         None, "--export", help="Also write the executed trajectory (JSON, close to ROS JointTrajectory) here."
     ),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Record an animated GIF of the episode."),
+    resolution: float | None = typer.Option(
+        None, "--resolution", help="Cloth node spacing in cm (default 2.5; coarser is faster, e.g. 4)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
 ) -> None:
     """Run one episode: observe, detect keypoints, plan, validate, execute in the cloth simulation, and
@@ -144,6 +147,7 @@ def run(
         planner_options=options,
         plan=plan,
         record_frames=gif,
+        resolution=None if resolution is None else resolution / 100,
     )
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -165,10 +169,14 @@ def run(
                 bar, total=total, completed=index, description=f"step {index + 1}/{total}: {step_text(step)}"
             )
 
+        from clasp_cli.garments import GarmentError
+
         try:
             result = run_episode(spec, on_step=on_step)
         except DslError as exc:
             raise fail_dsl(exc) from None
+        except GarmentError as exc:
+            raise fail(str(exc)) from None
     from clasp_cli.episode_files import write_episode
 
     files = write_episode(result, outdir, export)

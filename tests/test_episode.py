@@ -1,0 +1,72 @@
+"""Full episodes, one per task family, on coarse meshes: the walk from task to metric really runs."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from clasp_cli.cli import app
+from clasp_cli.dsl.task_library import default_tasks
+from clasp_cli.episode import EpisodeSpec, run_episode
+
+COARSE = 0.04  # m between cloth nodes: a few hundred nodes, a few seconds an episode
+
+
+@pytest.mark.parametrize("task_id", ["fold-towel", "hang-towel", "place-towel", "flatten-towel"])
+def test_episode_per_family_reports_its_metric(task_id):
+    loaded = default_tasks()[task_id]
+    spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], seed=1, resolution=COARSE)
+    result = run_episode(spec)
+    assert result.stage == "done", result.reason
+    assert result.metric, "the criterion's numbers are recorded"
+    assert result.sim_steps > 100
+    assert set(result.timings) >= {"setup", "observe", "plan", "validate", "execute", "evaluate"}
+    if task_id in ("fold-towel", "hang-towel"):  # the two most reliable: they must actually succeed
+        assert result.success, result.reason
+
+
+def test_invalid_plan_is_never_executed():
+    from clasp_cli.dsl.plan_text import parse_plan_text
+
+    loaded = default_tasks()["fold-towel"]
+    plan = parse_plan_text('garment towel\ngrasp("top left")\nmoveto(hanger)\nrelease()\n')
+    result = run_episode(EpisodeSpec(task=loaded, instruction="x", plan=plan, resolution=COARSE))
+    assert result.stage == "validate" and not result.success and result.sim_steps == 0
+    assert "hanger" in result.reason
+
+
+def test_clasp_run_writes_its_files_and_exit_codes(tmp_path):
+    plan = tmp_path / "fold.clasp"
+    plan.write_text(
+        '# fold\ngarment towel\ngrasp("top left", "bottom left")\nmoveto("top right", '
+        '"bottom right")\nrelease()\n'
+    )
+    out = tmp_path / "run"
+    result = CliRunner().invoke(
+        app,
+        [
+            "run",
+            "--task",
+            "fold-towel",
+            "--plan",
+            str(plan),
+            "-o",
+            str(out),
+            "--export",
+            str(tmp_path / "traj.json"),
+            "--json",
+            "--no-gif",
+        ],
+    )
+    assert result.exit_code in (0, 3), result.output
+    record = json.loads((out / "result.json").read_text())
+    assert record["task"] == "fold-towel" and "error" in record["metric"]
+    for name in ("plan.clasp", "keypoints.json", "before.png", "after.png", "episode.gif"):
+        assert (out / name).stat().st_size > 0
+    traj = json.loads((tmp_path / "traj.json").read_text())
+    assert set(traj["arms"]) == {"left", "right"} and traj["gripper_events"]
+    bad = CliRunner().invoke(app, ["run", "--task", "fold-towel", "--plan", str(tmp_path / "missing.clasp")])
+    assert bad.exit_code == 2
+    assert CliRunner().invoke(app, ["run", "iron the shirt"]).exit_code == 1
