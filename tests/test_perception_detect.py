@@ -63,10 +63,14 @@ def test_table_plane_and_mask_of_a_tilted_scene() -> None:
 
 
 def test_ransac_prefers_the_table_under_a_large_flat_garment() -> None:
-    depth = np.full((100, 100), 1.2)
-    depth[5:95, 5:95] = 1.195  # a flat 5 mm garment covering 81% of the view
-    plane = fit_table_plane(depth)
-    assert 1.0 / plane[2] == pytest.approx(1.2, abs=1e-4)
+    rng = np.random.default_rng(0)
+    # A cloth lying flat rests 3 mm high; with 1 mm noise a 5 mm layer is still told from the table.
+    for lift, noise in ((0.005, 0.0), (0.003, 0.0005), (0.005, 0.001)):
+        depth = np.full((100, 100), 1.2)
+        depth[5:95, 5:95] -= lift  # a flat garment covering 81% of the view
+        depth += rng.normal(0.0, noise, depth.shape)
+        plane = fit_table_plane(depth)
+        assert 1.0 / plane[2] == pytest.approx(1.2, abs=5e-4)
 
 
 def test_missing_pixels_are_filled_and_do_not_become_garment() -> None:

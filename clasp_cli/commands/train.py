@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import console, fail, print_json
+from clasp_cli.commands._common import console, err_console, fail, print_json
 
 train_app = typer.Typer(
     help="Train the keypoint detector: MAE pre-training, then keypoint fine-tuning.", no_args_is_help=True
@@ -54,7 +54,7 @@ def _run(
     try:
         manifest = read_manifest(data)
         cfg = TrainConfig(stage=stage, steps=steps, **settings)
-        console.print(f"loading {data} ...")
+        err_console.print(f"loading {data} ...")
         store = load_split(data, "train")
         val = load_split(data, "val") if stage == "keypoints" else None
     except (DatasetError, TypeError, ValueError) as exc:
@@ -63,10 +63,12 @@ def _run(
     size = int(manifest["config"]["size"])
     base = {"max_frames": max(frames, cfg.frames), "image_size": size, "heatmap_size": size // 4}
     model_cfg = _model_config(base, **sizes)
-    console.print(
+    err_console.print(
         f"{stage}: {len(store)} training sequences x {store.frames} frames; "
         f"{steps} steps of {cfg.batch_size}, {threads} thread(s)"
     )
+
+    say = err_console if json_out else console  # with --json, stdout holds the summary alone
 
     def report(record: dict) -> None:
         line = f"step {record['step']}"
@@ -75,7 +77,7 @@ def _run(
         if "val" in record:
             v = record["val"]
             line += f"  val AKD {v['akd']:.2f}px AP8 {v['ap8']:.1f} AP4 {v['ap4']:.1f} AP2 {v['ap2']:.1f}"
-        console.print(line)
+        say.print(line)
 
     meta = {
         "dataset": str(data),

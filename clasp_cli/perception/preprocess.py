@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-MIN_GARMENT_HEIGHT = 0.004  # metres above the table: thinner is table (sensor noise is 1-3 mm)
+MIN_GARMENT_HEIGHT = 0.002  # metres above the table: a lying cloth rests 3 mm high in the simulator,
+# about its real thickness; the median filter brings 1.5 mm sensor noise well under 2 mm
 MAX_HEIGHT = 0.15  # heights are clipped here: a crumpled heap higher than this is rare
 MIN_GARMENT_PIXELS = 150  # at 224 x 224 (~4 mm pixels): a garment is thousands; fewer is noise
 
@@ -103,10 +104,15 @@ def crop_to_square(
 
 
 def fit_table_plane(
-    depth: np.ndarray, iterations: int = 64, samples: int = 3000, seed: int = 0
+    depth: np.ndarray, iterations: int = 64, samples: int = 2000, seed: int = 0
 ) -> np.ndarray:
-    """RANSAC on inverse depth; prefers the deepest well-supported plane (the table, not the top of a
-    flat garment lying on it). Returns (a, b, c) with 1/z = a*u + b*v + c."""
+    """RANSAC on inverse depth, then mode-seeking refits. Returns (a, b, c) with 1/z = a*u + b*v + c.
+
+    Least-squares refits on the inliers walk a hypothesis to its cluster's density mode (removing the
+    bias of a plane drawn through noisy points). The table lies under everything, and a flat garment
+    covering most of the view is a well-supported plane only millimetres above it, so the fit then
+    looks for a deeper plane among the points below it and takes it when it has real support.
+    """
     rng = np.random.default_rng(seed)
     vs, us = np.nonzero(depth > 0)
     if us.size < 50:
@@ -116,42 +122,57 @@ def fit_table_plane(
     z = depth[vs[pick], us[pick]]
     design = np.stack([u, v, np.ones_like(u)], axis=1)
     inverse = 1.0 / z
-    tolerance = 0.003  # metres
+    tolerance = 0.0015  # metres: half the 3 mm of a cloth lying flat, so it is not taken for table
 
-    def inliers(plane: np.ndarray, among: np.ndarray) -> np.ndarray:
-        z_plane = 1.0 / np.clip(design[among] @ plane, 1e-6, None)
-        return np.abs(z_plane - z[among]) < tolerance
+    centre = np.array([depth.shape[1] / 2, depth.shape[0] / 2, 1.0])
 
-    def ransac(among: np.ndarray) -> np.ndarray | None:
-        if among.size < 30:
-            return None
-        triples = rng.integers(0, among.size, size=(iterations, 3))
-        best, best_count = None, -1
-        for triple in triples:
-            idx = among[triple]
-            try:
-                plane = np.linalg.solve(design[idx], inverse[idx])
-            except np.linalg.LinAlgError:
-                continue
-            count = int(inliers(plane, among).sum())
-            if count > best_count:
-                best, best_count = plane, count
-        if best is None:
-            return None
-        sel = among[inliers(best, among)]
-        return np.linalg.lstsq(design[sel], inverse[sel], rcond=None)[0]
+    def hypotheses(among: np.ndarray) -> np.ndarray:
+        triples = among[rng.integers(0, among.size, size=(iterations, 3))]
+        matrices = design[triples]
+        good = np.abs(np.linalg.det(matrices)) > 1e-9
+        return np.linalg.solve(matrices[good], inverse[triples[good]][..., None])[..., 0]  # (P, 3)
 
-    everything = np.arange(z.size)
-    plane = ransac(everything)
-    if plane is None:
+    def support(planes: np.ndarray, among: np.ndarray | None = None) -> np.ndarray:
+        among = np.arange(z.size) if among is None else among
+        z_planes = 1.0 / np.clip(design[among] @ planes.T, 1e-6, None)
+        return (np.abs(z_planes - z[among, None]) < tolerance).sum(axis=0)
+
+    def centre_depth(plane: np.ndarray) -> float:
+        return float(1.0 / max(plane @ centre, 1e-6))
+
+    def mode_seek(plane: np.ndarray) -> np.ndarray:
+        # A narrow window (+-0.75 mm): a wider one straddles the table and a cloth 3 mm above it and
+        # drifts toward the larger of the two, or settles on a tilted compromise.
+        for window in (tolerance / 2,):
+            for _ in range(12):
+                inliers = np.abs(1.0 / np.clip(design @ plane, 1e-6, None) - z) < window
+                if inliers.sum() < 3:
+                    break
+                refit = np.linalg.lstsq(design[inliers], inverse[inliers], rcond=None)[0]
+                if np.allclose(refit, plane, rtol=0, atol=1e-9):
+                    break
+                plane = refit
+        return plane
+
+    planes = hypotheses(np.arange(z.size))
+    if len(planes) == 0:
         raise DepthError("could not fit a table plane to the depth image")
-    for _ in range(3):  # a flat garment is a plane too: look for a deeper, still well-supported one
-        z_plane = 1.0 / np.clip(design @ plane, 1e-6, None)
-        deeper = np.nonzero(z > z_plane + tolerance)[0]
+    counts = support(planes)
+    best = int(counts.max())
+    plane = mode_seek(planes[np.argmax(counts)])
+    for _ in range(3):  # a deeper plane with real support is the table under a flat garment
+        deeper = np.nonzero(z > 1.0 / np.clip(design @ plane, 1e-6, None) + tolerance)[0]
         if deeper.size < 0.1 * z.size:
             break
-        candidate = ransac(deeper)
-        if candidate is None or inliers(candidate, everything).sum() < 0.1 * z.size:
+        planes = hypotheses(deeper)
+        if len(planes) == 0:
+            break
+        # Support among the deeper points only: counted over all, a plane tilted through the garment wins.
+        candidate = mode_seek(planes[np.argmax(support(planes, deeper))])
+        if (
+            centre_depth(candidate) < centre_depth(plane) + tolerance
+            or support(candidate[None])[0] < 0.15 * best
+        ):
             break
         plane = candidate
     return plane

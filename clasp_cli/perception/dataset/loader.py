@@ -21,7 +21,7 @@ from clasp_cli.perception.channels import channel_layout, num_channels
 from clasp_cli.perception.dataset.shards import DatasetError, manifest_specs, read_manifest, read_shard
 from clasp_cli.perception.preprocess import DepthError, prepare_depth
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2  # bump whenever preprocess.py changes what the network sees
 
 
 @dataclass

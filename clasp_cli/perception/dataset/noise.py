@@ -12,7 +12,7 @@ def sensor_noise(depth: np.ndarray, rng: np.random.Generator, strength: float = 
     out = depth.astype(np.float64).copy()
     valid = out > 0
     z0 = float(np.median(out[valid])) if valid.any() else 1.0
-    sigma = strength * rng.uniform(0.0, 0.0015)
+    sigma = strength * rng.uniform(0.0, 0.001)  # 1 mm at 1.2 m: a good structured-light sensor
     out[valid] += rng.normal(0.0, 1.0, size=int(valid.sum())) * sigma * (out[valid] / z0) ** 2
     height, width = out.shape
     # Edges: where depth jumps by a centimetre or more, drop or smear a random share of pixels.
