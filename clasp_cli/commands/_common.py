@@ -54,3 +54,42 @@ def require_file(path: Path) -> None:
 
 def print_json(data) -> None:
     sys.stdout.write(json.dumps(data, indent=2) + "\n")
+
+
+def task_library():
+    """The task library, or a clean exit with the located diagnostics of a broken task file."""
+    from clasp_cli.dsl.task_library import default_tasks
+
+    try:
+        return default_tasks()
+    except DslError as exc:
+        raise fail_dsl(exc) from None
+
+
+def lookup_task(task_id: str):
+    """A LoadedTask by id, or a usage error with a did-you-mean."""
+    import difflib
+
+    library = task_library()
+    if task_id not in library:
+        guess = difflib.get_close_matches(task_id, library.ids(), n=1)
+        raise fail(
+            f"unknown task {task_id!r}",
+            f"did you mean {guess[0]}?" if guess else "see `clasp tasks list`",
+            code=EXIT_USAGE,
+        )
+    return library[task_id]
+
+
+def load_keypoints_file(path: Path):
+    """A KeypointSet from a file, or a clean exit saying what the file should look like."""
+    from clasp_cli.dsl.keypoints import KeypointSet
+
+    require_file(path)
+    try:
+        return KeypointSet.load(path)
+    except (ValueError, OSError) as exc:
+        raise fail(
+            f"{path}: not a valid keypoints file: {str(exc).splitlines()[0]}",
+            'expected {"garment": ..., "image_size": [w, h], "keypoints": {...}}',
+        ) from None

@@ -12,10 +12,10 @@ from clasp_cli.commands._common import (
     EXIT_USAGE,
     err_console,
     fail,
-    fail_dsl,
+    load_keypoints_file,
     print_diagnostics,
     print_json,
-    require_file,
+    task_library,
 )
 
 
@@ -82,11 +82,8 @@ def plan(
 
       clasp plan "fold the towel from top to bottom" --planner llm --model qwen2.5:7b --constrain grammar
     """
-    from clasp_cli.dsl.diagnostics import DslError
-    from clasp_cli.dsl.keypoints import KeypointSet
     from clasp_cli.dsl.plan_text import plan_to_text
     from clasp_cli.dsl.plan_yaml import plan_to_yaml
-    from clasp_cli.dsl.task_library import default_tasks
     from clasp_cli.garments.ontology import canonical_garment
     from clasp_cli.planning import PLANNERS, PlanningError, make_planner
 
@@ -103,20 +100,8 @@ def plan(
             raise fail(
                 f"unknown garment {garment!r}", "choose towel, tshirt, trousers or skirt", code=EXIT_USAGE
             )
-    kps = None
-    if keypoints is not None:
-        require_file(keypoints)
-        try:
-            kps = KeypointSet.load(keypoints)
-        except (ValueError, OSError) as exc:
-            raise fail(
-                f"{keypoints}: not a valid keypoints file: {str(exc).splitlines()[0]}",
-                'expected {"garment": ..., "image_size": [w, h], "keypoints": {...}}',
-            ) from None
-    try:
-        library = default_tasks()
-    except DslError as exc:
-        raise fail_dsl(exc) from None
+    kps = load_keypoints_file(keypoints) if keypoints is not None else None
+    library = task_library()
     scene = None
     if task is not None:
         if task not in library:

@@ -14,40 +14,27 @@ from clasp_cli.commands._common import (
     console,
     fail,
     fail_dsl,
+    lookup_task,
     print_diagnostics,
     print_json,
     require_file,
+    task_library,
 )
 
 
 def _resolve_task(instruction: str, task_id: str | None, garment: str | None, plan_garment: str | None):
-    from clasp_cli.dsl.diagnostics import DslError
-    from clasp_cli.dsl.task_library import default_tasks
-
-    try:
-        library = default_tasks()
-    except DslError as exc:
-        raise fail_dsl(exc) from None
     if task_id is not None:
-        if task_id not in library:
-            import difflib
-
-            guess = difflib.get_close_matches(task_id, library.ids(), n=1)
-            raise fail(
-                f"unknown task {task_id!r}",
-                f"did you mean {guess[0]}?" if guess else "see `clasp tasks list`",
-                code=EXIT_USAGE,
-            )
-        return library[task_id]
+        return lookup_task(task_id)
     from clasp_cli.planning import resolve_task
 
+    library = task_library()
     resolved = resolve_task(instruction, garment or plan_garment, library)
     if resolved is None:
         raise fail(
             f"no task matches {instruction!r}",
             'name one with --task (see `clasp tasks list`), or rephrase: e.g. "fold the towel"',
         )
-    return library[resolved.id] if hasattr(resolved, "id") else resolved
+    return library[resolved.id]
 
 
 def run(

@@ -6,19 +6,9 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import EXIT_USAGE, console, fail, fail_dsl, print_json
+from clasp_cli.commands._common import EXIT_USAGE, console, fail, lookup_task, print_json, task_library
 
 tasks_app = typer.Typer(help="List, show and create task files (tasks/*.yaml).", no_args_is_help=True)
-
-
-def _library():
-    from clasp_cli.dsl.diagnostics import DslError
-    from clasp_cli.dsl.task_library import default_tasks
-
-    try:
-        return default_tasks()
-    except DslError as exc:
-        raise fail_dsl(exc) from None
 
 
 @tasks_app.command("list")
@@ -34,7 +24,7 @@ def list_tasks(
 
       clasp tasks list 'fold-towel*' --json
     """
-    tasks = _library().select(pattern)
+    tasks = task_library().select(pattern)
     if as_json:
         print_json(
             [
@@ -76,17 +66,7 @@ def show_task(
 
       clasp tasks show hang-towel
     """
-    library = _library()
-    if task_id not in library:
-        import difflib
-
-        guess = difflib.get_close_matches(task_id, library.ids(), n=1)
-        raise fail(
-            f"unknown task {task_id!r}",
-            f"did you mean {guess[0]}?" if guess else "see `clasp tasks list`",
-            code=EXIT_USAGE,
-        )
-    loaded = library[task_id]
+    loaded = lookup_task(task_id)
     if as_json:
         print_json(loaded.task.model_dump(mode="json"))
         return

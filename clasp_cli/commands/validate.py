@@ -10,8 +10,8 @@ from clasp_cli.commands._common import (
     EXIT_INVALID,
     EXIT_OK,
     console,
-    fail,
-    fail_dsl,
+    load_keypoints_file,
+    lookup_task,
     print_diagnostics,
     print_json,
     require_file,
@@ -44,40 +44,13 @@ def validate(
 
       clasp validate plan.yaml --task hang-towel --keypoints keypoints.json --json
     """
-    from clasp_cli.dsl.diagnostics import DslError, has_errors
+    from clasp_cli.dsl.diagnostics import has_errors
     from clasp_cli.dsl.files import validate_path
-    from clasp_cli.dsl.keypoints import KeypointSet
 
     for path in files:
         require_file(path)
-    task_spec = None
-    if task is not None:
-        from clasp_cli.dsl.task_library import default_tasks
-
-        try:
-            library = default_tasks()
-        except DslError as exc:
-            raise fail_dsl(exc) from None
-        if task not in library:
-            import difflib
-
-            guess = difflib.get_close_matches(task, library.ids(), n=1)
-            raise fail(
-                f"unknown task {task!r}",
-                f"did you mean {guess[0]}?" if guess else "see `clasp tasks list`",
-                code=2,
-            )
-        task_spec = library[task].task
-    kps = None
-    if keypoints is not None:
-        require_file(keypoints)
-        try:
-            kps = KeypointSet.load(keypoints)
-        except (ValueError, OSError) as exc:
-            raise fail(
-                f"{keypoints}: not a valid keypoints file: {str(exc).splitlines()[0]}",
-                'expected {"garment": ..., "image_size": [w, h], "keypoints": {...}}',
-            ) from None
+    task_spec = lookup_task(task).task if task is not None else None
+    kps = load_keypoints_file(keypoints) if keypoints is not None else None
     results = {str(path): validate_path(path, task_spec, kps) for path in files}
     invalid = [name for name, diags in results.items() if has_errors(diags)]
     if as_json:

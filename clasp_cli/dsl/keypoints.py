@@ -10,9 +10,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor, canonical_garment
+from clasp_cli.dsl.types import GarmentName
+from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor
 
 
 class Keypoint(BaseModel):
@@ -27,17 +28,9 @@ class Keypoint(BaseModel):
 class KeypointSet(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    garment: str = Field(description="Garment category (aliases accepted, stored canonical).")
+    garment: GarmentName = Field(description="Garment category (aliases accepted, stored canonical).")
     image_size: tuple[int, int] = Field((224, 224), description="[width, height] of the image in pixels.")
     keypoints: dict[str, Keypoint] = Field(default_factory=dict)
-
-    @field_validator("garment")
-    @classmethod
-    def _garment(cls, value: str) -> str:
-        canonical = canonical_garment(value)
-        if canonical is None:
-            raise ValueError(f"unknown garment {value!r}; expected one of {', '.join(DESCRIPTORS)}")
-        return canonical
 
     @model_validator(mode="after")
     def _descriptors(self) -> KeypointSet:

@@ -13,7 +13,8 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from clasp_cli.dsl.diagnostics import Span
-from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor, canonical_garment
+from clasp_cli.dsl.types import GarmentName
+from clasp_cli.garments.ontology import canonical_descriptor
 
 ARMS: tuple[str, ...] = ("left", "right")
 
@@ -109,17 +110,11 @@ class Plan(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    garment: str = Field(description="Garment category: towel, tshirt, trousers or skirt (aliases accepted).")
+    garment: GarmentName = Field(
+        description="Garment category: towel, tshirt, trousers or skirt (aliases accepted)."
+    )
     instruction: str | None = Field(None, description="The instruction the plan carries out (one line).")
     steps: list[Step] = Field(default_factory=list)
-
-    @field_validator("garment")
-    @classmethod
-    def _garment(cls, value: str) -> str:
-        canonical = canonical_garment(value)
-        if canonical is None:
-            raise ValueError(f"unknown garment {value!r}; expected one of {', '.join(DESCRIPTORS)}")
-        return canonical
 
     @field_validator("instruction")
     @classmethod

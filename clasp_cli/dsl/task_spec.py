@@ -12,7 +12,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from clasp_cli.dsl.scene import SceneSpec
-from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS, canonical_garment
+from clasp_cli.dsl.types import GarmentName
+from clasp_cli.garments.ontology import DESCRIPTORS
 
 FAMILIES: tuple[str, ...] = ("fold", "flatten", "hang", "place")
 TASK_ID = re.compile(r"^(fold|flatten|hang|place)-(towel|tshirt|trousers|skirt)(-[a-z0-9]+)*$")
@@ -86,7 +87,7 @@ class TaskSpec(_Strict):
 
     id: str = Field(description="<family>-<garment>[-suffix], e.g. fold-towel-diagonal; the file's name.")
     family: Literal["fold", "flatten", "hang", "place"]
-    garment: str = Field(description="towel, tshirt, trousers or skirt")
+    garment: GarmentName = Field(description="towel, tshirt, trousers or skirt")
     split: Literal["seen", "unseen"] = Field(
         description="seen: its example plan may be shown to planners; unseen: never."
     )
@@ -102,14 +103,6 @@ class TaskSpec(_Strict):
     example_plan: list[dict[str, Any] | str] = Field(
         min_length=1, description="Steps in the YAML plan form (garment taken from the task)."
     )
-
-    @field_validator("garment")
-    @classmethod
-    def _garment(cls, value: str) -> str:
-        canonical = canonical_garment(value)
-        if canonical is None:
-            raise ValueError(f"unknown garment {value!r}; expected one of {', '.join(CATEGORIES)}")
-        return canonical
 
     @model_validator(mode="after")
     def _consistent(self) -> TaskSpec:

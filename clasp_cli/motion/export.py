@@ -11,13 +11,13 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from clasp_cli.io_utils import write_text_atomic
 from clasp_cli.motion.dual_arm import ArmPlan, GripperEvent
 from clasp_cli.motion.trajectory import Trajectory
 
@@ -68,17 +68,7 @@ def export_trajectory(
     A reader never sees a half-written file, and an interrupted export leaves any old file intact.
     """
     target = Path(path)
-    text = json.dumps(trajectory_document(plan, joint_names), indent=1)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_text_atomic(target, json.dumps(trajectory_document(plan, joint_names), indent=1))
     return target
 
 
