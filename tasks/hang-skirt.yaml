@@ -10,7 +10,7 @@ instructions:
   - hang up the skirt
 initial_state: flat
 scene:
-  hanger: {position: [0.0, 0.42, 0.40], yaw_deg: 0, length: 0.8, radius: 0.01}
+  hanger: {position: [0.0, 0.42, 0.55], yaw_deg: 0, length: 0.8, radius: 0.01}
 success:
   criterion: hang
   clearance: 0.005

@@ -94,7 +94,7 @@ SKELETON_SUCCESS = {
     "place": "  criterion: place\n  min_floor_coverage: 0.5\n  max_height: 0.08\n",
 }
 SKELETON_SCENE = {
-    "hang": "scene:\n  hanger: {position: [0.0, 0.42, 0.40], yaw_deg: 0, length: 0.8, radius: 0.01}\n",
+    "hang": "scene:\n  hanger: {position: [0.0, 0.42, 0.55], yaw_deg: 0, length: 0.8, radius: 0.01}\n",
     "place": "scene:\n  box: {position: [0.0, 0.70], inner_size: [0.8, 0.7], wall_height: 0.10}\n",
 }
 

@@ -44,10 +44,14 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     across -= along * float(np.dot(across, along))
     across = _unit(across) if np.linalg.norm(across) > 1e-9 else np.array([-along[1], along[0], 0.0])
     bar_top = centre[2] + hanger.radius
-    above = bar_top + 0.08
-    # Hang the garment by half its length on the far side, but never lower than the table allows.
-    extent = ctx.grounding.extent_from(mid)
-    drop = min(extent / 2, bar_top - 0.05)
+    # Lay half of the garment's length (measured across the bar, as it will hang) over the far side, so
+    # that it balances; never lower than the table allows.
+    points = np.array(list(ctx.grounding.points.values()), dtype=float)
+    length = float(np.max(np.abs((points - mid) @ across))) if len(points) else 0.3
+    drop = min(length / 2 * ctx.param("hang_stretch"), bar_top - 0.05)
+    # Lift until the whole garment hangs free before crossing the bar: cloth still lying on the table
+    # would be dragged along by friction and end up hanging on the near side only.
+    above = min(max(bar_top + 0.08, length * ctx.param("hang_stretch") + 0.05), 0.95)
     out: dict[str, np.ndarray] = {}
     for arm, start in zip(arms, starts, strict=True):
         offset = along * float(np.dot(start - mid, along))
