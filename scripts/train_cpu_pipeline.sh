@@ -5,6 +5,7 @@
 # Equal budgets: every pre-training PRE_STEPS steps, every fine-tuning FT_STEPS steps, batch 16.
 # Re-running the script resumes: finished runs are skipped, an interrupted one continues (--resume).
 set -euo pipefail
+command -v clasp >/dev/null || { echo "clasp not on PATH: activate the venv (. .venv/bin/activate)" >&2; exit 2; }
 DATA=${DATA:-data/kp-v1}
 WORK=${WORK:-runs/perception}
 PRE_STEPS=${PRE_STEPS:-500}
