@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -93,7 +94,9 @@ def summary(records: list[dict], requirements: dict[str, str]) -> dict:
     reasons: dict[str, int] = {}
     for r in records:
         if not r.get("success"):
-            key = (r.get("stage") or "?") + ": " + (r.get("reason") or "")[:60]
+            # Numbers differ trial to trial; the kind of failure is what a reader wants counted.
+            reason = re.sub(r"-?\d+(\.\d+)?", "#", r.get("reason") or "")
+            key = (r.get("stage") or "?") + ": " + reason[:70]
             reasons[key] = reasons.get(key, 0) + 1
     return {
         "trials": len(records),
