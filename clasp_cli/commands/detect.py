@@ -3,16 +3,21 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
 import typer
 
 from clasp_cli.commands._common import EXIT_USAGE, console, err_console, fail, require_file
+
+if TYPE_CHECKING:  # numpy is imported inside the functions: `clasp --help` must start fast
+    import numpy as np
 
 
 def read_depth(path: Path, depth_scale: float) -> np.ndarray:
     """.npy in metres (float) or millimetres (integer, times depth_scale); a 16-bit PNG times
     depth_scale (metres per unit, 0.001 for millimetres). Raises ValueError with a clear message."""
+    import numpy as np
+
     suffix = path.suffix.lower()
     if suffix == ".npy":
         try:
@@ -58,7 +63,16 @@ def register(app: typer.Typer) -> None:
         json_out: bool = typer.Option(False, "--json", help="Print the keypoints JSON (KeypointSet)."),
         threads: int = typer.Option(1, help="torch threads."),
     ) -> None:
-        """Detect semantic keypoints in a depth image (simulated or from a real RGB-D camera)."""
+        """Detect semantic keypoints in a depth image (simulated or from a real RGB-D camera).
+
+        [bold]Examples[/]
+
+          clasp detect depth.npy --garment tshirt -o overlay.png
+
+          clasp detect camera.png --depth-scale 0.001 --json
+        """
+        import numpy as np
+
         from clasp_cli.garments.ontology import canonical_garment, closest_garment
         from clasp_cli.perception.checkpoint import CheckpointError
         from clasp_cli.perception.detector import Detector
