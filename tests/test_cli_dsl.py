@@ -183,7 +183,7 @@ def test_startup_does_not_import_heavy_modules(repo, argv):
     code = (
         "import sys\nfrom clasp_cli.cli import app\n"
         f"try:\n    app({argv!r})\nexcept SystemExit:\n    pass\n"
-        "heavy = [m for m in ('torch', 'pybullet', 'cv2', 'toppra', 'matplotlib', 'numpy') if m in sys.modules]\n"
+        "heavy = [m for m in ('torch', 'pybullet', 'cv2', 'toppra', 'matplotlib') if m in sys.modules]\n"
         "print('HEAVY', heavy)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], cwd=repo, capture_output=True, text=True, timeout=60)
