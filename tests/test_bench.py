@@ -66,7 +66,9 @@ def test_crashing_trial_is_recorded_and_the_bench_goes_on(tmp_path):
     summ = run_bench(tasks("fold-towel"), 3, tmp_path, fn=crashing)
     records = ResultStore(tmp_path / RESULTS).load()
     crashed = records[("fold-towel", 1)]
-    assert crashed["success"] is False and crashed["stage"] == "crash" and "no-such-planner" in crashed["reason"]
+    assert (
+        crashed["success"] is False and crashed["stage"] == "crash" and "no-such-planner" in crashed["reason"]
+    )
     assert summ["trials"] == 3
 
 
