@@ -136,7 +136,7 @@ def skeleton(task_id: str, family: str, garment: str) -> str:
 
 @tasks_app.command("new")
 def new_task(
-    task_id: str = typer.Argument(..., help="<family>-<garment>[-suffix], e.g. fold-towel-quarters."),
+    task_id: str = typer.Argument(..., help="<family>-<garment>[-suffix], e.g. fold-towel-mine."),
     family: str = typer.Option(..., "--family", help="fold, flatten, hang or place."),
     garment: str = typer.Option(..., "--garment", help="towel, tshirt, trousers or skirt."),
     directory: Path = typer.Option(Path("tasks"), "--dir", help="Folder to write <id>.yaml into."),
@@ -149,7 +149,7 @@ def new_task(
 
     [bold]Example[/]
 
-      clasp tasks new fold-towel-quarters --family fold --garment towel --dir my_tasks
+      clasp tasks new fold-towel-mine --family fold --garment towel --dir my_tasks
     """
     from clasp_cli.dsl.files import check_task, load_task
     from clasp_cli.dsl.task_spec import FAMILIES, TASK_ID
