@@ -122,6 +122,15 @@ class _Clock:
                 self.timings[parent] = self.timings.get(parent, 0.0) - elapsed
 
 
+def _record_motion(result: EpisodeResult, executor) -> None:
+    """What was played: simulation steps and the trajectory to export (None if it cannot be joined)."""
+    result.sim_steps = executor.sim_steps
+    try:
+        result.trajectory = executor.exported_plan()
+    except ValueError:  # a gripper held back by the workspace leaves a gap the export format cannot hold
+        result.trajectory = None
+
+
 def choose_variant(garment: str, split: str, seed: int) -> int:
     """A garment instance for this seed: test instances for unseen-object tasks, train instances else."""
     from clasp_cli.garments import variants
@@ -212,10 +221,9 @@ def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
                     executor.play(phases)
                 except (PrimitiveError, ExecutionFailed) as exc:
                     result.stage, result.reason = "execute", f"step {index + 1} ({step.primitive}): {exc}"
+                    _record_motion(result, executor)
                     return result
-                finally:
-                    result.sim_steps = executor.sim_steps
-                    result.trajectory = executor.exported_plan()
+            _record_motion(result, executor)
             settle = (
                 task.success.settle_time if isinstance(task.success, (HangCriterion, PlaceCriterion)) else 0.5
             )
