@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+from tiny_models import tiny_config
 
 from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from clasp_cli.perception.heatmaps import (
@@ -17,20 +18,7 @@ from clasp_cli.perception.heatmaps import (
 from clasp_cli.perception.metrics import KeypointErrors, summarise
 from clasp_cli.perception.model import KeypointModel, MaskedAutoencoder, ModelConfig, random_masking
 
-TINY = ModelConfig(
-    image_size=32,
-    patch_size=8,
-    max_frames=2,
-    dim=16,
-    depth=1,
-    heads=2,
-    decoder_dim=16,
-    decoder_depth=1,
-    decoder_heads=2,
-    heatmap_size=16,
-    head_channels=8,
-    stem_channels=8,
-)
+TINY = tiny_config(image_size=32, patch_size=8, max_frames=2)
 
 
 @pytest.mark.parametrize("sigma", [1.0, 1.5, 2.5])

@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 import torch
+from tiny_models import tiny_config
 from typer.testing import CliRunner
 
 from clasp_cli.cli import app
@@ -121,22 +122,7 @@ def test_loader_lays_out_channels(dataset) -> None:
 
 
 def _tiny_model():
-    from clasp_cli.perception.model import ModelConfig
-
-    return ModelConfig(
-        image_size=64,
-        patch_size=16,
-        max_frames=2,
-        dim=16,
-        depth=1,
-        heads=2,
-        decoder_dim=16,
-        decoder_depth=1,
-        decoder_heads=2,
-        heatmap_size=16,
-        head_channels=8,
-        stem_channels=8,
-    )
+    return tiny_config(image_size=64, patch_size=16, max_frames=2)
 
 
 def test_training_resumes_bit_for_bit_and_fine_tunes_from_mae(dataset, tmp_path) -> None:

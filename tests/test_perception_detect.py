@@ -7,28 +7,16 @@ import json
 
 import numpy as np
 import pytest
+from tiny_models import tiny_config
 from typer.testing import CliRunner
 
 from clasp_cli.cli import app
 from clasp_cli.perception.checkpoint import save_checkpoint
-from clasp_cli.perception.model import KeypointModel, ModelConfig
+from clasp_cli.perception.model import KeypointModel
 from clasp_cli.perception.preprocess import DepthError, fit_table_plane, prepare_depth, validate_depth
 
 runner = CliRunner()
-TINY = ModelConfig(
-    image_size=64,
-    patch_size=16,
-    max_frames=1,
-    dim=16,
-    depth=1,
-    heads=2,
-    decoder_dim=16,
-    decoder_depth=1,
-    decoder_heads=2,
-    heatmap_size=16,
-    head_channels=8,
-    stem_channels=8,
-)
+TINY = tiny_config(image_size=64, patch_size=16, max_frames=1)
 
 
 def scene(height: int = 224, width: int = 224, garment: float = 0.02, tilt: float = 0.0) -> np.ndarray:
