@@ -190,10 +190,16 @@ def test_cli_show_train_and_eval(dataset, tmp_path) -> None:
             "1",
             "--eval-every",
             "1",
+            "--orientation-weight",
+            "0.5",
             *small,
         ],
     )
     assert result.exit_code == 0, result.output
+    from clasp_cli.perception.checkpoint import load_checkpoint
+
+    trained = load_checkpoint(tmp_path / "k" / "keypoints.pt", kind="keypoints")
+    assert trained["config"].orientation_head and "orientation.1.weight" in trained["state_dict"]
     out = tmp_path / "metrics.json"
     result = runner.invoke(
         app,

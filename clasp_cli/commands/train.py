@@ -167,6 +167,9 @@ def keypoints(
     frames: int = typer.Option(1, help="Frames fed to the encoder (1 = single-frame detection)."),
     sigma: float = typer.Option(1.5, help="Target Gaussian sigma in heatmap cells."),
     peak_weight: float = typer.Option(20.0, help="Loss weight of the peak region (0 = plain MSE)."),
+    orientation_weight: float = typer.Option(
+        0.0, help="Weight of the auxiliary garment-orientation loss (0 = off; adds a 2-output head)."
+    ),
     eval_every: int = typer.Option(500),
     patch_size: int | None = typer.Option(None),
     dim: int | None = typer.Option(None),
@@ -182,11 +185,15 @@ def keypoints(
         "frames": frames,
         "sigma": sigma,
         "peak_weight": peak_weight,
+        "orientation_weight": orientation_weight,
         "eval_every": eval_every,
     }
+    if orientation_weight < 0:
+        raise fail("--orientation-weight must be >= 0")
     sizes = {"patch_size": patch_size, "dim": dim, "depth": depth, "heads": heads}
     if init is not None and any(v is not None for v in sizes.values()):
         raise fail("model sizes come from --init; drop --patch-size/--dim/--depth/--heads")
+    sizes["orientation_head"] = True if orientation_weight > 0 else None
     _run("keypoints", data, out, steps, minutes, resume, threads, init, json_out, settings, sizes, device)
 
 

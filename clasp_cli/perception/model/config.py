@@ -28,6 +28,9 @@ class ModelConfig:
     head_channels: int = 32
     stem_channels: int = 16
     num_keypoints: int = 34
+    # An auxiliary linear read-out of the garment's orientation from the mean token (training signal
+    # for the naming of sides, see perception/orientation.py); off in the first checkpoints.
+    orientation_head: bool = False
 
     @property
     def grid(self) -> int:

@@ -62,8 +62,21 @@ class KeypointModel(nn.Module):
         self.config = config
         self.encoder = ViTEncoder(config)
         self.head = KeypointHead(config)
+        self.orientation = (
+            nn.Sequential(nn.LayerNorm(config.dim), nn.Linear(config.dim, 2))
+            if config.orientation_head
+            else None
+        )
 
     def forward(self, clip: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        heat, vis, _ = self.forward_all(clip)
+        return heat, vis
+
+    def forward_all(self, clip: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
+        """Heatmaps, visibility logits and, with the orientation head, (B, 2) (cos, sin) estimates."""
         tokens = self.encoder(clip)
         per_frame = self.config.grid**2
-        return self.head(tokens[:, -per_frame:], clip[:, -1])
+        last = tokens[:, -per_frame:]
+        heat, vis = self.head(last, clip[:, -1])
+        orientation = self.orientation(last.mean(dim=1)) if self.orientation is not None else None
+        return heat, vis, orientation

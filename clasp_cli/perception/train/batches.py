@@ -7,6 +7,7 @@ import torch
 
 from clasp_cli.perception.dataset.loader import FrameStore
 from clasp_cli.perception.heatmaps import gaussian_targets, image_to_heatmap
+from clasp_cli.perception.orientation import orientation_targets
 
 
 def clip_batch(store: FrameStore, rng: np.random.Generator, batch: int, frames: int) -> torch.Tensor:
@@ -31,7 +32,8 @@ def keypoint_batch(
     occluded_weight: float,
     frames: int = 1,
 ) -> dict[str, torch.Tensor]:
-    """Inputs (B, frames, S, S) ending at ``frame``, Gaussian targets, per-channel loss weights."""
+    """Inputs (B, frames, S, S) ending at ``frame``, Gaussian targets, per-channel loss weights, and the
+    garment's orientation as (cos, sin) where it is determined (``oriented``)."""
     clips = []
     for s, t in zip(seq, frame, strict=True):
         first = max(0, t - frames + 1)
@@ -45,6 +47,9 @@ def keypoint_batch(
     xy = image_to_heatmap(uv, stride)
     targets = gaussian_targets(xy, (heatmap_size, heatmap_size), sigma)
     weight = torch.where(visible, 1.0, torch.where(in_image, occluded_weight, 0.0))
+    orientation, oriented = orientation_targets(
+        store.uv[seq, frame], store.in_image[seq, frame], store.category[seq]
+    )
     return {
         "input": torch.from_numpy(np.stack(clips).astype(np.float32)),
         "target": targets,
@@ -52,4 +57,6 @@ def keypoint_batch(
         "xy": xy,
         "visible": visible,
         "in_image": in_image,
+        "orientation": torch.from_numpy(orientation),
+        "oriented": torch.from_numpy(oriented),
     }

@@ -20,6 +20,7 @@ class TrainConfig:
     peak_weight: float = 20.0
     occluded_weight: float = 0.5  # occluded keypoints are still located from shape, less reliably
     visibility_weight: float = 0.1
+    orientation_weight: float = 0.0  # > 0: also regress the garment's orientation (perception/orientation.py)
     save_every: int = 100
     eval_every: int = 500
     eval_frames: int = 256

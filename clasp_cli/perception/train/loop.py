@@ -52,7 +52,7 @@ def build_model(cfg: TrainConfig, model_cfg: ModelConfig) -> torch.nn.Module:
 
 
 def keypoint_loss(model: KeypointModel, batch: dict[str, torch.Tensor], cfg: TrainConfig) -> torch.Tensor:
-    heat, vis = model(batch["input"])
+    heat, vis, orientation = model.forward_all(batch["input"])
     loss = peak_weighted_mse(heat, batch["target"], batch["weight"], cfg.peak_weight)
     size = heat.shape[-1]
     cell = batch["xy"].round().long().clamp(0, size - 1)
@@ -60,7 +60,12 @@ def keypoint_loss(model: KeypointModel, batch: dict[str, torch.Tensor], cfg: Tra
     logits = vis.flatten(2).gather(-1, index).squeeze(-1)
     mask = batch["in_image"].float()
     bce = F.binary_cross_entropy_with_logits(logits, batch["visible"].float(), reduction="none")
-    return loss + cfg.visibility_weight * (bce * mask).sum() / mask.sum().clamp_min(1)
+    loss = loss + cfg.visibility_weight * (bce * mask).sum() / mask.sum().clamp_min(1)
+    if orientation is not None and cfg.orientation_weight > 0:
+        oriented = batch["oriented"].float()
+        squared = ((orientation - batch["orientation"]) ** 2).sum(-1)
+        loss = loss + cfg.orientation_weight * (squared * oriented).sum() / oriented.sum().clamp_min(1)
+    return loss
 
 
 @torch.no_grad()
@@ -165,7 +170,13 @@ def train(
                 enc_cfg.to_dict()
                 | {
                     k: getattr(model_cfg, k)
-                    for k in ("heatmap_size", "head_channels", "stem_channels", "num_keypoints")
+                    for k in (
+                        "heatmap_size",
+                        "head_channels",
+                        "stem_channels",
+                        "num_keypoints",
+                        "orientation_head",
+                    )
                 }
             )
             model = build_model(cfg, model_cfg)
