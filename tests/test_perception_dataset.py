@@ -216,3 +216,16 @@ def test_cli_show_train_and_eval(dataset, tmp_path) -> None:
     )
     assert result.exit_code == 0, result.output
     assert "overall" in result.stdout and json.loads(out.read_text())["metrics"]["overall"]["count"] > 0
+
+
+def test_pose_prior_keeps_old_datasets_and_bounds_upright_yaw() -> None:
+    from clasp_cli.perception.dataset.generate import sample_yaw
+
+    a, b = np.random.default_rng(7), np.random.default_rng(7)
+    assert sample_yaw(a, 0.0, 25.0) == b.uniform(0.0, 2.0 * np.pi)  # share 0: the same single draw
+    rng = np.random.default_rng(0)
+    upright = np.degrees([sample_yaw(rng, 1.0, 25.0) for _ in range(200)])
+    assert np.abs(upright).max() <= 25.0 and upright.std() > 10.0
+    mixed = np.degrees([sample_yaw(rng, 0.5, 10.0) for _ in range(400)]) % 360.0
+    near = np.minimum(mixed, 360.0 - mixed) <= 10.0
+    assert 0.45 < near.mean() < 0.65  # half upright, plus the uniform draws that land near 0

@@ -50,6 +50,11 @@ class GenerateConfig:
     noise: float = 1.0  # sensor-noise strength (0 = clean renders)
     resolution: float = 0.03  # mesh node spacing, metres: coarse is enough for a 4 mm pixel
     categories: tuple[str, ...] = CATEGORIES
+    # Pose prior: this share of sequences lies near the canonical pose (yaw within +-upright_yaw
+    # degrees), as garments laid out for folding, hanging or placing do (the task files' `flat` state);
+    # the rest take a uniform yaw. 0 = uniform yaw for all (the first datasets).
+    upright_share: float = 0.0
+    upright_yaw: float = 25.0
 
     @property
     def metres_per_pixel(self) -> float:
@@ -85,8 +90,22 @@ def plan_shards(config: GenerateConfig) -> list[ShardSpec]:
     return specs
 
 
+def sample_yaw(rng: np.random.Generator, upright_share: float, upright_yaw: float) -> float:
+    """The sequence's yaw in radians: near upright with probability ``upright_share``, else uniform.
+    (No extra draw when the share is 0, so datasets made before the prior existed reproduce.)"""
+    if upright_share > 0 and rng.random() < upright_share:
+        return float(np.radians(rng.uniform(-upright_yaw, upright_yaw)))
+    return float(rng.uniform(0.0, 2.0 * np.pi))
+
+
 def render_sequence(
-    mesh, camera, rng: np.random.Generator, frames: int, noise: float
+    mesh,
+    camera,
+    rng: np.random.Generator,
+    frames: int,
+    noise: float,
+    upright_share: float = 0.0,
+    upright_yaw: float = 25.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
     """One sequence: clean geometry -> pose -> render -> labels -> sensor noise."""
     from clasp_cli.sim.render import project_keypoints, render_depth
@@ -101,7 +120,7 @@ def render_sequence(
     if mirrored:
         flat = augment.mirror_x(flat)
     program, states = sample_sequence(flat, rng, frames)
-    angle = rng.uniform(0.0, 2.0 * np.pi)
+    angle = sample_yaw(rng, upright_share, upright_yaw)
     shift = rng.uniform(-0.08, 0.08, 2)
     drift_angle = np.cumsum(rng.normal(0.0, 0.03, frames))
     drift_shift = np.cumsum(rng.normal(0.0, 0.006, (frames, 2)), axis=0)
@@ -137,7 +156,12 @@ def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str,
     rng = np.random.default_rng(spec.seed)
     mesh = make_garment(spec.garment, spec.variant, resolution=config.resolution)
     camera = Camera.top_down(size=config.size)
-    parts = [render_sequence(mesh, camera, rng, config.frames, config.noise) for _ in range(spec.sequences)]
+    parts = [
+        render_sequence(
+            mesh, camera, rng, config.frames, config.noise, config.upright_share, config.upright_yaw
+        )
+        for _ in range(spec.sequences)
+    ]
     arrays = {
         "depth": np.stack([p[0] for p in parts]),
         "uv": np.stack([p[1] for p in parts]),
