@@ -18,7 +18,7 @@ DEVICE_THREADS=${DEVICE_THREADS:-8}
 
 if [ -f "$DATA/manifest.json" ]; then resume=(--resume); else resume=(); fi
 clasp dataset generate "$DATA" --sequences 20000 --val-sequences 400 --test-sequences 800 \
-  --workers "$WORKERS" "${resume[@]}"
+  --upright-share 0.5 --workers "$WORKERS" "${resume[@]}"
 
 stage() {  # stage NAME ARGS...
   local name=$1; shift
@@ -28,5 +28,6 @@ stage() {  # stage NAME ARGS...
     "${resume[@]}"
 }
 stage pre pretrain --data "$DATA" --steps "$PRE_STEPS" --frames 4 --mask-ratio 0.75 --lr 1.5e-3
-stage ft keypoints --data "$DATA" --steps "$FT_STEPS" --init "$WORK/pre/mae.pt" --lr 1e-3 --eval-every 2000
+stage ft keypoints --data "$DATA" --steps "$FT_STEPS" --init "$WORK/pre/mae.pt" --lr 1e-3 --eval-every 2000 \
+  --orientation-weight 0.2
 clasp eval keypoints --data "$DATA" --checkpoint "$WORK/ft/keypoints.pt" --json "$WORK/ft.test.json"
