@@ -229,3 +229,28 @@ def test_pose_prior_keeps_old_datasets_and_bounds_upright_yaw() -> None:
     mixed = np.degrees([sample_yaw(rng, 0.5, 10.0) for _ in range(400)]) % 360.0
     near = np.minimum(mixed, 360.0 - mixed) <= 10.0
     assert 0.45 < near.mean() < 0.65  # half upright, plus the uniform draws that land near 0
+
+
+def test_physics_rollouts_are_rendered_like_any_sequence_and_reproduce(tmp_path) -> None:
+    config = GenerateConfig(
+        train_sequences=2,
+        val_sequences=0,
+        test_sequences=0,
+        frames=3,
+        size=64,
+        sequences_per_shard=2,
+        seed=5,
+        categories=("towel",),
+        physics_share=1.0,
+    )
+    generate(tmp_path / "a", config)
+    generate(tmp_path / "b", config)
+    a, b = read_shard(tmp_path / "a" / "shard-00000.npz"), read_shard(tmp_path / "b" / "shard-00000.npz")
+    assert list(a["program"]) == ["physics", "physics"]
+    assert np.array_equal(a["depth"], b["depth"]) and np.array_equal(a["uv"], b["uv"])
+    # Both sequences re-render one rollout under their own pose: same state, different images.
+    assert not np.array_equal(a["depth"][0], a["depth"][1])
+    # The crumpled pile stands well above a flat cloth (3 mm) somewhere in the first frame.
+    heights = a["table_depth"] * 1000.0 - a["depth"][:, 0].astype(float)
+    assert heights[a["depth"][:, 0] > 0].max() > 20.0
+    assert a["visible"].any() and ((a["uv"] >= -1) & (a["uv"] <= 64)).all()

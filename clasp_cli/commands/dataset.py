@@ -31,6 +31,9 @@ def generate(
         0.0, help="Share of sequences near the canonical pose (the rest take a uniform yaw)."
     ),
     upright_yaw: float = typer.Option(25.0, help="Yaw range of the near-canonical sequences, +- degrees."),
+    physics_share: float = typer.Option(
+        0.0, help="Share of sequences rendered from a cloth-simulator rollout (one per shard; seconds each)."
+    ),
     workers: int = typer.Option(1, help="Worker processes."),
     resume: bool = typer.Option(False, "--resume", help="Complete an interrupted dataset in OUT."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
@@ -49,8 +52,11 @@ def generate(
         raise fail(f"unknown garment categories: {', '.join(unknown) or '(none given)'}", code=EXIT_USAGE)
     if min(sequences, val_sequences, test_sequences) < 0 or frames < 1 or per_shard < 1 or size < 32:
         raise fail("sequence counts must be >= 0, frames and --per-shard >= 1, --size >= 32", code=EXIT_USAGE)
-    if not 0.0 <= upright_share <= 1.0 or not 0.0 <= upright_yaw <= 180.0:
-        raise fail("--upright-share must be in [0, 1] and --upright-yaw in [0, 180]", code=EXIT_USAGE)
+    if not 0.0 <= upright_share <= 1.0 or not 0.0 <= upright_yaw <= 180.0 or not 0.0 <= physics_share <= 1.0:
+        raise fail(
+            "--upright-share and --physics-share must be in [0, 1], --upright-yaw in [0, 180]",
+            code=EXIT_USAGE,
+        )
     config = GenerateConfig(
         sequences,
         val_sequences,
@@ -63,6 +69,7 @@ def generate(
         categories=names,
         upright_share=upright_share,
         upright_yaw=upright_yaw,
+        physics_share=physics_share,
     )
     total = sequences + val_sequences + test_sequences
     with Progress(

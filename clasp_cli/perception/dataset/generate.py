@@ -55,6 +55,9 @@ class GenerateConfig:
     # the rest take a uniform yaw. 0 = uniform yaw for all (the first datasets).
     upright_share: float = 0.0
     upright_yaw: float = 25.0
+    # Share of sequences rendered from a physics rollout (dataset/physics.py: one per shard, re-rendered
+    # under each sequence's own pose); 0 = geometric programs only (the first datasets).
+    physics_share: float = 0.0
 
     @property
     def metres_per_pixel(self) -> float:
@@ -106,8 +109,12 @@ def render_sequence(
     noise: float,
     upright_share: float = 0.0,
     upright_yaw: float = 25.0,
+    physics_states: list[np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
-    """One sequence: clean geometry -> pose -> render -> labels -> sensor noise."""
+    """One sequence: clean geometry -> pose -> render -> labels -> sensor noise.
+
+    With ``physics_states`` (a rollout in the garment's frame), those states replace the geometric
+    program; the pose, mirror, labels and noise are drawn as for any sequence."""
     from clasp_cli.sim.render import project_keypoints, render_depth
 
     category = mesh.category
@@ -119,7 +126,11 @@ def render_sequence(
     mirrored = rng.random() < 0.5
     if mirrored:
         flat = augment.mirror_x(flat)
-    program, states = sample_sequence(flat, rng, frames)
+    if physics_states is not None:
+        program = "physics"
+        states = [augment.mirror_x(x) if mirrored else x for x in physics_states[:frames]]
+    else:
+        program, states = sample_sequence(flat, rng, frames)
     angle = sample_yaw(rng, upright_share, upright_yaw)
     shift = rng.uniform(-0.08, 0.08, 2)
     drift_angle = np.cumsum(rng.normal(0.0, 0.03, frames))
@@ -137,6 +148,8 @@ def render_sequence(
         posed = augment.rigid(state, angle + drift_angle[t], shift + drift_shift[t], scale)
         posed[:, 2] = np.maximum(posed[:, 2], 0.0) + REST_HEIGHT
         clean = render_depth(camera, posed, mesh.faces)
+        if physics_states is not None and category == "towel":  # named where it lies now, as the oracle does
+            perm = towel_permutation(posed[kp_index, :2])
         points = {n: posed[kp_index[i]] for i, n in enumerate(names)}
         labelled = project_keypoints(camera, clean, points, category)
         raw_uv = np.array([[labelled.keypoints[n].u, labelled.keypoints[n].v] for n in names])
@@ -156,11 +169,28 @@ def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str,
     rng = np.random.default_rng(spec.seed)
     mesh = make_garment(spec.garment, spec.variant, resolution=config.resolution)
     camera = Camera.top_down(size=config.size)
+    physical = (
+        rng.random(spec.sequences) < config.physics_share
+        if config.physics_share > 0
+        else np.zeros(spec.sequences, bool)
+    )
+    rollout = None
+    if physical.any():
+        from clasp_cli.perception.dataset.physics import physics_rollout
+
+        rollout = physics_rollout(mesh, np.random.default_rng([spec.seed, 1]), config.frames)
     parts = [
         render_sequence(
-            mesh, camera, rng, config.frames, config.noise, config.upright_share, config.upright_yaw
+            mesh,
+            camera,
+            rng,
+            config.frames,
+            config.noise,
+            config.upright_share,
+            config.upright_yaw,
+            rollout if is_physical else None,
         )
-        for _ in range(spec.sequences)
+        for is_physical in physical
     ]
     arrays = {
         "depth": np.stack([p[0] for p in parts]),
