@@ -77,6 +77,20 @@ def test_metrics_on_hand_made_cases() -> None:
     assert np.isnan(summarise(np.zeros(0))["akd"])
 
 
+def test_any_name_error_separates_naming_from_placing() -> None:
+    errors = KeypointErrors()
+    true = np.array([[[10.0, 10.0], [90.0, 10.0], [50.0, 80.0]]])  # left, right, middle
+    pred = np.array([[[91.0, 10.0], [10.0, 12.0], [50.0, 60.0]]])  # left/right swapped, middle 20 px off
+    errors.add("towel", pred, true, np.array([[True, True, True]]))
+    row = errors.summary()["towel"]
+    assert row["akd"] == pytest.approx((81.0 + 80.0249 + 20.0) / 3, abs=1e-3)
+    assert row["akd_any_name"] == pytest.approx((1.0 + 2.0 + 20.0) / 3)
+    assert row["ap8_any_name"] == pytest.approx(200 / 3)
+    hidden = KeypointErrors()  # an occluded ground-truth keypoint is no match for anyone
+    hidden.add("towel", pred, true, np.array([[True, False, True]]))
+    assert hidden.summary()["towel"]["akd_any_name"] == pytest.approx((81.0 + 20.0) / 2)
+
+
 def test_random_masking_keeps_the_ratio_and_is_seeded() -> None:
     keep, mask = random_masking(4, 100, 0.75, torch.Generator().manual_seed(0))
     assert keep.shape == (4, 25) and mask.sum(1).tolist() == [75] * 4

@@ -44,7 +44,17 @@ def keypoints(
     frames = int(detector.meta.get("train_config", {}).get("frames", 1))
     rows = evaluate_store(detector.model, store, frames=frames).summary()
     table = Table(title=f"keypoints on {data} [{split}]: {len(store)} sequences x {store.frames} frames")
-    for column in ("category", "AKD px", "median px", "AP@8 %", "AP@4 %", "AP@2 %", "keypoints"):
+    columns = (
+        "category",
+        "AKD px",
+        "median px",
+        "AP@8 %",
+        "AP@4 %",
+        "AP@2 %",
+        "keypoints",
+        "any-name AKD px",
+    )
+    for column in columns:
         table.add_column(column, justify="left" if column == "category" else "right")
     for name, row in rows.items():
         table.add_row(
@@ -55,8 +65,13 @@ def keypoints(
             f"{row['ap4']:.1f}",
             f"{row['ap2']:.1f}",
             str(row["count"]),
+            f"{row['akd_any_name']:.2f}",
         )
     console.print(table)
+    console.print(
+        "any-name: each prediction against the nearest visible keypoint of any name "
+        "(small here, large AKD: the places are found, the names are not)"
+    )
     if json_path is not None:
         report = {
             "checkpoint": str(detector.path),
