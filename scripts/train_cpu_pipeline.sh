@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The measured CPU runs of docs/perception.md, one after another at one torch thread (the machine is
 # shared): the default checkpoint (MAE pre-training on 2-frame clips, mask 0.75, then fine-tuning),
-# the from-scratch baseline, the masking-ratio ablation (0.5, 0.9) and single-frame pre-training.
+# the from-scratch baseline, the masking-ratio ablation (0.5, 0.9), single-frame pre-training, and
+# from scratch with the orientation loss.
 # Equal budgets: every pre-training PRE_STEPS steps, every fine-tuning FT_STEPS steps, batch 16.
 # Re-running the script resumes: finished runs are skipped, an interrupted one continues (--resume).
 set -euo pipefail
@@ -40,4 +41,6 @@ evaluate ft-m90-t2
 run pre-m75-t1 train pretrain --data "$DATA" --steps "$PRE_STEPS" --mask-ratio 0.75 --frames 1
 run ft-m75-t1 train keypoints --data "$DATA" --steps "$FT_STEPS" --init "$WORK/pre-m75-t1/mae.pt"
 evaluate ft-m75-t1
+run ft-scratch-orient train keypoints --data "$DATA" --steps "$FT_STEPS" --orientation-weight 0.2
+evaluate ft-scratch-orient
 echo "all runs done: $WORK"
