@@ -1,6 +1,6 @@
 """The checkpoint shipped in the package: it loads with Detector.load(None), answers for every category
-on simulator frames of unseen (test-variant) garments lying flat, and finds a towel's keypoints far
-better than a trivial guess."""
+on simulator frames of unseen (test-variant) garments lying flat, finds a towel's keypoints far
+better than a trivial guess under any yaw, and every category's on the canonical pose."""
 
 from __future__ import annotations
 
@@ -65,7 +65,35 @@ def test_shipped_checkpoint_finds_towel_keypoints(detector) -> None:
 
 @pytest.mark.parametrize("category", ["tshirt", "trousers", "skirt"])
 def test_shipped_checkpoint_runs_on_every_category(detector, category: str) -> None:
-    # The CPU-trained checkpoint does not yet tell these garments' orientation (docs/perception.md:
-    # test AKD about 75 px); this checks the outputs' form, the towel test above their accuracy.
+    # Under a random yaw the CPU-trained checkpoint often misnames these garments' sides
+    # (docs/perception.md: AKD 62-71 px); this checks the outputs' form under any yaw, the towel test
+    # above and the canonical-pose test below their accuracy.
     ours, _ = _errors(detector, category)
     assert ours.size > 0 and np.isfinite(ours).all()
+
+
+def _flat_errors(detector, category: str) -> np.ndarray:
+    """Pixel errors over visible keypoints on the canonical flat pose (the folding tasks' start)."""
+    from clasp_cli.garments.mesh import make_garment
+    from clasp_cli.sim.camera import Camera
+    from clasp_cli.sim.render import project_keypoints, render_depth
+
+    camera = Camera.top_down()
+    errors = []
+    for variant in (4, 9, 14):
+        mesh = make_garment(category, variant)
+        vertices = mesh.vertices.copy()
+        vertices[:, 2] = 0.003
+        depth = render_depth(camera, vertices, mesh.faces)
+        truth = project_keypoints(camera, depth, mesh.keypoint_positions(vertices), category)
+        found = detector.detect(depth, category, camera)
+        for name, kp in truth.keypoints.items():
+            if kp.visible:
+                errors.append(np.hypot(found.keypoints[name].u - kp.u, found.keypoints[name].v - kp.v))
+    return np.array(errors)
+
+
+@pytest.mark.parametrize("category", list(DESCRIPTORS))
+def test_shipped_checkpoint_finds_keypoints_on_the_canonical_pose(detector, category: str) -> None:
+    errors = _flat_errors(detector, category)
+    assert np.median(errors) < 4.0 and np.mean(errors <= 8.0) >= 0.6, (np.median(errors), errors.max())

@@ -52,7 +52,7 @@ def keypoints(
         "AP@4 %",
         "AP@2 %",
         "keypoints",
-        "any-name AKD px",
+        "any-name",
     )
     for column in columns:
         table.add_column(column, justify="left" if column == "category" else "right")
@@ -69,7 +69,7 @@ def keypoints(
         )
     console.print(table)
     console.print(
-        "any-name: each prediction against the nearest visible keypoint of any name "
+        "any-name: AKD of each prediction against the nearest visible keypoint of any name "
         "(small here, large AKD: the places are found, the names are not)"
     )
     if json_path is not None:

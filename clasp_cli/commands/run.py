@@ -55,7 +55,9 @@ def run(
         None, "--plan", help="Run this hand-written plan (.clasp or .yaml) instead of planning."
     ),
     keypoints: str = typer.Option(
-        "oracle", "--keypoints", help="oracle (simulator ground truth) or model (the keypoint detector)."
+        "model",
+        "--keypoints",
+        help="model (the keypoint detector, default) or oracle (simulator ground truth).",
     ),
     planner: str = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
     llm_url: str | None = typer.Option(
