@@ -64,6 +64,7 @@ class EpisodeResult:
     trajectory: Any = None  # motion.ArmPlan of what was played
     sim_steps: int = 0
     stage: str = "done"  # where it ended: plan, validate, execute, evaluate, done
+    keypoint_source: str = "oracle"  # oracle (simulator ground truth) or model (the detector)
 
     def record(self) -> dict[str, Any]:
         """The JSON-able result record (result.json, one bench line)."""
@@ -81,6 +82,7 @@ class EpisodeResult:
             "metric": self.metric,
             "timings": {k: round(v, 4) for k, v in self.timings.items()},
             "sim_steps": self.sim_steps,
+            "keypoint_source": self.keypoint_source,
             "plan": self.plan_text,
             "diagnostics": [d.to_dict() for d in self.diagnostics],
             "versions": _versions(__version__),
@@ -155,7 +157,15 @@ def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
         spec.variant if spec.variant is not None else choose_variant(task.garment, task.split, spec.seed)
     )
     result = EpisodeResult(
-        False, "", task.id, task.garment, variant, task.split, spec.seed, timings=clock.timings
+        False,
+        "",
+        task.id,
+        task.garment,
+        variant,
+        task.split,
+        spec.seed,
+        timings=clock.timings,
+        keypoint_source=spec.keypoints,
     )
     with clock.stage("setup"):
         mesh = (

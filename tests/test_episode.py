@@ -63,6 +63,7 @@ def test_clasp_run_writes_its_files_and_exit_codes(tmp_path):
     assert result.exit_code in (0, 3), result.output
     record = json.loads((out / "result.json").read_text())
     assert record["task"] == "fold-towel" and "error" in record["metric"]
+    assert record["keypoint_source"] == "model"  # `clasp run` detects keypoints unless told otherwise
     for name in ("plan.clasp", "keypoints.json", "before.png", "after.png"):
         assert (out / name).stat().st_size > 0
     traj = json.loads((tmp_path / "traj.json").read_text())
