@@ -21,7 +21,8 @@ def detector():
     return Detector.load(None)
 
 
-def _frame(category: str, variant: int, seed: int):
+def _frame(category: str, variant: int, seed: int | None):
+    """A frame of the garment under a random pose drawn with ``seed``, or in the canonical pose (None)."""
     from clasp_cli.garments.mesh import make_garment
     from clasp_cli.perception.dataset.labels import apply_permutation, towel_permutation
     from clasp_cli.sim import initial
@@ -30,7 +31,10 @@ def _frame(category: str, variant: int, seed: int):
 
     camera = Camera.top_down()
     mesh = make_garment(category, variant)
-    vertices = initial.random_placement(mesh.vertices, np.random.default_rng(seed), camera, 0.003)
+    if seed is None:
+        vertices = initial.flat_pose(mesh.vertices, 0.003)
+    else:
+        vertices = initial.random_placement(mesh.vertices, np.random.default_rng(seed), camera, 0.003)
     depth = render_depth(camera, vertices, mesh.faces)
     truth = project_keypoints(camera, depth, mesh.keypoint_positions(vertices), category)
     names = DESCRIPTORS[category]
@@ -74,22 +78,12 @@ def test_shipped_checkpoint_runs_on_every_category(detector, category: str) -> N
 
 def _flat_errors(detector, category: str) -> np.ndarray:
     """Pixel errors over visible keypoints on the canonical flat pose (the folding tasks' start)."""
-    from clasp_cli.garments.mesh import make_garment
-    from clasp_cli.sim.camera import Camera
-    from clasp_cli.sim.render import project_keypoints, render_depth
-
-    camera = Camera.top_down()
     errors = []
     for variant in (4, 9, 14):
-        mesh = make_garment(category, variant)
-        vertices = mesh.vertices.copy()
-        vertices[:, 2] = 0.003
-        depth = render_depth(camera, vertices, mesh.faces)
-        truth = project_keypoints(camera, depth, mesh.keypoint_positions(vertices), category)
+        camera, depth, uv, visible = _frame(category, variant, seed=None)
         found = detector.detect(depth, category, camera)
-        for name, kp in truth.keypoints.items():
-            if kp.visible:
-                errors.append(np.hypot(found.keypoints[name].u - kp.u, found.keypoints[name].v - kp.v))
+        pred = np.array([[found.keypoints[n].u, found.keypoints[n].v] for n in DESCRIPTORS[category]])
+        errors += list(np.linalg.norm(pred - uv, axis=1)[visible])
     return np.array(errors)
 
 
