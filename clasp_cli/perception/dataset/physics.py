@@ -5,7 +5,8 @@ the physics made (`ClothScene(..., "crumpled")`), with hanging layers and folds 
 deformation draws. So a share of each shard's sequences (``GenerateConfig.physics_share``) is rendered
 from one rollout per shard: the crumpled pile settles (frame 0), one gripper picks a visible node and
 lifts it (frame 1), carries it (frame 2), releases it and the cloth settles again (frame 3, and any
-later frames). One rollout costs seconds, so every physics sequence of the shard re-renders the same
+later frames). A failed rollout (None) leaves the shard's sequences to the geometric programs.
+One rollout costs seconds, so every physics sequence of the shard re-renders the same
 states under its own pose, mirror and sensor noise: many renders per simulated state.
 """
 
