@@ -37,8 +37,8 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
         bar = progress.add_task("scenes", total=len(jobs))
         for category, state, variant in jobs:
             with ClothScene(None, make_garment(category, variant), state, seed=seed + variant) as scene:
-                _, truth, _ = oracle.observe(scene)
-                _, found, _ = model.observe(scene)
+                truth = oracle.observe(scene).keypoints
+                found = model.observe(scene).keypoints
             for name, kp in truth.keypoints.items():
                 if kp.visible and name in found.keypoints:
                     guess = found.keypoints[name]

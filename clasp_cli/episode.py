@@ -36,7 +36,10 @@ class EpisodeSpec:
     planner: str = "embedded"
     planner_options: dict[str, Any] = field(default_factory=dict)
     plan: Plan | None = None
-    reobserve: bool = True  # ground each new grasp on a fresh observation (closed loop over grasps)
+    reobserve: bool = True  # open loop: ground each new grasp on a fresh observation
+    open_loop: bool = False  # the paper's execution: the whole plan, no measuring or deciding
+    max_cycles: int | None = None  # closed loop: override the task family's cycle budget
+    audit_coverage: bool = False  # also record the simulator's true coverage per cycle (analysis only)
     record_frames: bool = False
     frame_every: int = 12  # simulation steps per recorded frame
     initial_state: str | None = None  # override the task's
@@ -65,6 +68,8 @@ class EpisodeResult:
     sim_steps: int = 0
     stage: str = "done"  # where it ended: plan, validate, execute, evaluate, done
     keypoint_source: str = "oracle"  # oracle (simulator ground truth) or model (the detector)
+    cycles: list[dict[str, Any]] = field(default_factory=list)  # closed loop: one record per cycle
+    loop: dict[str, Any] = field(default_factory=dict)  # closed loop: policy and why it stopped
 
     def record(self) -> dict[str, Any]:
         """The JSON-able result record (result.json, one bench line)."""
@@ -84,6 +89,8 @@ class EpisodeResult:
             "sim_steps": self.sim_steps,
             "keypoint_source": self.keypoint_source,
             "plan": self.plan_text,
+            "loop": self.loop,
+            "cycles": self.cycles,
             "diagnostics": [d.to_dict() for d in self.diagnostics],
             "versions": _versions(__version__),
         }
@@ -141,15 +148,20 @@ def choose_variant(garment: str, split: str, seed: int) -> int:
     return int(np.random.default_rng(seed).choice(pool))
 
 
-def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
-    """Run one episode. `on_step(index, total, step)` is called before each plan step (progress)."""
+def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None) -> EpisodeResult:
+    """Run one episode.
+
+    `on_step(index, total, step)` is called before each plan step and `on_cycle(record)` after each
+    closed-loop cycle (progress). `make_scene(task, mesh, state, seed)` builds the backend (default: the
+    PyBullet ClothScene; tests pass a kinematic stand-in).
+    """
     from clasp_cli import evaluation
+    from clasp_cli.dsl.loop_policy import policy_for
     from clasp_cli.dsl.plan_text import plan_to_text
-    from clasp_cli.execution import ExecutionFailed, Executor
     from clasp_cli.garments import make_garment
+    from clasp_cli.loop.flat_estimate import FlatEstimate
     from clasp_cli.observation import make_observer
-    from clasp_cli.primitives import HOME, ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
-    from clasp_cli.sim import ClothScene
+    from clasp_cli.primitives import HOME
 
     task = spec.task.task
     clock = _Clock()
@@ -167,49 +179,52 @@ def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
         timings=clock.timings,
         keypoint_source=spec.keypoints,
     )
+    policy = policy_for(task.family, task.loop, max_cycles=spec.max_cycles)
+    closed = not spec.open_loop
     with clock.stage("setup"):
         mesh = (
             make_garment(task.garment, variant)
             if spec.resolution is None
             else make_garment(task.garment, variant, spec.resolution)
         )
-        scene = ClothScene(task.scene, mesh, spec.initial_state or task.initial_state, seed=spec.seed)
+        state_name = spec.initial_state or task.initial_state
+        if make_scene is None:
+            from clasp_cli.sim import ClothScene
+
+            scene = ClothScene(task.scene, mesh, state_name, seed=spec.seed)
+        else:
+            scene = make_scene(task, mesh, state_name, spec.seed)
     try:
         scene.set_gripper_positions({arm: pos for arm, pos in HOME.items()})
         observer = make_observer(spec.keypoints)
         with clock.stage("observe"):
-            depth, keypoints, points = observer.observe(scene)
-        result.depth_before, result.keypoints = depth, keypoints
+            observation = observer.observe(scene)
+        result.depth_before, result.keypoints = observation.depth, observation.keypoints
+        estimate = FlatEstimate(task.garment)
+        estimate.update(observation)
 
         with clock.stage("plan"):
             plan = spec.plan
             if plan is None:
-                from clasp_cli.dsl.task_library import default_tasks
-                from clasp_cli.planning import PlanningError, make_planner
+                from clasp_cli.planning import PlanningError
 
                 try:
-                    planner = make_planner(spec.planner, **spec.planner_options)
-                    plan = planner.plan(
-                        spec.instruction, task.garment, keypoints, default_tasks(), task.scene
-                    ).plan
+                    plan = _first_plan(spec, policy, observation, closed)
                 except PlanningError as exc:
                     result.stage, result.reason, result.diagnostics = "plan", exc.message, exc.diagnostics
                     return result
         result.plan_text = plan_to_text(plan)
 
         with clock.stage("validate"):
-            diagnostics = check_plan(plan, CheckContext(scene=task.scene, keypoints=keypoints))
+            diagnostics = check_plan(plan, CheckContext(scene=task.scene, keypoints=observation.keypoints))
         result.diagnostics = diagnostics
         if any(d.is_error for d in diagnostics):
             result.stage = "validate"
             result.reason = "the plan does not validate: " + diagnostics[0].message
             return result
 
-        library = default_primitives()
-        state = ArmState(
-            positions={a: np.array(p, dtype=float) for a, p in scene.gripper_positions().items()}
-        )
-        grounding = Grounding(points, task.scene)
+        from clasp_cli.execution import Executor
+
         frames: list[np.ndarray] = result.frames
         executor = Executor(
             scene,
@@ -217,23 +232,23 @@ def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
             on_frame=(lambda: frames.append(scene.observe())) if spec.record_frames else None,
         )
         if spec.record_frames:
-            frames.append(depth)
+            frames.append(observation.depth)
         with clock.stage("execute"):
-            for index, step in enumerate(plan.steps):
-                if on_step is not None:
-                    on_step(index, len(plan.steps), step)
-                if spec.reobserve and index > 0 and step.primitive == "grasp" and not state.held:
-                    with clock.stage("observe"):
-                        _, _, points = observer.observe(scene)
-                    grounding = Grounding(points, task.scene)
-                try:
-                    phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
-                    executor.play(phases)
-                except (PrimitiveError, ExecutionFailed) as exc:
-                    result.stage, result.reason = "execute", f"step {index + 1} ({step.primitive}): {exc}"
-                    _record_motion(result, executor)
-                    return result
+            if closed:
+                from clasp_cli.loop.episode_loop import ClosedLoop
+
+                loop = ClosedLoop(spec, policy, scene, observer, executor, estimate, clock, on_step, on_cycle)
+                failure = loop.run(plan, observation)
+                result.cycles, result.loop = loop.records, loop.summary()
+            else:
+                failure = _open_loop(
+                    spec, plan, scene, observation, observer, executor, estimate, clock, on_step
+                )
+                result.loop = {"mode": "open"}
             _record_motion(result, executor)
+            if failure:
+                result.stage, result.reason = "execute", failure
+                return result
             settle = (
                 task.success.settle_time if isinstance(task.success, (HangCriterion, PlaceCriterion)) else 0.5
             )
@@ -252,8 +267,55 @@ def run_episode(spec: EpisodeSpec, on_step=None) -> EpisodeResult:
             flat_kps = {k: flat[i] for k, i in mesh.keypoint_vertices.items()}
             outcome = evaluation.evaluate(task, nodes, flat, flat_kps, box_floor_z=scene.box_floor_z)
         result.success, result.reason, result.metric = outcome.success, outcome.reason, outcome.values
-        result.depth_after, result.keypoints_after, _ = observer.observe(scene)
+        after = observer.observe(scene)
+        result.depth_after, result.keypoints_after = after.depth, after.keypoints
         result.stage = "done"
         return result
     finally:
         scene.close()
+
+
+def _first_plan(spec: EpisodeSpec, policy, observation, closed: bool) -> Plan:
+    """The plan to start from: the whole plan (open loop, or a family that follows its plan), or the
+    first cycle from the observation (a family the closed loop plans cycle by cycle)."""
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.planning import make_planner
+    from clasp_cli.planning.base import ReplanRequest
+
+    task = spec.task.task
+    options = dict(spec.planner_options)
+    if spec.planner == "embedded":  # the real scale of the image the keypoints are in
+        options.setdefault("camera_width_m", observation.table_width_m)
+    planner = make_planner(spec.planner, **options)
+    if closed and policy.mode == "until_done":
+        request = ReplanRequest(spec.instruction, task.garment, task.family, observation, task.scene)
+        return planner.replan(request).plan
+    return planner.plan(
+        spec.instruction, task.garment, observation.keypoints, default_tasks(), task.scene
+    ).plan
+
+
+def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clock, on_step) -> str:
+    """The paper's execution: every step in order; a fresh observation grounds each new grasp. Returns
+    why it stopped early ('' when the plan ran to its end)."""
+    from clasp_cli.execution import ExecutionFailed
+    from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
+
+    library = default_primitives()
+    task = spec.task.task
+    state = ArmState(positions={a: np.array(p, dtype=float) for a, p in scene.gripper_positions().items()})
+    grounding = Grounding(observation.points, task.scene, flat=estimate.layout())
+    for index, step in enumerate(plan.steps):
+        if on_step is not None:
+            on_step(index, len(plan.steps), step)
+        if spec.reobserve and index > 0 and step.primitive == "grasp" and not state.held:
+            with clock.stage("observe"):
+                observation = observer.observe(scene)
+            estimate.update(observation)
+            grounding = Grounding(observation.points, task.scene, flat=estimate.layout())
+        try:
+            phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
+            executor.play(phases)
+        except (PrimitiveError, ExecutionFailed) as exc:
+            return f"step {index + 1} ({step.primitive}): {exc}"
+    return ""

@@ -19,6 +19,10 @@ class ExecutionFailed(RuntimeError):
     """The episode cannot go on: no cloth to grasp, an unstable simulation, an infeasible motion."""
 
 
+class GraspFailed(ExecutionFailed):
+    """A gripper closed on no cloth: the scene is intact, so a closed loop may look again and retry."""
+
+
 @dataclass
 class Executor:
     scene: object
@@ -75,6 +79,8 @@ class Executor:
         if op.action == "close":
             result = self.scene.grasp(op.arm, op.point, op.radius)
             if not result.ok:
+                if self.scene.status.ok:
+                    raise GraspFailed(f"grasp with the {op.arm} arm failed: {result.reason}")
                 raise ExecutionFailed(f"grasp with the {op.arm} arm failed: {result.reason}")
         else:
             self.scene.release(op.arm)

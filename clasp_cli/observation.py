@@ -1,31 +1,82 @@
-"""Observing the scene: a depth image, the keypoints in it, and their 3-D positions for grounding.
+"""Observing the scene: one `Observation` (depth, keypoints, their 3-D points, the camera) per look.
 
 `oracle` reads the simulator's ground truth (the garment's keypoint vertices, projected with the camera
 and checked for occlusion), to isolate planning and execution from perception; `model` runs the
 keypoint detector on the depth image and back-projects its keypoints with the camera model.
+
+The observation is all the closed loop may decide from (clasp_cli/loop/): what a real robot's top-down
+depth camera and detector give. Its garment mask and the area it covers on the table are derived here,
+from the depth image and the camera alone.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
 
 from clasp_cli.dsl.keypoints import KeypointSet
 
+# Depth closer than the bare table by more than this is cloth (or a receptacle): the cloth rests 3 mm up,
+# the depth renderer is exact to well under a millimetre, a real camera's noise is a few mm (set it wider).
+MASK_CLEARANCE_M = 0.0015
+
+
+@dataclass
+class Observation:
+    """One look at the scene: what every stage after perception reads, handed on as one object."""
+
+    depth: np.ndarray  # (H, W) metres along the optical axis
+    keypoints: KeypointSet
+    points: dict[str, np.ndarray]  # descriptor -> world point (m), for grounding a plan
+    camera: object  # clasp_cli.sim.camera.Camera (or a real camera with the same projection methods)
+    clearance: float = MASK_CLEARANCE_M
+    _mask: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def mask(self) -> np.ndarray:
+        """(H, W) bool: pixels where something stands above the table (the garment, on a bare table)."""
+        if self._mask is None:
+            table = float(self.camera.camera_height)
+            self._mask = np.asarray(self.depth) < table - self.clearance
+        return self._mask
+
+    @property
+    def table_width_m(self) -> float:
+        """Metres of table the image width covers (the real scale a planner should use)."""
+        return float(self.camera.width) * float(self.camera.camera_height) / float(self.camera.fx)
+
+    def pixel_area_m2(self) -> float:
+        """Table area one pixel covers at the table plane."""
+        h = float(self.camera.camera_height)
+        return (h / float(self.camera.fx)) * (h / float(self.camera.fy))
+
+    def covered_area(self, exclude: np.ndarray | None = None) -> float:
+        """Table area (m^2) the mask covers, as a top-down footprint (pixels x pixel area).
+
+        `exclude` masks out pixels that are not the garment (a receptacle's footprint)."""
+        mask = self.mask if exclude is None else self.mask & ~exclude
+        return float(mask.sum()) * self.pixel_area_m2()
+
+    def visible(self) -> list[str]:
+        return list(self.keypoints.visible_names())
+
 
 class Observer(Protocol):
-    def observe(self, scene) -> tuple[np.ndarray, KeypointSet, dict[str, np.ndarray]]: ...
+    def observe(self, scene) -> Observation: ...
 
 
 class OracleObserver:
-    def observe(self, scene) -> tuple[np.ndarray, KeypointSet, dict[str, np.ndarray]]:
+    def observe(self, scene) -> Observation:
         from clasp_cli.sim.render import project_keypoints
 
         depth = scene.observe()
         points = scene.keypoints_3d()
         keypoints = project_keypoints(scene.camera, depth, points, scene.garment.category)
-        return depth, keypoints, {k: np.asarray(v, dtype=float) for k, v in points.items()}
+        return Observation(
+            depth, keypoints, {k: np.asarray(v, dtype=float) for k, v in points.items()}, scene.camera
+        )
 
 
 class ModelObserver:
@@ -36,7 +87,7 @@ class ModelObserver:
 
         self.detector = Detector.load(checkpoint)
 
-    def observe(self, scene) -> tuple[np.ndarray, KeypointSet, dict[str, np.ndarray]]:
+    def observe(self, scene) -> Observation:
         depth = scene.observe()
         keypoints = self.detector.detect(depth, scene.garment.category, scene.camera)
         points = {}
@@ -44,7 +95,7 @@ class ModelObserver:
             v = int(np.clip(round(kp.v), 0, depth.shape[0] - 1))
             u = int(np.clip(round(kp.u), 0, depth.shape[1] - 1))
             points[name] = np.asarray(scene.camera.backproject(kp.u, kp.v, float(depth[v, u])), dtype=float)
-        return depth, keypoints, points
+        return Observation(depth, keypoints, points, scene.camera)
 
 
 def make_observer(kind: str, checkpoint: str | None = None) -> Observer:

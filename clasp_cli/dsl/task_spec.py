@@ -11,6 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from clasp_cli.dsl.loop_policy import LoopPolicy
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.dsl.types import GarmentName
 from clasp_cli.garments.ontology import DESCRIPTORS
@@ -100,6 +101,9 @@ class TaskSpec(_Strict):
     initial_state: Literal["flat", "rotated", "crumpled"] = "flat"
     success: SuccessCriterion
     max_steps: int = Field(12, ge=1, description="Step budget for a plan.")
+    loop: LoopPolicy | None = Field(
+        None, description="Closed-loop settings that differ from the family's defaults (docs/loop.md)."
+    )
     example_plan: list[dict[str, Any] | str] = Field(
         min_length=1, description="Steps in the YAML plan form (garment taken from the task)."
     )

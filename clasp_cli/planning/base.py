@@ -88,6 +88,40 @@ class PlanningError(Exception):
         self.record = record
 
 
+@dataclass
+class ReplanRequest:
+    """The closed loop asks for the rest of a task: what it sees now and what has been done.
+
+    `history` holds one record per executed cycle (its steps as text, the measure, the decision), as in
+    result.json; `remaining` is what is left of the current plan (empty when the planner plans cycle by
+    cycle). `observation` is a clasp_cli.observation.Observation (typed loosely: planning imports no
+    perception).
+    """
+
+    instruction: str
+    garment: str
+    family: str
+    observation: Any
+    scene: SceneSpec | None = None
+    history: list[dict[str, Any]] = field(default_factory=list)
+    remaining: list[Any] = field(default_factory=list)  # Step
+
+    def progress_text(self) -> str:
+        """The history and the observation, in words, for an LLM prompt."""
+        lines = [f"Cycles done so far: {len(self.history)}"]
+        for i, cycle in enumerate(self.history, 1):
+            measure = cycle.get("measure") or {}
+            lines.append(
+                f"  cycle {i}: {cycle.get('steps', '')} -> estimated coverage "
+                f"{measure.get('coverage', float('nan')):.2f}, change {measure.get('progress', 0.0):+.2f}; "
+                f"{cycle.get('decision', {}).get('why', '')}"
+            )
+        kps = self.observation.keypoints
+        seen = [f'"{n}" at ({kps.keypoints[n].u:.0f}, {kps.keypoints[n].v:.0f})' for n in kps.visible_names()]
+        lines.append("Observed now (pixels): " + (", ".join(seen) or "no keypoint visible"))
+        return "\n".join(lines)
+
+
 @runtime_checkable
 class Planner(Protocol):
     name: str
@@ -101,4 +135,8 @@ class Planner(Protocol):
         scene: SceneSpec | None = None,
     ) -> PlanResult:
         """A checked plan for the instruction, or PlanningError."""
+        ...
+
+    def replan(self, request: ReplanRequest) -> PlanResult:
+        """A checked plan for the rest of the task from the current observation, or PlanningError."""
         ...

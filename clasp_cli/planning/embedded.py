@@ -16,7 +16,7 @@ from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan, Step
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.dsl.task_library import TaskLibrary, default_tasks
-from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult
+from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult, ReplanRequest
 from clasp_cli.planning.compose import (
     SEQUENCE_START,
     Composer,
@@ -71,6 +71,47 @@ class EmbeddedPlanner:
         record.ok = True
         record.latency_s = time.perf_counter() - started
         return result
+
+    def replan(self, request: ReplanRequest) -> PlanResult:
+        """The rest of a task from the current observation (closed loop).
+
+        Flattening: one more cycle, laying out the edge chosen from what is visible now
+        (planning/flattening.py), avoiding edges whose cycle made no progress. Other families: the rest
+        of the plan, unchanged; the episode grounds it on the new observation. (Fold geometry is derived
+        on the flat garment, so re-deriving it from a half-folded garment's keypoints would be wrong.)
+        """
+        from clasp_cli.planning.flattening import flatten_cycle
+
+        started = time.perf_counter()
+        record = PlanRecord(planner=self.name, instruction=request.instruction, garment=request.garment)
+        record.family = request.family
+        if request.family == "flatten":
+            avoid = tuple(
+                tuple(c["grasped"])
+                for c in request.history
+                if c.get("grasped") and (c.get("measure") or {}).get("progress", 1.0) <= 0.0
+            )
+            try:
+                steps, why = flatten_cycle(request.garment, request.observation, avoid)
+            except ValueError as exc:
+                raise PlanningError(f"cannot plan the next flattening cycle: {exc}", record=record) from None
+            record.notes.append(f"flattening cycle: {why}")
+        else:
+            steps = list(request.remaining)
+            record.notes.append("the rest of the plan, grounded on the new observation")
+        plan = Plan(garment=request.garment, instruction=request.instruction, steps=steps)
+        diagnostics = check_plan(
+            plan, CheckContext(scene=request.scene, keypoints=request.observation.keypoints)
+        )
+        record.attempts.append(Attempt(kind="compose", diagnostics=[d.to_dict() for d in diagnostics]))
+        record.latency_s = time.perf_counter() - started
+        if has_errors(diagnostics):
+            record.ok, record.error = False, diagnostics[0].message
+            raise PlanningError(
+                "the replanned steps do not pass the checks", "see the diagnostics", diagnostics, record
+            )
+        record.ok = True
+        return PlanResult(plan, record, diagnostics)
 
     def _plan(self, instruction, garment, keypoints, library, scene, record: PlanRecord) -> PlanResult:
         if keypoints is not None and garment is not None and keypoints.garment != garment:

@@ -68,6 +68,18 @@ OUTLINE: dict[str, tuple[str, ...]] = {
     "skirt": ("left waist", "waist middle", "right waist", "right hem", "hem middle", "left hem"),
 }  # fmt: skip
 
+# Edges a flattening cycle lays out: two keypoints the grippers hold apart (clasp_cli/planning/flattening.py).
+# A T-shirt's sleeves are not an edge (held by the sleeves it hangs in a heap between them, measured).
+LAY_EDGES: dict[str, tuple[tuple[str, str], ...]] = {
+    "towel": (
+        ("top left", "top right"), ("bottom left", "bottom right"),
+        ("top left", "bottom left"), ("top right", "bottom right"),
+    ),
+    "tshirt": (("left shoulder", "right shoulder"), ("left hem", "right hem")),
+    "trousers": (("left waist", "right waist"), ("left leg outer", "right leg outer")),
+    "skirt": (("left waist", "right waist"), ("left hem", "right hem")),
+}  # fmt: skip
+
 # Parts that stick out of the body (sleeves): fractions such as "a third" are measured on the body.
 APPENDAGES: dict[str, tuple[str, ...]] = {"tshirt": ("left sleeve", "right sleeve")}
 

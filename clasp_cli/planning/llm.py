@@ -25,7 +25,7 @@ from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, default_primitives
 from clasp_cli.dsl.scene import RECEPTACLES, SceneSpec
 from clasp_cli.dsl.task_library import TaskLibrary, default_tasks
 from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
-from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult
+from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult, ReplanRequest
 from clasp_cli.planning.gbnf import plan_gbnf
 from clasp_cli.planning.intent import parse_instruction
 from clasp_cli.planning.prompt import (
@@ -198,6 +198,7 @@ class LLMPlanner:
         keypoints: KeypointSet | None = None,
         task_library: TaskLibrary | None = None,
         scene: SceneSpec | None = None,
+        progress: str | None = None,
     ) -> PlanResult:
         started = time.perf_counter()
         record = PlanRecord(planner=self.name, instruction=instruction)
@@ -213,7 +214,7 @@ class LLMPlanner:
         }
         try:
             result = self._plan(
-                instruction, garment, keypoints, task_library or default_tasks(), scene, record
+                instruction, garment, keypoints, task_library or default_tasks(), scene, record, progress
             )
         except PlanningError as exc:
             record.ok, record.error = False, exc.message
@@ -224,7 +225,21 @@ class LLMPlanner:
         record.latency_s = _since(started)
         return result
 
-    def _plan(self, instruction, garment, keypoints, library, scene, record: PlanRecord) -> PlanResult:
+    def replan(self, request: ReplanRequest) -> PlanResult:
+        """The rest of the task: the prompt also gets the cycles done, their measures and the keypoints
+        observed now."""
+        return self.plan(
+            request.instruction,
+            request.garment,
+            request.observation.keypoints,
+            None,
+            request.scene,
+            progress=request.progress_text(),
+        )
+
+    def _plan(
+        self, instruction, garment, keypoints, library, scene, record: PlanRecord, progress=None
+    ) -> PlanResult:
         if not self.model:
             raise PlanningError("no model given", "pass --model or set CLASP_LLM_MODEL")
         if keypoints is not None and garment is not None and keypoints.garment != garment:
@@ -252,7 +267,7 @@ class LLMPlanner:
             raise PlanningError("no keypoint is visible: there is nothing to grasp")
         examples = choose_examples(library.seen(), intent.family, garment, self.examples)
         ctx = PromptContext(
-            garment, descriptors, scene.receptacles() if scene else (), primitives, examples, form
+            garment, descriptors, scene.receptacles() if scene else (), primitives, examples, form, progress
         )
         messages = build_messages(instruction, ctx)
         record.messages = messages

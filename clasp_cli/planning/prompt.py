@@ -46,6 +46,7 @@ class PromptContext:
     library: PrimitiveLibrary
     examples: list[LoadedTask]
     form: Literal["text", "json"] = "text"  # json: the YAML plan form as a JSON object (--constrain json)
+    progress: str | None = None  # closed loop: what has been done and measured so far (replanning)
 
 
 def primitive_line(spec: PrimitiveSpec) -> str:
@@ -98,6 +99,9 @@ def user_prompt(instruction: str, ctx: PromptContext) -> str:
     if ctx.receptacles:
         lines.append("Receptacles: " + ", ".join(ctx.receptacles))
     lines.append(f"Instruction: {instruction}")
+    if ctx.progress:
+        lines.append(ctx.progress)
+        lines.append("Plan only the remaining steps, from the garment as it lies now.")
     return "\n".join(lines)
 
 

@@ -16,6 +16,9 @@ class Grounding:
 
     points: dict[str, np.ndarray]
     scene: SceneSpec
+    # The garment's estimated flat layout (descriptor -> x, y in metres, any frame): what stretch and lay
+    # read for the held edge's flat length (clasp_cli/loop/flat_estimate.py). None: not estimated.
+    flat: dict[str, np.ndarray] | None = None
 
     def point(self, arg) -> np.ndarray:
         if isinstance(arg, KeypointArg):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from clasp_cli.dsl.models import Step
-from clasp_cli.primitives import grasp, moveto, press, pull, release, rotate
+from clasp_cli.primitives import grasp, lay, moveto, press, pull, release, rotate, stretch
 from clasp_cli.primitives.base import ExpandContext, Phase, PrimitiveError
 
 Expander = Callable[[Step, ExpandContext], list[Phase]]
@@ -17,6 +17,8 @@ IMPLEMENTATIONS: dict[str, Expander] = {
     "release": release.expand,
     "rotate": rotate.expand,
     "pull": pull.expand,
+    "stretch": stretch.expand,
+    "lay": lay.expand,
 }
 
 

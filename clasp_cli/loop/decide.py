@@ -1,0 +1,78 @@
+"""The loop's decision after each cycle: go on, correct, retry, replan or stop, under a LoopPolicy.
+
+Every rule is bounded (the cycle budget, the no-progress patience, the correction and retry budgets),
+so an episode always ends.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from clasp_cli.dsl.loop_policy import LoopPolicy
+from clasp_cli.loop.measures import CycleMeasure
+
+Action = Literal["go_on", "correct", "retry", "replan", "stop"]
+
+
+@dataclass(frozen=True)
+class Decision:
+    action: Action
+    why: str
+    target: str | None = None  # correct: the held label whose target was missed
+
+
+@dataclass
+class LoopState:
+    """What the loop has done so far (counts only; the cycle records live in the episode's result)."""
+
+    cycles: int = 0
+    corrections: int = 0
+    retries: int = 0
+    stalled: int = 0  # until_done: cycles in a row without progress
+    best_coverage: float = 0.0
+
+
+def decide(
+    policy: LoopPolicy,
+    state: LoopState,
+    measure: CycleMeasure | None,
+    cycles_left: int,
+    grasp_failed: bool = False,
+) -> Decision:
+    """The next action. `measure` is None when the cycle did not run to its end (`grasp_failed`)."""
+    if state.cycles >= policy.max_cycles:
+        return Decision("stop", f"cycle budget spent ({policy.max_cycles})")
+    if grasp_failed:
+        if state.retries < policy.max_retries:
+            return Decision("retry", "the grasp found no cloth: observe again and repeat the cycle")
+        return Decision("stop", f"the grasp found no cloth after {policy.max_retries} retries")
+    assert measure is not None
+    if policy.mode == "until_done":
+        if measure.coverage >= policy.target_coverage:
+            return Decision(
+                "stop", f"estimated coverage {measure.coverage:.2f} reached {policy.target_coverage:.2f}"
+            )
+        if state.stalled >= policy.patience:
+            return Decision(
+                "stop", f"no progress in {state.stalled} cycles (gain < {policy.min_progress:.2f})"
+            )
+        return Decision("replan", f"estimated coverage {measure.coverage:.2f}: plan the next cycle")
+    miss = measure.worst_miss(policy.target_tolerance)
+    if miss is not None and policy.correct_misses and state.corrections < policy.max_corrections:
+        label, error = miss
+        return Decision("correct", f'"{label}" ended {error * 100:.1f} cm from its target', target=label)
+    if cycles_left == 0:
+        return Decision("stop", "the plan is done")
+    if miss is not None:
+        return Decision("go_on", f'"{miss[0]}" ended {miss[1] * 100:.1f} cm from its target (not corrected)')
+    return Decision("go_on", "the cycle reached its targets" if measure.target_errors else "cycle done")
+
+
+def note_progress(policy: LoopPolicy, state: LoopState, measure: CycleMeasure) -> None:
+    """Update the no-progress count after a measured cycle."""
+    if measure.coverage > state.best_coverage + policy.min_progress:
+        state.stalled = 0
+    else:
+        state.stalled += 1
+    state.best_coverage = max(state.best_coverage, measure.coverage)

@@ -1,0 +1,226 @@
+"""The closed loop of an episode: cycle by cycle, observe, measure, decide (docs/loop.md).
+
+It reads the scene only through the observer (depth and keypoints) and drives it only through the
+executor; simulator particles are never read here, so the same loop runs a real robot.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from clasp_cli.dsl.checker import CheckContext, check_plan
+from clasp_cli.dsl.loop_policy import LoopPolicy
+from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, Step
+from clasp_cli.dsl.plan_text import step_text
+from clasp_cli.dsl.primitive_spec import default_primitives
+from clasp_cli.loop.cycles import split_cycles
+from clasp_cli.loop.decide import Decision, LoopState, decide, note_progress
+from clasp_cli.loop.flat_estimate import FlatEstimate
+from clasp_cli.loop.measures import CycleMeasure, measure_cycle
+from clasp_cli.observation import Observation
+
+
+class ClosedLoop:
+    def __init__(self, spec, policy: LoopPolicy, scene, observer, executor, estimate: FlatEstimate, clock,
+                 on_step=None, on_cycle=None):  # fmt: skip
+        self.spec, self.policy, self.scene, self.observer = spec, policy, scene, observer
+        self.executor, self.estimate, self.clock = executor, estimate, clock
+        self.on_step, self.on_cycle = on_step, on_cycle
+        self.task = spec.task.task
+        self.library = default_primitives()
+        self.records: list[dict[str, Any]] = []
+        self.state = LoopState()
+        self.stop_reason = ""
+        self._planner = None
+
+    # ----- the loop -------------------------------------------------------------------------------
+    def run(self, plan: Plan, observation: Observation) -> str:
+        """Execute until the policy stops; returns why execution failed ('' when it did not)."""
+        from clasp_cli.execution import ExecutionFailed, GraspFailed
+        from clasp_cli.primitives import PrimitiveError
+
+        queue = [(c, "plan") for c in split_cycles(plan.steps, self.library)]
+        coverage = self.estimate.coverage(observation)
+        self.state.best_coverage = coverage
+        while queue:
+            steps, kind = queue.pop(0)
+            started, sim_before = time.perf_counter(), self.executor.sim_steps
+            try:
+                targets = self._play(steps, observation)
+            except GraspFailed as exc:
+                self._let_go()
+                observation = self._observe()
+                decision = decide(self.policy, self.state, None, len(queue), grasp_failed=True)
+                self._record(kind, steps, None, decision, started, sim_before, error=str(exc))
+                if decision.action == "retry":
+                    self.state.retries += 1
+                    queue.insert(0, (steps, "retry"))
+                    continue
+                return f"cycle {self.state.cycles}: {exc}"
+            except (PrimitiveError, ExecutionFailed) as exc:
+                self._record(kind, steps, None, Decision("stop", "execution failed"), started, sim_before,
+                             error=str(exc))  # fmt: skip
+                return f"cycle {self.state.cycles} ({kind}): {exc}"
+            observation = self._observe()
+            new_coverage = self.estimate.coverage(observation)
+            measure = measure_cycle(coverage, observation, new_coverage, targets)
+            coverage = new_coverage
+            note_progress(self.policy, self.state, measure)
+            decision = decide(self.policy, self.state, measure, len(queue))
+            if decision.action == "stop" and self.policy.mode == "until_done" and queue:
+                queue = []  # the goal is met (or progress stalled): the rest of the plan is not needed
+            self._record(kind, steps, measure, decision, started, sim_before, observation=observation)
+            if decision.action == "stop":
+                self.stop_reason = decision.why
+                break
+            if decision.action == "correct":
+                self.state.corrections += 1
+                queue.insert(0, (self._correction(decision, targets, observation), "correction"))
+            elif not queue and self.policy.mode == "until_done":
+                next_steps = self._replan(observation)
+                if not next_steps:
+                    self.stop_reason = "the planner has nothing more to do"
+                    break
+                queue.append((next_steps, "replan"))
+        else:
+            self.stop_reason = self.stop_reason or "the plan is done"
+        return ""
+
+    # ----- one cycle ------------------------------------------------------------------------------
+    def _play(self, steps: list[Step], observation: Observation) -> dict[str, np.ndarray]:
+        """Play a cycle grounded on `observation`; returns the keypoint targets its moveto steps aimed at
+        (held label -> world point), for measuring."""
+        from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
+
+        self.state.cycles += 1
+        grounding = Grounding(observation.points, self.task.scene, flat=self.estimate.layout())
+        if getattr(self, "_target_grounding", None) is not None:
+            target_grounding, self._target_grounding = self._target_grounding, None
+        else:
+            target_grounding = grounding
+        arm_state = ArmState(
+            positions={a: np.array(p, dtype=float) for a, p in self.scene.gripper_positions().items()}
+        )
+        targets: dict[str, np.ndarray] = {}
+        for index, step in enumerate(steps):
+            if self.on_step is not None:
+                self.on_step(index, len(steps), step)
+            use = grounding
+            if step.primitive == "moveto":
+                use = target_grounding
+                for label, arg in zip(list(arm_state.held.values()), step.args, strict=False):
+                    if isinstance(arg, KeypointArg | BetweenArg):
+                        targets[label] = use.point(arg)
+            phases = expand_step(step, ExpandContext(self.library[step.primitive], use, arm_state))
+            self.executor.play(phases)
+        self._released_at = {a: p.copy() for a, p in arm_state.positions.items()}
+        return targets
+
+    def _observe(self) -> Observation:
+        with self.clock.stage("observe"):
+            observation = self.observer.observe(self.scene)
+        self.estimate.update(observation)
+        return observation
+
+    def _let_go(self) -> None:
+        from clasp_cli.primitives import HOME
+
+        for arm in ("left", "right"):
+            self.scene.release(arm)
+        self.scene.set_gripper_positions({arm: p.copy() for arm, p in HOME.items()})
+
+    # ----- corrections and replanning -------------------------------------------------------------
+    def _correction(self, decision: Decision, targets, observation: Observation) -> list[Step]:
+        """Pick the missed point up again where it now lies and carry it to its target.
+
+        The point is the visible keypoint nearest to where its gripper let go; the target keeps the
+        position grounded before the missed cycle (it lies under the moved cloth now)."""
+        from clasp_cli.primitives import Grounding
+
+        target = targets[decision.target]
+        where = min(self._released_at.values(), key=lambda p: float(np.linalg.norm(p[:2] - target[:2])))
+        seen = [n for n in observation.visible() if n in observation.points] or list(observation.points)
+        name = min(seen, key=lambda n: float(np.linalg.norm(observation.points[n][:2] - where[:2])))
+        goal = "correction target"
+        self._target_grounding = Grounding({goal: np.asarray(target, float)}, self.task.scene)
+        return [
+            Step(primitive="grasp", args=[KeypointArg(name=name)]),
+            Step(primitive="moveto", args=[KeypointArg(name=goal)]),
+            Step(primitive="release", args=[]),
+        ]
+
+    def _replan(self, observation: Observation) -> list[Step]:
+        from clasp_cli.planning import PlanningError, make_planner
+        from clasp_cli.planning.base import ReplanRequest
+
+        if self._planner is None:
+            options = dict(self.spec.planner_options)
+            if self.spec.planner == "embedded":
+                options.setdefault("camera_width_m", observation.table_width_m)
+            self._planner = make_planner(self.spec.planner, **options)
+        request = ReplanRequest(
+            self.spec.instruction, self.task.garment, self.task.family, observation, self.task.scene,
+            history=self.records,
+        )  # fmt: skip
+        with self.clock.stage("plan"):
+            try:
+                plan = self._planner.replan(request).plan
+            except PlanningError as exc:
+                self.stop_reason = f"replanning failed: {exc.message}"
+                return []
+        context = CheckContext(scene=self.task.scene, keypoints=observation.keypoints)
+        errors = [d for d in check_plan(plan, context) if d.is_error]
+        if errors:
+            self.stop_reason = f"the replanned cycle does not validate: {errors[0].message}"
+            return []
+        return plan.steps
+
+    # ----- records --------------------------------------------------------------------------------
+    def _record(self, kind, steps, measure: CycleMeasure | None, decision: Decision, started, sim_before,
+                observation: Observation | None = None, error: str | None = None) -> None:  # fmt: skip
+        grasp = next((s for s in steps if s.primitive == "grasp"), None)
+        record: dict[str, Any] = {
+            "cycle": len(self.records) + 1,
+            "kind": kind,
+            "steps": "; ".join(step_text(s) for s in steps),
+            "grasped": [a.label for a in grasp.args] if grasp else [],
+            "measure": measure.to_dict() if measure else None,
+            "decision": {"action": decision.action, "why": decision.why},
+            "sim_steps": self.executor.sim_steps - sim_before,
+            "wall_s": round(time.perf_counter() - started, 3),
+        }
+        if observation is not None:
+            record["observed"] = {
+                "visible": observation.visible(),
+                "area_m2": round(observation.covered_area(), 5),
+                "reference_area_m2": round(self.estimate.reference_area(), 5),
+            }
+        if error:
+            record["error"] = error
+        if self.spec.audit_coverage:
+            record["true_coverage"] = _true_coverage(self.scene)  # analysis only: never decided on
+        self.records.append(record)
+        if self.on_cycle is not None:
+            self.on_cycle(record)
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "mode": self.policy.mode,
+            "cycles": self.state.cycles,
+            "corrections": self.state.corrections,
+            "retries": self.state.retries,
+            "stopped": self.stop_reason,
+            "policy": self.policy.model_dump(),
+        }
+
+
+def _true_coverage(scene) -> float:
+    """The simulator's particle coverage (the success criterion's number), for auditing the estimate."""
+    from clasp_cli.metrics.coverage import normalized_coverage, particle_radius_for
+
+    flat = scene.garment.vertices.copy()
+    flat[:, 2] = scene.rest_height
+    return round(normalized_coverage(scene.node_positions(), flat, particle_radius_for(flat)), 4)

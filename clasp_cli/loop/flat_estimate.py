@@ -1,0 +1,83 @@
+"""The garment's flat size, estimated from observations: what lay-out motions and coverage refer to.
+
+A real robot does not know the instance's flat size; it knows the category's typical layout (the
+nominal layout of clasp_cli/planning/layout.py) and what its camera has seen. Each observation with
+enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
+garment's two axes says how large the garment is at least (a pile is smaller than flat, never larger:
+cloth barely stretches), so the estimate keeps the largest well-fitting scale seen so far, starting from
+a prior below the typical size. The reference area for the coverage estimate is the larger of that
+layout's outline area times the category's ratio of garment area to keypoint-outline area (measured on
+the train meshes; tests/test_loop.py checks it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from clasp_cli.observation import Observation
+
+PRIOR_SCALE = 0.85  # of the nominal size, before any good fit: variants run 0.65-1.3 of it per axis
+SCALE_RANGE = (0.5, 1.6)
+MAX_FIT_RESIDUAL = 0.12  # RMS residual of an accepted fit, as a fraction of the fitted garment's size
+MIN_POINTS = 4
+# Garment area / area of the polygon through its outline keypoints, mean over the 40 train meshes
+# (std 0.000 / 0.016 / 0.025 / 0.006): sleeves and curved hems stick out of the keypoint polygon.
+AREA_FACTOR = {"towel": 1.0, "tshirt": 1.093, "trousers": 1.024, "skirt": 1.008}
+
+
+def _polygon_area(xy: np.ndarray) -> float:
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+@dataclass
+class FlatEstimate:
+    garment: str
+    scale: np.ndarray = field(default_factory=lambda: np.full(2, PRIOR_SCALE))  # per garment axis
+    largest_area: float = 0.0  # m^2, the largest garment footprint observed
+    fits: int = 0  # observations whose fit was accepted
+
+    def __post_init__(self) -> None:
+        from clasp_cli.planning.layout import OUTLINE, Layout
+
+        nominal = Layout.nominal(self.garment).points
+        self._names = list(nominal)
+        self._nominal = np.array([nominal[n] for n in self._names])  # metres, x right, y down
+        self._outline = np.array([nominal[n] for n in OUTLINE[self.garment]])
+
+    def update(self, observation: Observation, exclude: np.ndarray | None = None) -> None:
+        self.largest_area = max(self.largest_area, observation.covered_area(exclude))
+        seen = [n for n in observation.visible() if n in observation.points and n in self._names]
+        if len(seen) < MIN_POINTS:
+            return
+        src = np.array([self._nominal[self._names.index(n)] for n in seen])
+        dst = np.array([np.asarray(observation.points[n], float)[:2] for n in seen])
+        design = np.hstack([src, np.ones((len(src), 1))])
+        coeffs, _, rank, _ = np.linalg.lstsq(design, dst, rcond=None)
+        if rank < 3:
+            return
+        linear = coeffs[:2]  # rows: images of the nominal x and y unit vectors
+        scale = np.linalg.norm(linear, axis=1)
+        size = float(np.mean(scale * np.ptp(self._nominal, axis=0)))
+        residual = float(np.sqrt(np.mean(np.sum((design @ coeffs - dst) ** 2, axis=1))))
+        if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
+            return
+        self.fits += 1
+        self.scale = np.clip(np.maximum(self.scale, scale), *SCALE_RANGE)
+
+    def layout(self) -> dict[str, np.ndarray]:
+        """Estimated flat keypoint positions (m, garment frame: x right, y down)."""
+        return {n: p * self.scale for n, p in zip(self._names, self._nominal, strict=True)}
+
+    def reference_area(self) -> float:
+        """The estimated flat area (m^2): the scaled outline's area times the category's area factor, or
+        the largest area seen if that is larger (then the scale is certainly an underestimate)."""
+        template = _polygon_area(self._outline * self.scale) * AREA_FACTOR[self.garment]
+        return max(template, self.largest_area)
+
+    def coverage(self, observation: Observation, exclude: np.ndarray | None = None) -> float:
+        """Estimated coverage: the observed garment area over the reference area."""
+        reference = self.reference_area()
+        return observation.covered_area(exclude) / reference if reference > 0 else 0.0
