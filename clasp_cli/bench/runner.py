@@ -19,6 +19,8 @@ class TrialConfig:
     keypoints: str = "oracle"
     planner: str = "embedded"
     planner_options: dict[str, Any] = field(default_factory=dict)
+    open_loop: bool = False  # the paper's execution instead of the closed loop
+    max_cycles: int | None = None  # closed loop: override the families' cycle budgets
 
 
 def run_trial(trial: Trial, config: TrialConfig) -> dict:
@@ -38,6 +40,8 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             keypoints=config.keypoints,
             planner=config.planner,
             planner_options=dict(config.planner_options),
+            open_loop=config.open_loop,
+            max_cycles=config.max_cycles,
         )
         result = run_episode(spec)
         episode = result.record()
@@ -49,6 +53,8 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             timings=episode["timings"],
             sim_steps=result.sim_steps,
             plan=result.plan_text,
+            loop=episode["loop"],
+            cycles=episode["cycles"],
         )
     except BaseException as exc:  # noqa: BLE001 - a trial must never stop the bench
         if isinstance(exc, KeyboardInterrupt):

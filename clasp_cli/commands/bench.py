@@ -32,6 +32,12 @@ def bench(
     seed: int = typer.Option(
         0, "--seed", help="Base seed: trial seeds derive from it, the task and the index."
     ),
+    open_loop: bool = typer.Option(
+        False, "--open-loop", help="Execute each plan whole, as the paper does (no observing between cycles)."
+    ),
+    max_cycles: int | None = typer.Option(
+        None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles an episode may run."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Run each task for N trials with distinct seeds and garment instances (test instances for
@@ -66,7 +72,13 @@ def bench(
     if not selected:
         raise fail(f"no task matches {tasks!r}", "see `clasp tasks list`", code=EXIT_USAGE)
     options = {k: v for k, v in {"model": model, "llm_url": llm_url}.items() if v is not None}
-    config = TrialConfig(keypoints=keypoints, planner=planner, planner_options=options)
+    config = TrialConfig(
+        keypoints=keypoints,
+        planner=planner,
+        planner_options=options,
+        open_loop=open_loop,
+        max_cycles=max_cycles,
+    )
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,

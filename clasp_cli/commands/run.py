@@ -12,6 +12,7 @@ from clasp_cli.commands._common import (
     EXIT_TASK_FAILED,
     EXIT_USAGE,
     console,
+    err_console,
     fail,
     fail_dsl,
     lookup_task,
@@ -73,6 +74,12 @@ def run(
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Record an animated GIF of the episode."),
     resolution: float | None = typer.Option(
         None, "--resolution", help="Cloth node spacing in cm (default 2.5; coarser is faster, e.g. 4)."
+    ),
+    open_loop: bool = typer.Option(
+        False, "--open-loop", help="Execute the plan whole, as the paper does (no observing between cycles)."
+    ),
+    max_cycles: int | None = typer.Option(
+        None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles (default: the task's)."
     ),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
 ) -> None:
@@ -137,6 +144,8 @@ def run(
         plan=plan,
         record_frames=gif,
         resolution=None if resolution is None else resolution / 100,
+        open_loop=open_loop,
+        max_cycles=max_cycles,
     )
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -151,17 +160,33 @@ def run(
     ) as progress:
         bar = progress.add_task(f"{loaded.task.id}: observing and planning", total=None)
 
+        cycle = {"n": 1, "last": ""}
+
         def on_step(index, total, step):
             from clasp_cli.dsl.plan_text import step_text
 
+            where = "" if open_loop else f"cycle {cycle['n']}{cycle['last']}, "
             progress.update(
-                bar, total=total, completed=index, description=f"step {index + 1}/{total}: {step_text(step)}"
+                bar,
+                total=total,
+                completed=index,
+                description=f"{where}step {index + 1}/{total}: {step_text(step)}",
+            )
+
+        def on_cycle(record):
+            measure = record.get("measure") or {}
+            cycle["n"] = record["cycle"] + 1
+            cycle["last"] = f" (last: coverage ~{measure['coverage']:.2f})" if "coverage" in measure else ""
+            err_console.print(
+                f"cycle {record['cycle']} ({record['kind']}): {record['steps']} -> "
+                f"{record['decision']['action']}: {record['decision']['why']}",
+                highlight=False,
             )
 
         from clasp_cli.garments import GarmentError
 
         try:
-            result = run_episode(spec, on_step=on_step)
+            result = run_episode(spec, on_step=on_step, on_cycle=None if as_json else on_cycle)
         except DslError as exc:
             raise fail_dsl(exc) from None
         except GarmentError as exc:

@@ -30,7 +30,7 @@ class LoopState:
     corrections: int = 0
     retries: int = 0
     stalled: int = 0  # until_done: cycles in a row without progress
-    best_coverage: float = 0.0
+    best_area: float = 0.0  # m^2, the largest garment footprint observed
 
 
 def decide(
@@ -62,17 +62,19 @@ def decide(
     if miss is not None and policy.correct_misses and state.corrections < policy.max_corrections:
         label, error = miss
         return Decision("correct", f'"{label}" ended {error * 100:.1f} cm from its target', target=label)
+    missed = f'"{miss[0]}" ended {miss[1] * 100:.1f} cm from its target (not corrected)' if miss else ""
     if cycles_left == 0:
-        return Decision("stop", "the plan is done")
+        return Decision("stop", "the plan is done" + (f"; {missed}" if missed else ""))
     if miss is not None:
-        return Decision("go_on", f'"{miss[0]}" ended {miss[1] * 100:.1f} cm from its target (not corrected)')
+        return Decision("go_on", missed)
     return Decision("go_on", "the cycle reached its targets" if measure.target_errors else "cycle done")
 
 
-def note_progress(policy: LoopPolicy, state: LoopState, measure: CycleMeasure) -> None:
-    """Update the no-progress count after a measured cycle."""
-    if measure.coverage > state.best_coverage + policy.min_progress:
+def note_progress(policy: LoopPolicy, state: LoopState, area: float, reference_area: float) -> None:
+    """Update the no-progress count after a measured cycle: progress is a footprint larger than any
+    before by at least min_progress of the estimated flat area."""
+    if area > state.best_area + policy.min_progress * reference_area:
         state.stalled = 0
     else:
         state.stalled += 1
-    state.best_coverage = max(state.best_coverage, measure.coverage)
+    state.best_area = max(state.best_area, area)

@@ -43,8 +43,7 @@ class ClosedLoop:
         from clasp_cli.primitives import PrimitiveError
 
         queue = [(c, "plan") for c in split_cycles(plan.steps, self.library)]
-        coverage = self.estimate.coverage(observation)
-        self.state.best_coverage = coverage
+        self.state.best_area = observation.covered_area()
         while queue:
             steps, kind = queue.pop(0)
             started, sim_before = time.perf_counter(), self.executor.sim_steps
@@ -64,11 +63,10 @@ class ClosedLoop:
                 self._record(kind, steps, None, Decision("stop", "execution failed"), started, sim_before,
                              error=str(exc))  # fmt: skip
                 return f"cycle {self.state.cycles} ({kind}): {exc}"
-            observation = self._observe()
-            new_coverage = self.estimate.coverage(observation)
-            measure = measure_cycle(coverage, observation, new_coverage, targets)
-            coverage = new_coverage
-            note_progress(self.policy, self.state, measure)
+            before, observation = observation, self._observe()
+            reference = self.estimate.reference_area()
+            measure = measure_cycle(before, observation, reference, targets)
+            note_progress(self.policy, self.state, observation.covered_area(), reference)
             decision = decide(self.policy, self.state, measure, len(queue))
             if decision.action == "stop" and self.policy.mode == "until_done" and queue:
                 queue = []  # the goal is met (or progress stalled): the rest of the plan is not needed
@@ -91,8 +89,8 @@ class ClosedLoop:
 
     # ----- one cycle ------------------------------------------------------------------------------
     def _play(self, steps: list[Step], observation: Observation) -> dict[str, np.ndarray]:
-        """Play a cycle grounded on `observation`; returns the keypoint targets its moveto steps aimed at
-        (held label -> world point), for measuring."""
+        """Play a cycle grounded on `observation`; returns, for measuring, the keypoint targets its moveto
+        steps aimed at and where each gripper opened (held label -> (target, opened at))."""
         from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
 
         self.state.cycles += 1
@@ -105,6 +103,7 @@ class ClosedLoop:
             positions={a: np.array(p, dtype=float) for a, p in self.scene.gripper_positions().items()}
         )
         targets: dict[str, np.ndarray] = {}
+        opened: dict[str, np.ndarray] = {}  # held label -> where its gripper opened
         for index, step in enumerate(steps):
             if self.on_step is not None:
                 self.on_step(index, len(steps), step)
@@ -114,10 +113,13 @@ class ClosedLoop:
                 for label, arg in zip(list(arm_state.held.values()), step.args, strict=False):
                     if isinstance(arg, KeypointArg | BetweenArg):
                         targets[label] = use.point(arg)
+            held_before = dict(arm_state.held)
             phases = expand_step(step, ExpandContext(self.library[step.primitive], use, arm_state))
+            for arm, label in held_before.items():
+                if arm not in arm_state.held:
+                    opened[label] = arm_state.positions[arm].copy()
             self.executor.play(phases)
-        self._released_at = {a: p.copy() for a, p in arm_state.positions.items()}
-        return targets
+        return {label: (target, opened[label]) for label, target in targets.items() if label in opened}
 
     def _observe(self) -> Observation:
         with self.clock.stage("observe"):
@@ -140,8 +142,7 @@ class ClosedLoop:
         position grounded before the missed cycle (it lies under the moved cloth now)."""
         from clasp_cli.primitives import Grounding
 
-        target = targets[decision.target]
-        where = min(self._released_at.values(), key=lambda p: float(np.linalg.norm(p[:2] - target[:2])))
+        target, where = targets[decision.target]
         seen = [n for n in observation.visible() if n in observation.points] or list(observation.points)
         name = min(seen, key=lambda n: float(np.linalg.norm(observation.points[n][:2] - where[:2])))
         goal = "correction target"

@@ -4,10 +4,10 @@ A real robot does not know the instance's flat size; it knows the category's typ
 nominal layout of clasp_cli/planning/layout.py) and what its camera has seen. Each observation with
 enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
 garment's two axes says how large the garment is at least (a pile is smaller than flat, never larger:
-cloth barely stretches), so the estimate keeps the largest well-fitting scale seen so far, starting from
-a prior below the typical size. The reference area for the coverage estimate is the larger of that
-layout's outline area times the category's ratio of garment area to keypoint-outline area (measured on
-the train meshes; tests/test_loop.py checks it).
+cloth barely stretches), so the estimate keeps the largest well-fitting scale seen so far; before any
+fit is accepted it is the category's typical size (the prior). The reference area for the coverage
+estimate is that layout's outline area times the category's ratio of garment area to keypoint-outline
+area (measured on the train meshes; tests/test_loop.py checks it).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import numpy as np
 
 from clasp_cli.observation import Observation
 
-PRIOR_SCALE = 0.85  # of the nominal size, before any good fit: variants run 0.65-1.3 of it per axis
+PRIOR_SCALE = 1.0  # of the nominal size, before any good fit: variants run 0.65-1.3 of it per axis
 SCALE_RANGE = (0.5, 1.6)
 MAX_FIT_RESIDUAL = 0.12  # RMS residual of an accepted fit, as a fraction of the fitted garment's size
 MIN_POINTS = 4
@@ -64,18 +64,20 @@ class FlatEstimate:
         residual = float(np.sqrt(np.mean(np.sum((design @ coeffs - dst) ** 2, axis=1))))
         if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
             return
+        scale = np.clip(scale, *SCALE_RANGE)
+        self.scale = scale if self.fits == 0 else np.maximum(self.scale, scale)  # a fit replaces the prior
         self.fits += 1
-        self.scale = np.clip(np.maximum(self.scale, scale), *SCALE_RANGE)
 
     def layout(self) -> dict[str, np.ndarray]:
         """Estimated flat keypoint positions (m, garment frame: x right, y down)."""
         return {n: p * self.scale for n, p in zip(self._names, self._nominal, strict=True)}
 
     def reference_area(self) -> float:
-        """The estimated flat area (m^2): the scaled outline's area times the category's area factor, or
-        the largest area seen if that is larger (then the scale is certainly an underestimate)."""
-        template = _polygon_area(self._outline * self.scale) * AREA_FACTOR[self.garment]
-        return max(template, self.largest_area)
+        """The estimated flat area (m^2): the scaled outline's area times the category's area factor.
+
+        Not the largest area seen: with that as the reference, every cycle that spreads the garment
+        further would read as fully flat, and the loop would stop at once."""
+        return _polygon_area(self._outline * self.scale) * AREA_FACTOR[self.garment]
 
     def coverage(self, observation: Observation, exclude: np.ndarray | None = None) -> float:
         """Estimated coverage: the observed garment area over the reference area."""

@@ -1,11 +1,11 @@
 """What a cycle did, measured from observations only (the depth image, its mask, the keypoints).
 
 - `coverage`: the garment's observed footprint over its estimated flat area (flat_estimate.py);
-  `progress` is its change over the cycle.
+  `progress` is the footprint's change over the cycle, over the same (current) estimated flat area, so
+  that a better size estimate is not mistaken for progress.
 - `target_errors`: for each point a `moveto` carried to a keypoint target, the distance from the
-  target (grounded before the cycle) to the nearest visible keypoint after it. The nearest *any*
-  keypoint, not the one of the same name: a towel's corner names follow the image, so a folded corner
-  is renamed by where it now lies.
+  target (grounded before the cycle) to where the carried point now lies (`carried_point`). By
+  position, not by name: a towel's corner names follow the image, so a folded corner is renamed.
 Hanging and placing cycles carry the garment to a receptacle: their targets are not keypoints and are
 not measured yet (the mask would have to tell the garment from the hanger and the box).
 """
@@ -37,24 +37,49 @@ class CycleMeasure:
         return out
 
 
-def target_error(observation: Observation, target: np.ndarray) -> float:
-    seen = [
-        np.asarray(observation.points[n], float)[:2] for n in observation.visible() if n in observation.points
+UNMOVED = 0.01  # m: a keypoint this close to where the same name lay before the cycle did not move
+
+
+def carried_point(before: Observation, after: Observation, released: np.ndarray) -> np.ndarray | None:
+    """Where the point let go at `released` now lies (None when no keypoint is visible).
+
+    The visible keypoint nearest to where the gripper opened, skipping keypoints still where the same
+    name lay before the cycle (the target itself, left uncovered by a short fold, is one), unless every
+    visible keypoint is such (a towel's corners are renamed by position, so a perfect fold looks so).
+    """
+    visible = [n for n in after.visible() if n in after.points]
+    moved = [
+        n
+        for n in visible
+        if n not in before.points
+        or np.linalg.norm(np.asarray(after.points[n], float)[:2] - np.asarray(before.points[n], float)[:2])
+        > UNMOVED
     ]
-    if not seen:
-        return float("inf")
-    return float(np.min(np.linalg.norm(np.array(seen) - np.asarray(target, float)[:2], axis=1)))
+    names = moved or visible
+    if not names:
+        return None
+    points = np.array([np.asarray(after.points[n], float)[:2] for n in names])
+    return points[int(np.argmin(np.linalg.norm(points - np.asarray(released, float)[:2], axis=1)))]
+
+
+def target_error(before: Observation, after: Observation, target, released) -> float:
+    point = carried_point(before, after, released)
+    return float("inf") if point is None else float(np.linalg.norm(point - np.asarray(target, float)[:2]))
 
 
 def measure_cycle(
-    before: float,
+    before: Observation,
     after: Observation,
-    coverage: float,
-    targets: dict[str, np.ndarray],
+    reference_area: float,
+    targets: dict[str, tuple[np.ndarray, np.ndarray]],
 ) -> CycleMeasure:
-    errors = {label: target_error(after, point) for label, point in targets.items()}
+    """`targets`: held label -> (target point, where its gripper opened)."""
+    errors = {
+        label: target_error(before, after, target, released) for label, (target, released) in targets.items()
+    }
+    area = after.covered_area()
     return CycleMeasure(
-        coverage=coverage,
-        progress=coverage - before,
+        coverage=area / reference_area,
+        progress=(area - before.covered_area()) / reference_area,
         target_errors=errors,
     )

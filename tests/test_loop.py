@@ -1,0 +1,193 @@
+"""The closed loop on a kinematic towel: it measures every cycle, corrects misses, retries failed grasps,
+stops without progress or at its budget, records every cycle, and never reads particle state."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from loop_scene import towel
+
+from clasp_cli.dsl.loop_policy import LoopPolicy, policy_for
+from clasp_cli.dsl.plan_text import parse_plan_text
+from clasp_cli.dsl.primitive_spec import default_primitives
+from clasp_cli.dsl.task_library import default_tasks
+from clasp_cli.episode import EpisodeSpec, run_episode
+from clasp_cli.loop.cycles import split_cycles
+from clasp_cli.loop.decide import LoopState, decide
+from clasp_cli.loop.measures import CycleMeasure
+
+FOLD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
+
+
+def _task(task_id: str, **loop):
+    loaded = default_tasks()[task_id]
+    task = loaded.task.model_copy(update={"loop": LoopPolicy(**loop) if loop else None})
+    return dataclasses.replace(loaded, task=task)
+
+
+def _run(task_id, scene, plan=None, **loop):
+    loaded = _task(task_id, **loop)
+    events = scene.log
+    spec = EpisodeSpec(
+        task=loaded,
+        instruction=loaded.task.instructions[0],
+        plan=parse_plan_text(plan) if plan else None,
+        variant=0,
+        resolution=0.04,
+    )
+    result = run_episode(
+        spec, on_cycle=lambda record: events.append(("cycle", record["cycle"])), make_scene=scene.built
+    )
+    return result
+
+
+def test_a_plan_is_cut_into_grasp_to_release_cycles():
+    plan = parse_plan_text(FOLD + 'grasp("top right")\nmoveto("top left")\nrelease()\n')
+    cycles = split_cycles(plan.steps, default_primitives())
+    assert [[s.primitive for s in c] for c in cycles] == [["grasp", "moveto", "release"]] * 2
+
+
+def test_a_cycle_that_reaches_its_target_goes_on_without_correction():
+    result = _run("fold-towel", towel(), FOLD, correct_misses=True)
+    assert [c["kind"] for c in result.cycles] == ["plan"]
+    assert max(result.cycles[0]["measure"]["target_errors"].values()) < 0.01
+    assert result.loop["stopped"] == "the plan is done"
+
+
+def test_a_cycle_that_misses_its_target_is_corrected():
+    scene = towel(slip=np.array([0.0, 0.09, 0.0]))  # every release lands 9 cm off
+    result = _run("fold-towel", scene, FOLD, correct_misses=True, max_corrections=1)
+    kinds = [c["kind"] for c in result.cycles]
+    assert kinds == ["plan", "correction"]
+    assert result.cycles[0]["decision"]["action"] == "correct"
+    assert result.loop["corrections"] == 1  # the budget: the correction missed too, but no second one
+
+
+def test_misses_are_measured_but_not_corrected_where_the_policy_says_so():
+    result = _run("fold-towel", towel(slip=np.array([0.0, 0.09, 0.0])), FOLD)
+    assert [c["kind"] for c in result.cycles] == ["plan"]
+    assert "not corrected" in result.cycles[0]["decision"]["why"]
+
+
+def test_a_grasp_that_finds_no_cloth_is_retried_once():
+    result = _run("fold-towel", towel(failing_grasps=1), FOLD)
+    assert [c["kind"] for c in result.cycles] == ["plan", "retry"]
+    assert result.cycles[0]["decision"]["action"] == "retry" and "error" in result.cycles[0]
+    assert result.stage == "done"
+
+
+def test_flattening_without_progress_stops():
+    scene = towel(lay_out=0.0)  # the lay-out motions leave it as it is: folded in half
+    for corner, onto in (
+        ("top left", "top right"),
+        ("bottom left", "bottom right"),
+        ("left middle", "center"),
+    ):
+        scene.keypoints[corner] = scene.keypoints[onto] + [-0.02, 0.0, 0.0]
+    result = _run("flatten-towel", scene, max_cycles=20, patience=2)
+    assert result.loop["stopped"].startswith("no progress")
+    assert len(result.cycles) == 2  # patience 2: two cycles without gain, then stop
+    assert all(c["kind"] in ("plan", "replan") for c in result.cycles)
+
+
+def test_flattening_that_keeps_progressing_stops_at_the_cycle_budget():
+    scene = towel(scale=0.5, lay_out=0.03)  # a little more spread every cycle, never flat
+    result = _run("flatten-towel", scene, max_cycles=4, min_progress=0.0, target_coverage=1.5)
+    assert len(result.cycles) == 4 and result.loop["cycles"] == 4
+    assert result.loop["stopped"] == "cycle budget spent (4)"
+
+
+def test_result_record_lists_every_cycle_with_its_measure_and_decision():
+    scene = towel(scale=0.5, lay_out=0.03)
+    result = _run("flatten-towel", scene, max_cycles=3, min_progress=0.0, target_coverage=1.5)
+    record = result.record()
+    assert len(record["cycles"]) == record["loop"]["cycles"] == 3
+    for cycle in record["cycles"]:
+        assert cycle["steps"].startswith("grasp(") and "stretch()" in cycle["steps"]
+        assert {"coverage", "progress"} <= set(cycle["measure"])
+        assert cycle["decision"]["action"] in ("replan", "stop")
+        assert cycle["observed"]["area_m2"] > 0
+
+
+def test_the_loop_never_reads_particle_state():
+    scene = towel(scale=0.5, lay_out=0.03)
+    _run("flatten-towel", scene, max_cycles=3, min_progress=0.0, target_coverage=1.5)
+    last_cycle = max(i for i, e in enumerate(scene.log) if e[0] == "cycle")
+    reads = [i for i, e in enumerate(scene.log) if e[0] == "particles"]
+    assert reads, "the success criterion reads the particles at the end"
+    assert min(reads) > last_cycle
+
+
+def test_open_loop_runs_the_whole_plan_without_cycles():
+    loaded = _task("fold-towel")
+    scene = towel()
+    spec = EpisodeSpec(
+        task=loaded, instruction="x", plan=parse_plan_text(FOLD), open_loop=True, resolution=0.04
+    )
+    result = run_episode(spec, make_scene=scene.built)
+    assert result.cycles == [] and result.loop == {"mode": "open"}
+
+
+@pytest.mark.parametrize(
+    ("coverage", "stalled", "action"),
+    [(0.97, 0, "stop"), (0.7, 2, "stop"), (0.7, 1, "replan")],
+)
+def test_until_done_decisions(coverage, stalled, action):
+    policy = policy_for("flatten")
+    state = LoopState(cycles=1, stalled=stalled)
+    assert decide(policy, state, CycleMeasure(coverage, 0.0), cycles_left=0).action == action
+
+
+def test_the_cycle_budget_overrides_everything():
+    policy = policy_for("flatten", max_cycles=3)
+    assert decide(policy, LoopState(cycles=3), CycleMeasure(0.1, 0.1), 5).action == "stop"
+
+
+def test_task_files_may_override_the_family_policy():
+    assert policy_for("flatten").mode == "until_done"
+    assert policy_for("fold").mode == "follow" and not policy_for("fold").correct_misses
+    assert policy_for("fold", LoopPolicy(correct_misses=True)).correct_misses
+    assert policy_for("flatten", LoopPolicy(max_cycles=3)).mode == "until_done"  # unset fields keep defaults
+
+
+@pytest.mark.parametrize("garment", ["towel", "tshirt", "trousers", "skirt"])
+def test_area_factor_matches_the_train_meshes(garment):
+    from clasp_cli.garments import make_garment, variants
+    from clasp_cli.loop.flat_estimate import AREA_FACTOR, _polygon_area
+    from clasp_cli.planning.layout import OUTLINE
+
+    ratios = []
+    for variant in variants(garment, "train")[:8]:
+        mesh = make_garment(garment, variant)
+        kp = {k: mesh.vertices[i, :2] for k, i in mesh.keypoint_vertices.items()}
+        ratios.append(mesh.area / _polygon_area(np.array([kp[n] for n in OUTLINE[garment]])))
+    assert np.mean(ratios) == pytest.approx(AREA_FACTOR[garment], abs=0.03)
+
+
+def test_flat_estimate_reads_a_flat_towels_size_and_coverage_from_its_keypoints():
+    from clasp_cli.loop.flat_estimate import FlatEstimate
+    from clasp_cli.observation import OracleObserver
+
+    scene = towel()  # 0.4 m square: larger than the prior, so the fit sets the scale
+    estimate = FlatEstimate("towel")
+    observation = OracleObserver().observe(scene)
+    estimate.update(observation)
+    assert estimate.fits == 1
+    assert estimate.reference_area() == pytest.approx(0.16, rel=0.02)
+    assert estimate.coverage(observation) == pytest.approx(1.0, abs=0.05)
+
+
+def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():
+    from clasp_cli.observation import OracleObserver
+    from clasp_cli.planning.flattening import choose_edge
+
+    scene = towel()
+    scene.keypoints["bottom left"][:2] = [-0.05, -0.15]  # the bottom edge is bunched up
+    scene.keypoints["top left"][:2] = [-0.1, 0.15]
+    observation = OracleObserver().observe(scene)
+    (a, b), _ = choose_edge("towel", observation)
+    assert {a, b} == {"bottom right", "top right"}
+    (a, b), _ = choose_edge("towel", observation, avoid=(("top right", "bottom right"),))
+    assert {a, b} != {"bottom right", "top right"}
