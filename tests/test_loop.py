@@ -191,3 +191,11 @@ def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():
     assert {a, b} == {"bottom right", "top right"}
     (a, b), _ = choose_edge("towel", observation, avoid=(("top right", "bottom right"),))
     assert {a, b} != {"bottom right", "top right"}
+
+
+def test_the_mean_layouts_are_those_of_the_train_meshes():
+    from clasp_cli.garments.flat_layouts import MEAN_LAYOUT, make_mean_layouts
+
+    for category, layout in make_mean_layouts().items():
+        for name, point in layout.items():
+            assert np.allclose(point, MEAN_LAYOUT[category][name], atol=0.001), (category, name)

@@ -9,8 +9,10 @@ from clasp_cli.dsl.primitive_spec import PrimitiveLibrary
 def split_cycles(steps: list[Step], library: PrimitiveLibrary) -> list[list[Step]]:
     """Consecutive groups of steps, each ending where nothing is held any more (or at the plan's end).
 
-    Holding is tracked with the specs' `effect` fields, so a new acquiring or releasing primitive is cut
-    correctly without code here. Steps before the first grasp belong to the first cycle.
+    Holding is tracked with the specs' `requires` and `effect` fields, so a new primitive is cut
+    correctly without code here: a cycle ends at a step that lets go, or at a self-contained
+    pick-and-place (needs free arms, keeps holding nothing). Steps before the first grasp belong to
+    the first cycle.
     """
     cycles: list[list[Step]] = []
     current: list[Step] = []
@@ -26,6 +28,9 @@ def split_cycles(steps: list[Step], library: PrimitiveLibrary) -> list[list[Step
             if held == 0:
                 cycles.append(current)
                 current = []
+        elif spec.requires == "free_arms" and held == 0:
+            cycles.append(current)
+            current = []
     if current:
         cycles.append(current)
     return cycles

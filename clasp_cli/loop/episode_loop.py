@@ -94,7 +94,12 @@ class ClosedLoop:
         from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
 
         self.state.cycles += 1
-        grounding = Grounding(observation.points, self.task.scene, flat=self.estimate.layout())
+        grounding = Grounding(
+            observation.points,
+            self.task.scene,
+            flat=self.estimate.layout(),
+            trusted=set(observation.visible()),
+        )
         if getattr(self, "_target_grounding", None) is not None:
             target_grounding, self._target_grounding = self._target_grounding, None
         else:
@@ -164,7 +169,7 @@ class ClosedLoop:
             self._planner = make_planner(self.spec.planner, **options)
         request = ReplanRequest(
             self.spec.instruction, self.task.garment, self.task.family, observation, self.task.scene,
-            history=self.records,
+            history=self.records, flat=self.estimate.layout(),
         )  # fmt: skip
         with self.clock.stage("plan"):
             try:
@@ -182,7 +187,7 @@ class ClosedLoop:
     # ----- records --------------------------------------------------------------------------------
     def _record(self, kind, steps, measure: CycleMeasure | None, decision: Decision, started, sim_before,
                 observation: Observation | None = None, error: str | None = None) -> None:  # fmt: skip
-        grasp = next((s for s in steps if s.primitive == "grasp"), None)
+        grasp = next((s for s in steps if s.primitive in ("grasp", "unfold")), None)
         record: dict[str, Any] = {
             "cycle": len(self.records) + 1,
             "kind": kind,

@@ -1,7 +1,7 @@
 """The garment's flat size, estimated from observations: what lay-out motions and coverage refer to.
 
-A real robot does not know the instance's flat size; it knows the category's typical layout (the
-nominal layout of clasp_cli/planning/layout.py) and what its camera has seen. Each observation with
+A real robot does not know the instance's flat size; it knows the category's typical layout (the mean
+layout of clasp_cli/garments/flat_layouts.py) and what its camera has seen. Each observation with
 enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
 garment's two axes says how large the garment is at least (a pile is smaller than flat, never larger:
 cloth barely stretches), so the estimate keeps the largest well-fitting scale seen so far; before any
@@ -20,7 +20,7 @@ from clasp_cli.observation import Observation
 
 PRIOR_SCALE = 1.0  # of the nominal size, before any good fit: variants run 0.65-1.3 of it per axis
 SCALE_RANGE = (0.5, 1.6)
-MAX_FIT_RESIDUAL = 0.12  # RMS residual of an accepted fit, as a fraction of the fitted garment's size
+MAX_FIT_RESIDUAL = 0.05  # RMS residual of an accepted fit over the fitted size: flat 0-4.8%, piles 6-45%
 MIN_POINTS = 4
 # Garment area / area of the polygon through its outline keypoints, mean over the 40 train meshes
 # (std 0.000 / 0.016 / 0.025 / 0.006): sleeves and curved hems stick out of the keypoint polygon.
@@ -40,12 +40,13 @@ class FlatEstimate:
     fits: int = 0  # observations whose fit was accepted
 
     def __post_init__(self) -> None:
-        from clasp_cli.planning.layout import OUTLINE, Layout
+        from clasp_cli.garments.flat_layouts import MEAN_LAYOUT
+        from clasp_cli.planning.layout import OUTLINE
 
-        nominal = Layout.nominal(self.garment).points
-        self._names = list(nominal)
-        self._nominal = np.array([nominal[n] for n in self._names])  # metres, x right, y down
-        self._outline = np.array([nominal[n] for n in OUTLINE[self.garment]])
+        template = MEAN_LAYOUT[self.garment]
+        self._names = list(template)
+        self._nominal = np.array([template[n] for n in self._names])  # metres, x right, y down
+        self._outline = np.array([template[n] for n in OUTLINE[self.garment]])
 
     def update(self, observation: Observation, exclude: np.ndarray | None = None) -> None:
         self.largest_area = max(self.largest_area, observation.covered_area(exclude))

@@ -105,6 +105,7 @@ class ReplanRequest:
     scene: SceneSpec | None = None
     history: list[dict[str, Any]] = field(default_factory=list)
     remaining: list[Any] = field(default_factory=list)  # Step
+    flat: dict[str, Any] | None = None  # the loop's flat-layout estimate (descriptor -> x, y in m)
 
     def progress_text(self) -> str:
         """The history and the observation, in words, for an LLM prompt."""

@@ -86,13 +86,15 @@ class EmbeddedPlanner:
         record = PlanRecord(planner=self.name, instruction=request.instruction, garment=request.garment)
         record.family = request.family
         if request.family == "flatten":
-            avoid = tuple(
-                tuple(c["grasped"])
-                for c in request.history
-                if c.get("grasped") and (c.get("measure") or {}).get("progress", 1.0) <= 0.0
-            )
+            stalled = [c for c in request.history if (c.get("measure") or {}).get("progress", 1.0) <= 0.0]
+            avoid = tuple(tuple(c["grasped"]) for c in stalled if len(c.get("grasped", [])) == 2)
+            skip = tuple(c["grasped"][0] for c in stalled if len(c.get("grasped", [])) == 1)
+            last = next((c["measure"] for c in reversed(request.history) if c.get("measure")), None)
+            coverage = last["coverage"] if last else 0.0
             try:
-                steps, why = flatten_cycle(request.garment, request.observation, avoid)
+                steps, why = flatten_cycle(
+                    request.garment, request.observation, avoid, request.flat, coverage, skip
+                )
             except ValueError as exc:
                 raise PlanningError(f"cannot plan the next flattening cycle: {exc}", record=record) from None
             record.notes.append(f"flattening cycle: {why}")

@@ -4,8 +4,11 @@ Used by the embedded planner whenever it is asked for the rest of a flattening t
 edge is chosen from what is visible now: among the garment's lay-out edges (layout.LAY_EDGES) whose two
 ends are both visible, the one whose ends lie farthest apart (the least bunched, so the grasp holds a
 real edge), avoiding the edge of a previous cycle that made no progress. Where no edge has both ends
-visible, the two visible keypoints farthest apart; where fewer than two are visible, the two detected
-ones farthest apart (hidden keypoints still have a position estimate).
+visible, the two visible keypoints farthest apart (a plan may only grasp visible keypoints).
+
+Once the garment lies nearly flat, a cycle may instead correct one leftover fold: `unfold` the visible
+keypoint farthest from where the flat garment, fitted to the other visible keypoints, would have it (a
+sleeve or leg folded over the body).
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ from clasp_cli.observation import Observation
 from clasp_cli.planning.layout import LAY_EDGES
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
+UNFOLD_FROM = 0.8  # estimated coverage from which leftover folds are corrected one keypoint at a time
+UNFOLD_OVER = 0.05  # m: a keypoint this far from its fitted flat position is a leftover fold
 
 
 def _gap(observation: Observation, a: str, b: str) -> float:
@@ -37,19 +42,42 @@ def choose_edge(
     if pool:
         edge = max(pool, key=lambda e: _gap(observation, *e))
         return edge, "the visible edge whose ends lie farthest apart"
-    for names, why in (
-        (sorted(visible), "no edge has both ends visible: the two visible keypoints farthest apart"),
-        (sorted(observation.points), "fewer than two keypoints visible: the two farthest apart"),
-    ):
-        pairs = [p for p in itertools.combinations(names, 2) if _gap(observation, *p) >= MIN_GAP]
-        if pairs:
-            return max(pairs, key=lambda p: _gap(observation, *p)), why
-    raise ValueError("no two keypoints lie far enough apart to lay the garment out")
+    pairs = [p for p in itertools.combinations(sorted(visible), 2) if _gap(observation, *p) >= MIN_GAP]
+    if pairs:
+        why = "no edge has both ends visible: the two visible keypoints farthest apart"
+        return max(pairs, key=lambda p: _gap(observation, *p)), why
+    raise ValueError("fewer than two visible keypoints lie far enough apart to lay the garment out")
+
+
+def worst_misplaced(
+    observation: Observation, flat: dict[str, np.ndarray], skip: tuple[str, ...] = ()
+) -> tuple[str, float] | None:
+    """The visible keypoint farthest from where the flat layout, fitted to the others, puts it."""
+    from clasp_cli.garments.flat_fit import misplacements
+
+    names = [n for n in observation.visible() if n in observation.points and n in flat]
+    errors = {n: e for n, e in misplacements(flat, observation.points, names).items() if n not in skip}
+    if not errors:
+        return None
+    name = max(errors, key=errors.get)
+    return name, errors[name]
 
 
 def flatten_cycle(
-    garment: str, observation: Observation, avoid: tuple[tuple[str, str], ...] = ()
+    garment: str,
+    observation: Observation,
+    avoid: tuple[tuple[str, str], ...] = (),
+    flat: dict[str, np.ndarray] | None = None,
+    coverage: float = 0.0,
+    skip_unfold: tuple[str, ...] = (),
 ) -> tuple[list[Step], str]:
+    """The next cycle: unfold a leftover fold once the garment lies nearly flat, else lay out an edge."""
+    if flat is not None and coverage >= UNFOLD_FROM:
+        worst = worst_misplaced(observation, flat, skip_unfold)
+        if worst is not None and worst[1] > UNFOLD_OVER:
+            name, error = worst
+            why = f'"{name}" lies {error * 100:.0f} cm from where the flat garment would have it'
+            return [Step(primitive="unfold", args=[KeypointArg(name=name)])], why
     (a, b), why = choose_edge(garment, observation, avoid)
     steps = [
         Step(primitive="grasp", args=[KeypointArg(name=a), KeypointArg(name=b)]),

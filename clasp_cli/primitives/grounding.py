@@ -19,6 +19,8 @@ class Grounding:
     # The garment's estimated flat layout (descriptor -> x, y in metres, any frame): what stretch and lay
     # read for the held edge's flat length (clasp_cli/loop/flat_estimate.py). None: not estimated.
     flat: dict[str, np.ndarray] | None = None
+    # Descriptors seen (not covered) in the observation the points come from; None: trust every point.
+    trusted: set[str] | None = None
 
     def point(self, arg) -> np.ndarray:
         if isinstance(arg, KeypointArg):

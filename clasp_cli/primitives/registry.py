@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from clasp_cli.dsl.models import Step
-from clasp_cli.primitives import grasp, lay, moveto, press, pull, release, rotate, stretch
+from clasp_cli.primitives import grasp, lay, moveto, press, pull, release, rotate, stretch, unfold
 from clasp_cli.primitives.base import ExpandContext, Phase, PrimitiveError
 
 Expander = Callable[[Step, ExpandContext], list[Phase]]
@@ -19,6 +19,7 @@ IMPLEMENTATIONS: dict[str, Expander] = {
     "pull": pull.expand,
     "stretch": stretch.expand,
     "lay": lay.expand,
+    "unfold": unfold.expand,
 }
 
 
