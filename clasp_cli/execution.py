@@ -36,7 +36,7 @@ class Executor:
     def positions(self) -> dict[str, np.ndarray]:
         return {arm: np.asarray(p, dtype=float) for arm, p in self.scene.gripper_positions().items()}
 
-    def _follow(self, samples: dict[str, np.ndarray]) -> None:
+    def _follow(self, samples: dict[str, np.ndarray], label: str = "") -> None:
         total = len(next(iter(samples.values())))
         chunk = self.frame_every or total
         for start in range(0, total, chunk):
@@ -44,12 +44,13 @@ class Executor:
             self.sim_steps += min(chunk, total - start)
             if self.on_frame is not None and self.frame_every:
                 self.on_frame()
-            self._check()
+            self._check(label)
 
-    def _check(self) -> None:
+    def _check(self, label: str = "") -> None:
         status = self.scene.status
         if not status.ok:
-            raise ExecutionFailed(f"simulation failed: {status.reason}")
+            where = f" during {label}" if label else ""
+            raise ExecutionFailed(f"simulation failed{where}: {status.reason}")
 
     def motion(self, phase: Motion) -> None:
         current = self.positions()
@@ -73,7 +74,7 @@ class Executor:
             if self.on_frame is not None and self.frame_every:
                 self.on_frame()
             return
-        self._follow({arm: plan.positions(arm)[1:] for arm in plan.arms})
+        self._follow({arm: plan.positions(arm)[1:] for arm in plan.arms}, phase.label)
 
     def gripper(self, op: GripperOp) -> None:
         if op.action == "close":
@@ -86,7 +87,7 @@ class Executor:
             self.scene.release(op.arm)
         if self.record:
             self.record[-1] = self.record[-1].with_gripper(op.arm, op.action)
-        self._check()
+        self._check(f"{op.arm} gripper {op.action}")
 
     def settle(self, phase: Settle) -> None:
         steps = int(round(phase.seconds / self.scene.dt))
@@ -98,7 +99,7 @@ class Executor:
             for arm in ARMS_ORDER
         }
         self.record.append(ArmPlan(self.scene.dt, hold))
-        self._follow({arm: np.repeat(current[arm][None, :], steps, axis=0) for arm in ARMS_ORDER})
+        self._follow({arm: np.repeat(current[arm][None, :], steps, axis=0) for arm in ARMS_ORDER}, "settling")
 
     def play(self, phases: list[Phase]) -> None:
         for phase in phases:

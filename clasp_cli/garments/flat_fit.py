@@ -1,7 +1,9 @@
 """Fitting a garment's flat layout to where its keypoints lie now: a rotation and a shift in the plane.
 
 A flat layout is in the garment's frame (x right, y down, metres, as clasp_cli/planning/layout.py); the
-world's y runs up the image, so the layout's y is flipped before a proper rotation is fitted (Kabsch).
+world's y runs up the image, so the layout's y is flipped before a rotation is fitted (Kabsch). The fit
+may also mirror: a garment laid out by lifting an edge and laying it back lands face down, which from
+above is the mirror image of its canonical layout; the better of the two fits is kept.
 No scale: the layout already has the garment's estimated size, and a fold must not shrink it to fit.
 """
 
@@ -21,9 +23,14 @@ def fit_layout(
     cs, cd = src.mean(axis=0), dst.mean(axis=0)
     u, _, vt = np.linalg.svd((src - cs).T @ (dst - cd))
     d = np.sign(np.linalg.det(vt.T @ u.T)) or 1.0
-    rotation = vt.T @ np.diag([1.0, d]) @ u.T
-    shift = cd - rotation @ cs
-    residual = float(np.sqrt(np.mean(np.sum((src @ rotation.T + shift - dst) ** 2, axis=1))))
+    best = None
+    for sign in (d, -d):  # the best proper rotation, then the best mirroring
+        rotation = vt.T @ np.diag([1.0, sign]) @ u.T
+        shift = cd - rotation @ cs
+        residual = float(np.sqrt(np.mean(np.sum((src @ rotation.T + shift - dst) ** 2, axis=1))))
+        if best is None or residual < best[2]:
+            best = (rotation, shift, residual)
+    rotation, shift, residual = best
 
     def fitted(p: np.ndarray) -> np.ndarray:
         return rotation @ np.array([float(p[0]), -float(p[1])]) + shift

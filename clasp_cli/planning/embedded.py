@@ -91,9 +91,16 @@ class EmbeddedPlanner:
             skip = tuple(c["grasped"][0] for c in stalled if len(c.get("grasped", [])) == 1)
             last = next((c["measure"] for c in reversed(request.history) if c.get("measure")), None)
             coverage = last["coverage"] if last else 0.0
+            gains = [
+                c
+                for c in request.history
+                if len(c.get("grasped", [])) == 2 and (c.get("measure") or {}).get("progress", 0) > 0
+            ]
+            best = max(gains, key=lambda c: c["measure"]["progress"], default=None)
+            prefer = tuple(best["grasped"]) if best else None
             try:
                 steps, why = flatten_cycle(
-                    request.garment, request.observation, avoid, request.flat, coverage, skip
+                    request.garment, request.observation, avoid, request.flat, coverage, skip, prefer
                 )
             except ValueError as exc:
                 raise PlanningError(f"cannot plan the next flattening cycle: {exc}", record=record) from None

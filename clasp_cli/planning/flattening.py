@@ -3,7 +3,8 @@
 Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
 edge is chosen from what is visible now: among the garment's lay-out edges (layout.LAY_EDGES) whose two
 ends are both visible, the one whose ends lie farthest apart (the least bunched, so the grasp holds a
-real edge), avoiding the edge of a previous cycle that made no progress. Where no edge has both ends
+real edge), avoiding the edge of a previous cycle that made no progress; once a lay-out has gained,
+its edge again (laying out the same edge repeats what worked). Where no edge has both ends
 visible, the two visible keypoints farthest apart (a plan may only grasp visible keypoints).
 
 Once the garment lies nearly flat, a cycle may instead correct one leftover fold: `unfold` the visible
@@ -32,13 +33,21 @@ def _gap(observation: Observation, a: str, b: str) -> float:
 
 
 def choose_edge(
-    garment: str, observation: Observation, avoid: tuple[tuple[str, str], ...] = ()
+    garment: str,
+    observation: Observation,
+    avoid: tuple[tuple[str, str], ...] = (),
+    prefer: tuple[str, str] | None = None,
 ) -> tuple[tuple[str, str], str]:
-    """The pair to grasp and why it was chosen."""
+    """The pair to grasp and why it was chosen: `prefer` (the edge of the cycle that gained most so
+    far) when both its ends are visible, else the visible edge whose ends lie farthest apart."""
     visible = set(observation.visible()) & set(observation.points)
     edges = [e for e in LAY_EDGES[garment] if set(e) <= visible and _gap(observation, *e) >= MIN_GAP]
     fresh = [e for e in edges if e not in avoid and tuple(reversed(e)) not in avoid]
     pool = fresh or edges
+    if prefer is not None:
+        for edge in pool:
+            if set(edge) == set(prefer):
+                return edge, "the edge whose lay-out gained most so far"
     if pool:
         edge = max(pool, key=lambda e: _gap(observation, *e))
         return edge, "the visible edge whose ends lie farthest apart"
@@ -70,6 +79,7 @@ def flatten_cycle(
     flat: dict[str, np.ndarray] | None = None,
     coverage: float = 0.0,
     skip_unfold: tuple[str, ...] = (),
+    prefer: tuple[str, str] | None = None,
 ) -> tuple[list[Step], str]:
     """The next cycle: unfold a leftover fold once the garment lies nearly flat, else lay out an edge."""
     if flat is not None and coverage >= UNFOLD_FROM:
@@ -78,7 +88,7 @@ def flatten_cycle(
             name, error = worst
             why = f'"{name}" lies {error * 100:.0f} cm from where the flat garment would have it'
             return [Step(primitive="unfold", args=[KeypointArg(name=name)])], why
-    (a, b), why = choose_edge(garment, observation, avoid)
+    (a, b), why = choose_edge(garment, observation, avoid, prefer)
     steps = [
         Step(primitive="grasp", args=[KeypointArg(name=a), KeypointArg(name=b)]),
         Step(primitive="stretch", args=[]),
