@@ -58,7 +58,8 @@ class Executor:
         for arm in phase.waypoints:  # start exactly where the gripper is, whatever the plan assumed
             waypoints[arm] = np.vstack([current[arm], phase.waypoints[arm][1:]])
         try:
-            plan = plan_step(waypoints, self.scene.dt, self.limits)
+            limits = self.limits if phase.speed >= 1.0 else self.limits.scaled(phase.speed)
+            plan = plan_step(waypoints, self.scene.dt, limits)
         except ValueError as exc:  # InfeasibleMotion is a ValueError
             raise ExecutionFailed(f"{phase.label or 'motion'}: {exc}") from None
         self.record.append(plan)

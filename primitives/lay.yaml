@@ -18,3 +18,4 @@ parameters:
   pause: {default: 0.3, unit: s, description: "Time held at the release height before opening, so the cloth comes to rest on the table."}
   retreat_height: {default: 0.08, unit: m, description: How far the opened grippers move up.}
   settle_time: {default: 0.5, unit: s, description: Time the cloth is given to settle after release.}
+  speed: {default: 0.5, unit: "1", description: "Fraction of the arms' speed and acceleration limits (accelerations: its square) for lowering and laying back."}

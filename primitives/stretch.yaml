@@ -16,3 +16,4 @@ parameters:
   min_lift_height: {default: 0.45, unit: m, description: Lowest height the held points are lifted to.}
   max_lift_height: {default: 0.95, unit: m, description: "Highest lift (the workspace's top is 1.0 m)."}
   hold_time: {default: 0.3, unit: s, description: Time the stretched garment is held still so that its swing dies down.}
+  speed: {default: 0.5, unit: "1", description: "Fraction of the arms' speed and acceleration limits (accelerations: its square) for lifting and spreading."}

@@ -85,3 +85,26 @@ def test_episode_files_include_a_gif(tmp_path):
     assert len(result.frames) > 10
     files = write_episode(result, tmp_path)
     assert files["gif"].read_bytes()[:6] == b"GIF89a"
+
+
+@pytest.mark.parametrize("task_id", ["fold-towel-twice", "hang-towel"])
+def test_closed_loop_plays_the_open_loops_motions_where_nothing_needs_correcting(task_id):
+    """Folds, hanging and placing follow their plans: with corrections off and every grasp finding cloth,
+    the closed loop only adds observations between cycles, so the cloth ends bit for bit the same."""
+    loaded = default_tasks()[task_id]
+    results = [
+        run_episode(
+            EpisodeSpec(
+                task=loaded,
+                instruction=loaded.task.instructions[0],
+                seed=2,
+                resolution=COARSE,
+                open_loop=open_loop,
+            )
+        )
+        for open_loop in (True, False)
+    ]
+    opened, closed = results
+    assert closed.cycles and closed.loop["mode"] == "follow" and not opened.cycles
+    assert opened.sim_steps == closed.sim_steps
+    assert opened.metric == closed.metric and opened.success == closed.success

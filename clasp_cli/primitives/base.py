@@ -26,6 +26,7 @@ class Motion:
 
     waypoints: dict[str, np.ndarray]
     label: str = ""
+    speed: float = 1.0  # fraction of the arm's velocity limits (accelerations scale with its square)
 
 
 @dataclass

@@ -21,7 +21,11 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     down = {arm: np.array([start[arm], lifted(start[arm], touch)]) for arm in edge.arms}
     ends = {arm: lifted(start[arm], low) - np.array([0.0, back, 0.0]) for arm in edge.arms}
     laying = {arm: np.array([down[arm][-1], ends[arm]]) for arm in edge.arms}
-    phases: list[Phase] = [Motion(down, "lower"), Motion(laying, "lay back"), Settle(ctx.param("pause"))]
+    phases: list[Phase] = [
+        Motion(down, "lower", ctx.param("speed")),
+        Motion(laying, "lay back", ctx.param("speed")),
+        Settle(ctx.param("pause")),
+    ]
     phases += [GripperOp(arm, "open", ends[arm].copy()) for arm in edge.arms]
     retreat = {
         arm: np.array([ends[arm], lifted(ends[arm], low + ctx.param("retreat_height"))]) for arm in edge.arms

@@ -29,4 +29,8 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     spread = {arm: np.array([up[arm][-1], ends[arm]]) for arm in edge.arms}
     for arm in edge.arms:
         ctx.state.positions[arm] = ends[arm]
-    return [Motion(up, "lift free"), Motion(spread, "spread"), Settle(ctx.param("hold_time"))]
+    return [
+        Motion(up, "lift free", ctx.param("speed")),
+        Motion(spread, "spread", ctx.param("speed")),
+        Settle(ctx.param("hold_time")),
+    ]
