@@ -135,7 +135,7 @@ def test_open_loop_runs_the_whole_plan_without_cycles():
     [(0.97, 0, "stop"), (0.7, 2, "stop"), (0.7, 1, "replan")],
 )
 def test_until_done_decisions(coverage, stalled, action):
-    policy = policy_for("flatten")
+    policy = policy_for("flatten", patience=2)
     state = LoopState(cycles=1, stalled=stalled)
     assert decide(policy, state, CycleMeasure(coverage, 0.0), cycles_left=0).action == action
 

@@ -21,6 +21,7 @@ class TrialConfig:
     planner_options: dict[str, Any] = field(default_factory=dict)
     open_loop: bool = False  # the paper's execution instead of the closed loop
     max_cycles: int | None = None  # closed loop: override the families' cycle budgets
+    audit_coverage: bool = False  # record the true coverage after each cycle (analysing the estimate)
 
 
 def run_trial(trial: Trial, config: TrialConfig) -> dict:
@@ -42,6 +43,7 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             planner_options=dict(config.planner_options),
             open_loop=config.open_loop,
             max_cycles=config.max_cycles,
+            audit_coverage=config.audit_coverage,
         )
         result = run_episode(spec)
         episode = result.record()

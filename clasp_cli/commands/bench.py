@@ -38,6 +38,12 @@ def bench(
     max_cycles: int | None = typer.Option(
         None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles an episode may run."
     ),
+    audit_coverage: bool = typer.Option(
+        False,
+        "--audit-coverage",
+        help="Also record the simulator's true coverage after every cycle, to compare with the loop's "
+        "estimate (analysis only: the loop never decides on it).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Run each task for N trials with distinct seeds and garment instances (test instances for
@@ -78,6 +84,7 @@ def bench(
         planner_options=options,
         open_loop=open_loop,
         max_cycles=max_cycles,
+        audit_coverage=audit_coverage,
     )
     from rich.progress import (
         BarColumn,

@@ -23,7 +23,7 @@ class LoopPolicy(BaseModel):
     )
     max_cycles: int = Field(8, ge=1, le=100, description="Most grasp ... release cycles in an episode.")
     target_coverage: float = Field(
-        0.96, gt=0, le=1.5, description="until_done: stop once the estimated coverage reaches this."
+        0.93, gt=0, le=1.5, description="until_done: stop once the estimated coverage reaches this."
     )
     min_progress: float = Field(
         0.01, ge=0, description="until_done: an estimated-coverage gain below this is no progress."
@@ -44,7 +44,9 @@ class LoopPolicy(BaseModel):
 # Fold, hang and place follow their plans and measure; corrections stay off there until measured not to
 # lower those families' rates (docs/bench.md). Flattening replans every cycle from what it sees.
 FAMILY_DEFAULTS: dict[str, dict] = {
-    "flatten": {"mode": "until_done", "max_cycles": 8},
+    # patience 1: a lay-out that does not gain is not repeated; every extra cycle risks the cloth (a
+    # laid-out garment lost coverage, or the simulation failed, in later cycles on the tuning seeds).
+    "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 1},
     "fold": {"mode": "follow"},
     "hang": {"mode": "follow"},
     "place": {"mode": "follow"},

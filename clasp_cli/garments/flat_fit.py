@@ -39,14 +39,17 @@ def fit_layout(
 
 
 def misplacements(
-    flat: dict[str, np.ndarray], points: dict[str, np.ndarray], names: list[str]
+    flat: dict[str, np.ndarray], points: dict[str, np.ndarray], names: list[str], max_residual: float = 0.04
 ) -> dict[str, float]:
-    """For each of `names`: how far it lies from where the layout, fitted to the others, puts it (m)."""
+    """For each of `names`: how far it lies from where the layout, fitted to the others, puts it (m).
+
+    Only where that fit is trustworthy (RMS residual on the others at most `max_residual`, m)."""
     out: dict[str, float] = {}
     for name in names:
         others = [n for n in names if n != name]
         if len(others) < 3:
             continue
-        fitted, _ = fit_layout(flat, points, others)
-        out[name] = float(np.linalg.norm(fitted(flat[name]) - np.asarray(points[name], float)[:2]))
+        fitted, residual = fit_layout(flat, points, others)
+        if residual <= max_residual:
+            out[name] = float(np.linalg.norm(fitted(flat[name]) - np.asarray(points[name], float)[:2]))
     return out

@@ -3,9 +3,9 @@
 A real robot does not know the instance's flat size; it knows the category's typical layout (the mean
 layout of clasp_cli/garments/flat_layouts.py) and what its camera has seen. Each observation with
 enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
-garment's two axes says how large the garment is at least (a pile is smaller than flat, never larger:
-cloth barely stretches), so the estimate keeps the largest well-fitting scale seen so far; before any
-fit is accepted it is the category's typical size (the prior). The reference area for the coverage
+garment's two axes says how large the garment is (a pile fits badly or reads small, never large:
+cloth barely stretches), so only fits with a small residual count, and the estimate is their mean; before
+any fit is accepted it is the category's typical size (the prior). The reference area for the coverage
 estimate is that layout's outline area times the category's ratio of garment area to keypoint-outline
 area (measured on the train meshes; tests/test_loop.py checks it).
 """
@@ -38,6 +38,7 @@ class FlatEstimate:
     scale: np.ndarray = field(default_factory=lambda: np.full(2, PRIOR_SCALE))  # per garment axis
     largest_area: float = 0.0  # m^2, the largest garment footprint observed
     fits: int = 0  # observations whose fit was accepted
+    _fitted: list = field(default_factory=list, repr=False)
 
     def __post_init__(self) -> None:
         from clasp_cli.garments.flat_layouts import MEAN_LAYOUT
@@ -66,7 +67,10 @@ class FlatEstimate:
         if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
             return
         scale = np.clip(scale, *SCALE_RANGE)
-        self.scale = scale if self.fits == 0 else np.maximum(self.scale, scale)  # a fit replaces the prior
+        # The mean of the good fits: it replaces the prior at the first one. Not their maximum: a garment
+        # laid out by a drag lies a little stretched, and the maximum ratchets up with every such look.
+        self._fitted.append(scale)
+        self.scale = np.mean(self._fitted, axis=0)
         self.fits += 1
 
     def layout(self) -> dict[str, np.ndarray]:

@@ -2,10 +2,11 @@
 
 Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
 edge is chosen from what is visible now: among the garment's lay-out edges (layout.LAY_EDGES) whose two
-ends are both visible, the one whose ends lie farthest apart (the least bunched, so the grasp holds a
-real edge), avoiding the edge of a previous cycle that made no progress; once a lay-out has gained,
-its edge again (laying out the same edge repeats what worked). Where no edge has both ends
-visible, the two visible keypoints farthest apart (a plan may only grasp visible keypoints).
+ends are both visible, the best one for the garment (T-shirt shoulders, waists), or for a towel the one
+whose ends lie farthest apart (the least bunched, so the grasp holds a real edge), avoiding the edge
+of a previous cycle that made no progress; once a lay-out has gained, its edge again (laying out the
+same edge repeats what worked). Where no edge has both ends visible, the two visible keypoints
+farthest apart (a plan may only grasp visible keypoints).
 
 Once the garment lies nearly flat, a cycle may instead correct one leftover fold: `unfold` the visible
 keypoint farthest from where the flat garment, fitted to the other visible keypoints, would have it (a
@@ -20,11 +21,12 @@ import numpy as np
 
 from clasp_cli.dsl.models import KeypointArg, Step
 from clasp_cli.observation import Observation
-from clasp_cli.planning.layout import LAY_EDGES
+from clasp_cli.planning.layout import LAY_EDGES, LAY_EDGES_RANKED
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
 UNFOLD_FROM = 0.8  # estimated coverage from which leftover folds are corrected one keypoint at a time
-UNFOLD_OVER = 0.05  # m: a keypoint this far from its fitted flat position is a leftover fold
+UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold
+UNFOLD_FIT = 0.03  # m: largest RMS residual of the fit to the other keypoints that is trusted
 
 
 def _gap(observation: Observation, a: str, b: str) -> float:
@@ -48,6 +50,8 @@ def choose_edge(
         for edge in pool:
             if set(edge) == set(prefer):
                 return edge, "the edge whose lay-out gained most so far"
+    if pool and garment in LAY_EDGES_RANKED:
+        return pool[0], "the best lay-out edge with both ends visible"
     if pool:
         edge = max(pool, key=lambda e: _gap(observation, *e))
         return edge, "the visible edge whose ends lie farthest apart"
@@ -65,7 +69,8 @@ def worst_misplaced(
     from clasp_cli.garments.flat_fit import misplacements
 
     names = [n for n in observation.visible() if n in observation.points and n in flat]
-    errors = {n: e for n, e in misplacements(flat, observation.points, names).items() if n not in skip}
+    errors = misplacements(flat, observation.points, names, UNFOLD_FIT)
+    errors = {n: e for n, e in errors.items() if n not in skip}
     if not errors:
         return None
     name = max(errors, key=errors.get)

@@ -68,8 +68,11 @@ OUTLINE: dict[str, tuple[str, ...]] = {
     "skirt": ("left waist", "waist middle", "right waist", "right hem", "hem middle", "left hem"),
 }  # fmt: skip
 
-# Edges a flattening cycle lays out: two keypoints the grippers hold apart (clasp_cli/planning/flattening.py).
-# A T-shirt's sleeves are not an edge (held by the sleeves it hangs in a heap between them, measured).
+# Edges a flattening cycle lays out: two keypoints the grippers hold apart (clasp_cli/planning/flattening.py),
+# best first where the order matters (one lay-out cycle, 5 crumpled test instances each, measured: T-shirt
+# shoulders 0.86 mean coverage against hem 0.80; skirt waist 0.82 against hem 0.80; trousers waist best).
+# A T-shirt's sleeves are not an edge (held by the sleeves it hangs in a heap between them). A towel's
+# sides are alike: the one whose ends lie farthest apart is taken.
 LAY_EDGES: dict[str, tuple[tuple[str, str], ...]] = {
     "towel": (
         ("top left", "top right"), ("bottom left", "bottom right"),
@@ -79,6 +82,7 @@ LAY_EDGES: dict[str, tuple[tuple[str, str], ...]] = {
     "trousers": (("left waist", "right waist"), ("left leg outer", "right leg outer")),
     "skirt": (("left waist", "right waist"), ("left hem", "right hem")),
 }  # fmt: skip
+LAY_EDGES_RANKED: frozenset[str] = frozenset({"tshirt", "trousers", "skirt"})
 
 # Parts that stick out of the body (sleeves): fractions such as "a third" are measured on the body.
 APPENDAGES: dict[str, tuple[str, ...]] = {"tshirt": ("left sleeve", "right sleeve")}

@@ -1,4 +1,4 @@
-"""lay: lower the stretched garment until it nearly touches, lay it back toward the robot, release low."""
+"""lay: lower the stretched garment until it nearly touches, lay it back toward the robot, drag, release."""
 
 from __future__ import annotations
 
@@ -6,7 +6,9 @@ import numpy as np
 
 from clasp_cli.dsl.models import Step
 from clasp_cli.primitives.base import ExpandContext, GripperOp, Motion, Phase, Settle, lifted
-from clasp_cli.primitives.flat_edge import held_edge
+from clasp_cli.primitives.flat_edge import held_edge, table_centre
+
+BACK = np.array([0.0, -1.0, 0.0])  # toward the robot, which stands at the image bottom (-y)
 
 
 def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
@@ -14,21 +16,35 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     low = ctx.param("release_height")
     start = {arm: ctx.state.positions[arm].copy() for arm in edge.arms}
     top = min(float(p[2]) for p in start.values())
-    touch = float(np.clip(edge.hang + ctx.param("touch_clearance"), low, top))
+    hanging = ctx.param("hang_stretch") * edge.hang
+    touch = float(np.clip(hanging + ctx.param("touch_clearance"), low, top))  # lowest point just clear
     back = (touch - low) * ctx.param("back_ratio")
-    # First straight down until the lowest point nearly touches, then down and back together: the part
-    # on the table stays put (friction) while the rest is laid out behind it, instead of heaping up.
-    down = {arm: np.array([start[arm], lifted(start[arm], touch)]) for arm in edge.arms}
-    ends = {arm: lifted(start[arm], low) - np.array([0.0, back, 0.0]) for arm in edge.arms}
-    laying = {arm: np.array([down[arm][-1], ends[arm]]) for arm in edge.arms}
+    drag = ctx.param("drag_distance")
+    # Where lowering starts, so that the edge ends, after laying back and dragging, half the garment's
+    # extent before the table's centre: the laid garment is centred on the table.
+    centre = table_centre(ctx)
+    shift = centre - BACK * (back + drag - edge.hang / 2)
+    speed = ctx.param("speed")
+    over = {arm: np.array([start[arm], start[arm] + (shift - centre) * [0.0, 1.0, 0.0]]) for arm in edge.arms}
+    down = {arm: np.array([over[arm][-1], lifted(over[arm][-1], touch)]) for arm in edge.arms}
+    laid = {arm: lifted(down[arm][-1], low) + BACK * back for arm in edge.arms}
+    dragged = {arm: laid[arm] + BACK * drag for arm in edge.arms}
     phases: list[Phase] = [
-        Motion(down, "lower", ctx.param("speed")),
-        Motion(laying, "lay back", ctx.param("speed")),
+        Motion(over, "over the lay-out start", speed),
+        Motion(down, "lower", speed),
+        # Lowering and moving back together: the part on the table stays put (friction) while the rest
+        # is laid out behind it, instead of heaping up.
+        Motion({arm: np.array([down[arm][-1], laid[arm]]) for arm in edge.arms}, "lay back", speed),
+        # Dragging the laid edge back pulls the wrinkles and folded-under parts smooth.
+        Motion(
+            {arm: np.array([laid[arm], dragged[arm]]) for arm in edge.arms}, "drag", ctx.param("drag_speed")
+        ),
         Settle(ctx.param("pause")),
     ]
-    phases += [GripperOp(arm, "open", ends[arm].copy()) for arm in edge.arms]
+    phases += [GripperOp(arm, "open", dragged[arm].copy()) for arm in edge.arms]
     retreat = {
-        arm: np.array([ends[arm], lifted(ends[arm], low + ctx.param("retreat_height"))]) for arm in edge.arms
+        arm: np.array([dragged[arm], lifted(dragged[arm], low + ctx.param("retreat_height"))])
+        for arm in edge.arms
     }
     phases += [Motion(retreat, "retreat"), Settle(ctx.param("settle_time"))]
     for arm in edge.arms:
