@@ -239,3 +239,30 @@ def test_every_task_phrasing_plans_through_the_protocol():
                 assert not [d for d in result.diagnostics if d.is_error]
                 assert result.task_id == loaded.task.id, instruction
     assert len(fake.requests) == sum(len(t.task.instructions) for t in library)
+
+
+def test_replanning_tells_the_model_what_was_done_and_what_it_sees_now():
+    import numpy as np
+
+    from clasp_cli.observation import Observation
+    from clasp_cli.planning.base import ReplanRequest
+    from clasp_cli.sim.camera import Camera
+
+    kps = keypoints_with_hidden("center")
+    observation = Observation(np.full((224, 224), 1.2), kps, {}, Camera())
+    history = [
+        {
+            "steps": 'grasp("top left", "top right"); stretch(); lay()',
+            "measure": {"coverage": 0.71, "progress": 0.12},
+            "decision": {"action": "replan", "why": "estimated coverage 0.71: plan the next cycle"},
+        }
+    ]
+    request = ReplanRequest("flatten the towel", "towel", "flatten", observation, history=history)
+    reply = 'garment towel\ngrasp("top left", "top right")\nstretch()\nlay()\n'
+    with FakeLLM([reply]) as fake:
+        result = planner(fake).replan(request)
+    assert [s.primitive for s in result.plan.steps] == ["grasp", "stretch", "lay"]
+    user = last_user(fake.requests[0])
+    assert "Cycles done so far: 1" in user and "estimated coverage 0.71, change +0.12" in user
+    assert '"top left" at (40, 40)' in user and '"center" at' not in user  # hidden ones are not offered
+    assert "Plan only the remaining steps" in user
