@@ -2,8 +2,9 @@
 
 The depth image is the polygon through the outline keypoints, 3 mm above the table, so the mask's area
 tracks how far the corners are spread. `slip` offsets where a released point lands (a cycle that misses
-its target). With `lay_out` set, a flattening cycle (stretch and lay) leaves the towel's shape as it was
-and scales it about its centre by 1 + lay_out: progress when positive, none at 0.
+its target). With `lay_out` set, a two-handed flattening cycle (stretch and lay) leaves the towel's shape
+as it was and scales it about its centre by 1 + lay_out: progress when positive, none at 0; a point
+carried by one hand still lands where it is let go.
 Every read of particle state is logged, so a test can show when it happened.
 """
 
@@ -95,11 +96,14 @@ class KinematicTowel:
 
     def release(self, arm):
         self.log.append(("release", arm))
+        laying_out = self.lay_out is not None and all(self.held.values())
+        self._laying_out = laying_out or getattr(self, "_laying_out", False)
         for name in self.held[arm]:
-            p = self.grasped_at[name] if self.lay_out is not None else self.keypoints[name] + self.slip
+            p = self.grasped_at[name] if self._laying_out else self.keypoints[name] + self.slip
             self.keypoints[name] = np.array([p[0], p[1], REST])
         released, self.held[arm] = self.held[arm], []
-        if self.lay_out is not None and not any(self.held.values()):
+        if self._laying_out and not any(self.held.values()):
+            self._laying_out = False
             centre = np.mean([p for p in self.keypoints.values()], axis=0)
             for name, p in self.keypoints.items():
                 q = centre + (p - centre) * (1 + self.lay_out)

@@ -131,12 +131,13 @@ def test_open_loop_runs_the_whole_plan_without_cycles():
 
 
 @pytest.mark.parametrize(
-    ("coverage", "stalled", "action"),
-    [(0.97, 0, "stop"), (0.7, 2, "stop"), (0.7, 1, "replan")],
+    ("coverage", "stalled", "corrections", "action"),
+    [(0.97, 0, 0, "stop"), (0.7, 2, 0, "correct"), (0.7, 2, 2, "stop"), (0.7, 1, 0, "replan")],
 )
-def test_until_done_decisions(coverage, stalled, action):
-    policy = policy_for("flatten", patience=2)
-    state = LoopState(cycles=1, stalled=stalled)
+def test_until_done_decisions(coverage, stalled, corrections, action):
+    """Done at the target; when progress stalls, a correction while the budget lasts, then stop."""
+    policy = policy_for("flatten", patience=2, max_corrections=2)
+    state = LoopState(cycles=1, stalled=stalled, corrections=corrections)
     assert decide(policy, state, CycleMeasure(coverage, 0.0), cycles_left=0).action == action
 
 
@@ -199,3 +200,16 @@ def test_the_mean_layouts_are_those_of_the_train_meshes():
     for category, layout in make_mean_layouts().items():
         for name, point in layout.items():
             assert np.allclose(point, MEAN_LAYOUT[category][name], atol=0.001), (category, name)
+
+
+def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():
+    scene = towel(lay_out=0.0)  # lay-outs change nothing ...
+    scene.keypoints["top left"][:2] = [-0.02, 0.02]  # ... and one corner is folded over to the middle
+    result = _run("flatten-towel", scene, max_cycles=6, max_corrections=1, target_coverage=1.5)
+    kinds = [c["kind"] for c in result.cycles]
+    assert kinds[0] == "plan" and "correction" in kinds
+    correction = result.cycles[kinds.index("correction")]
+    assert correction["steps"] == 'unfold("top left")'
+    # back near its corner (the fitted template is the mean towel's, not this square one's)
+    assert np.linalg.norm(scene.keypoints["top left"][:2] - [-0.2, 0.2]) < 0.05
+    assert correction["measure"]["progress"] > 0.1

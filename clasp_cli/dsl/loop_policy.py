@@ -28,6 +28,12 @@ class LoopPolicy(BaseModel):
     min_progress: float = Field(
         0.01, ge=0, description="until_done: an estimated-coverage gain below this is no progress."
     )
+    done_gain: float = Field(
+        0.05,
+        ge=0,
+        description="until_done: the target coverage only ends the loop once a cycle gains less than this "
+        "(the estimate alone misreads some piles as flat).",
+    )
     patience: int = Field(
         2, ge=1, description="until_done: cycles in a row without progress before stopping."
     )
@@ -37,7 +43,12 @@ class LoopPolicy(BaseModel):
     correct_misses: bool = Field(
         False, description="follow: a cycle that misses a target is followed by a pick-and-place correction."
     )
-    max_corrections: int = Field(2, ge=0, description="Corrections allowed in an episode.")
+    max_corrections: int = Field(
+        2,
+        ge=0,
+        description="Corrections allowed in an episode (follow: of missed targets; until_done: cycles the "
+        "planner is asked for once progress stalls, e.g. unfolding a folded-over sleeve).",
+    )
     max_retries: int = Field(1, ge=0, description="Repeats of a cycle whose grasp found no cloth.")
 
 

@@ -49,14 +49,15 @@ def decide(
         return Decision("stop", f"the grasp found no cloth after {policy.max_retries} retries")
     assert measure is not None
     if policy.mode == "until_done":
-        if measure.coverage >= policy.target_coverage:
+        if measure.coverage >= policy.target_coverage and measure.progress < policy.done_gain:
             return Decision(
                 "stop", f"estimated coverage {measure.coverage:.2f} reached {policy.target_coverage:.2f}"
             )
         if state.stalled >= policy.patience:
-            return Decision(
-                "stop", f"no progress in {state.stalled} cycles (gain < {policy.min_progress:.2f})"
-            )
+            stalled = f"no progress in {state.stalled} cycle(s) (gain < {policy.min_progress:.2f})"
+            if state.corrections < policy.max_corrections:
+                return Decision("correct", f"{stalled}: ask for a correction")
+            return Decision("stop", stalled)
         return Decision("replan", f"estimated coverage {measure.coverage:.2f}: plan the next cycle")
     miss = measure.worst_miss(policy.target_tolerance)
     if miss is not None and policy.correct_misses and state.corrections < policy.max_corrections:

@@ -74,13 +74,19 @@ class ClosedLoop:
             if decision.action == "stop":
                 self.stop_reason = decision.why
                 break
-            if decision.action == "correct":
+            if decision.action == "correct" and self.policy.mode == "until_done":
+                self.state.corrections += 1
+                correction = self._replan(observation, correct=True)
+                if not correction:
+                    self.stop_reason = f"{decision.why.split(':')[0]}; {self.stop_reason}"
+                    break
+                queue.insert(0, (correction, "correction"))
+            elif decision.action == "correct":
                 self.state.corrections += 1
                 queue.insert(0, (self._correction(decision, targets, observation), "correction"))
             elif not queue and self.policy.mode == "until_done":
                 next_steps = self._replan(observation)
                 if not next_steps:
-                    self.stop_reason = "the planner has nothing more to do"
                     break
                 queue.append((next_steps, "replan"))
         else:
@@ -158,7 +164,7 @@ class ClosedLoop:
             Step(primitive="release", args=[]),
         ]
 
-    def _replan(self, observation: Observation) -> list[Step]:
+    def _replan(self, observation: Observation, correct: bool = False) -> list[Step]:
         from clasp_cli.planning import PlanningError, make_planner
         from clasp_cli.planning.base import ReplanRequest
 
@@ -169,14 +175,19 @@ class ClosedLoop:
             self._planner = make_planner(self.spec.planner, **options)
         request = ReplanRequest(
             self.spec.instruction, self.task.garment, self.task.family, observation, self.task.scene,
-            history=self.records, flat=self.estimate.layout(),
+            history=self.records, flat=self.estimate.layout(), correct=correct,
         )  # fmt: skip
         with self.clock.stage("plan"):
             try:
-                plan = self._planner.replan(request).plan
+                result = self._planner.replan(request)
             except PlanningError as exc:
                 self.stop_reason = f"replanning failed: {exc.message}"
                 return []
+        plan = result.plan
+        if not plan.steps:
+            notes = result.record.notes
+            self.stop_reason = notes[-1] if notes else "the planner has nothing more to do"
+            return []
         context = CheckContext(scene=self.task.scene, keypoints=observation.keypoints)
         errors = [d for d in check_plan(plan, context) if d.is_error]
         if errors:

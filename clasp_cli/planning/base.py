@@ -106,6 +106,7 @@ class ReplanRequest:
     history: list[dict[str, Any]] = field(default_factory=list)
     remaining: list[Any] = field(default_factory=list)  # Step
     flat: dict[str, Any] | None = None  # the loop's flat-layout estimate (descriptor -> x, y in m)
+    correct: bool = False  # progress stalled: a correction is asked for (an empty plan: none to make)
 
     def progress_text(self) -> str:
         """The history and the observation, in words, for an LLM prompt."""

@@ -80,28 +80,29 @@ class EmbeddedPlanner:
         of the plan, unchanged; the episode grounds it on the new observation. (Fold geometry is derived
         on the flat garment, so re-deriving it from a half-folded garment's keypoints would be wrong.)
         """
-        from clasp_cli.planning.flattening import flatten_cycle
+        from clasp_cli.planning.flattening import correction_cycle, flatten_cycle
 
         started = time.perf_counter()
         record = PlanRecord(planner=self.name, instruction=request.instruction, garment=request.garment)
         record.family = request.family
         if request.family == "flatten":
-            stalled = [c for c in request.history if (c.get("measure") or {}).get("progress", 1.0) <= 0.0]
-            avoid = tuple(tuple(c["grasped"]) for c in stalled if len(c.get("grasped", [])) == 2)
-            skip = tuple(c["grasped"][0] for c in stalled if len(c.get("grasped", [])) == 1)
-            last = next((c["measure"] for c in reversed(request.history) if c.get("measure")), None)
-            coverage = last["coverage"] if last else 0.0
-            gains = [
-                c
-                for c in request.history
-                if len(c.get("grasped", [])) == 2 and (c.get("measure") or {}).get("progress", 0) > 0
-            ]
-            best = max(gains, key=lambda c: c["measure"]["progress"], default=None)
-            prefer = tuple(best["grasped"]) if best else None
+            history = request.history
+            stalled = [c for c in history if (c.get("measure") or {}).get("progress", 1.0) <= 0.0]
             try:
-                steps, why = flatten_cycle(
-                    request.garment, request.observation, avoid, request.flat, coverage, skip, prefer
-                )
+                if request.correct:
+                    skip = tuple(c["grasped"][0] for c in stalled if len(c.get("grasped", [])) == 1)
+                    steps, why = correction_cycle(request.observation, request.flat, skip)
+                else:
+                    avoid = tuple(tuple(c["grasped"]) for c in stalled if len(c.get("grasped", [])) == 2)
+                    gains = [
+                        c
+                        for c in history
+                        if len(c.get("grasped", [])) == 2 and (c.get("measure") or {}).get("progress", 0) > 0
+                    ]
+                    best = max(gains, key=lambda c: c["measure"]["progress"], default=None)
+                    steps, why = flatten_cycle(
+                        request.garment, request.observation, avoid, tuple(best["grasped"]) if best else None
+                    )
             except ValueError as exc:
                 raise PlanningError(f"cannot plan the next flattening cycle: {exc}", record=record) from None
             record.notes.append(f"flattening cycle: {why}")
@@ -109,6 +110,9 @@ class EmbeddedPlanner:
             steps = list(request.remaining)
             record.notes.append("the rest of the plan, grounded on the new observation")
         plan = Plan(garment=request.garment, instruction=request.instruction, steps=steps)
+        if not steps:  # nothing (more) to do: an empty plan, which the loop reads as "stop"
+            record.ok, record.latency_s = True, time.perf_counter() - started
+            return PlanResult(plan, record, [])
         diagnostics = check_plan(
             plan, CheckContext(scene=request.scene, keypoints=request.observation.keypoints)
         )

@@ -8,9 +8,10 @@ of a previous cycle that made no progress; once a lay-out has gained, its edge a
 same edge repeats what worked). Where no edge has both ends visible, the two visible keypoints
 farthest apart (a plan may only grasp visible keypoints).
 
-Once the garment lies nearly flat, a cycle may instead correct one leftover fold: `unfold` the visible
-keypoint farthest from where the flat garment, fitted to the other visible keypoints, would have it (a
-sleeve or leg folded over the body).
+When the loop asks for a correction (lay-outs stopped gaining), the cycle instead corrects one leftover
+fold: `unfold` the visible keypoint farthest from where the flat garment, fitted to the other visible
+keypoints, would have it (a sleeve or leg folded over the body), if one lies far off and the fit is
+good; otherwise there is no correction to make.
 """
 
 from __future__ import annotations
@@ -24,7 +25,6 @@ from clasp_cli.observation import Observation
 from clasp_cli.planning.layout import LAY_EDGES, LAY_EDGES_RANKED
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
-UNFOLD_FROM = 0.8  # estimated coverage from which leftover folds are corrected one keypoint at a time
 UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold
 UNFOLD_FIT = 0.03  # m: largest RMS residual of the fit to the other keypoints that is trusted
 
@@ -77,22 +77,25 @@ def worst_misplaced(
     return name, errors[name]
 
 
+def correction_cycle(
+    observation: Observation, flat: dict[str, np.ndarray] | None, skip: tuple[str, ...] = ()
+) -> tuple[list[Step], str]:
+    """unfold() the worst-misplaced visible keypoint, or no steps when none lies far off."""
+    worst = worst_misplaced(observation, flat, skip) if flat is not None else None
+    if worst is None or worst[1] <= UNFOLD_OVER:
+        return [], "no visible keypoint lies far from where the flat garment would have it"
+    name, error = worst
+    why = f'"{name}" lies {error * 100:.0f} cm from where the flat garment would have it'
+    return [Step(primitive="unfold", args=[KeypointArg(name=name)])], why
+
+
 def flatten_cycle(
     garment: str,
     observation: Observation,
     avoid: tuple[tuple[str, str], ...] = (),
-    flat: dict[str, np.ndarray] | None = None,
-    coverage: float = 0.0,
-    skip_unfold: tuple[str, ...] = (),
     prefer: tuple[str, str] | None = None,
 ) -> tuple[list[Step], str]:
-    """The next cycle: unfold a leftover fold once the garment lies nearly flat, else lay out an edge."""
-    if flat is not None and coverage >= UNFOLD_FROM:
-        worst = worst_misplaced(observation, flat, skip_unfold)
-        if worst is not None and worst[1] > UNFOLD_OVER:
-            name, error = worst
-            why = f'"{name}" lies {error * 100:.0f} cm from where the flat garment would have it'
-            return [Step(primitive="unfold", args=[KeypointArg(name=name)])], why
+    """The next lay-out cycle: grasp an edge, stretch(), lay()."""
     (a, b), why = choose_edge(garment, observation, avoid, prefer)
     steps = [
         Step(primitive="grasp", args=[KeypointArg(name=a), KeypointArg(name=b)]),
