@@ -180,7 +180,6 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         keypoint_source=spec.keypoints,
     )
     policy = policy_for(task.family, task.loop, max_cycles=spec.max_cycles)
-    closed = not spec.open_loop
     with clock.stage("setup"):
         mesh = (
             make_garment(task.garment, variant)
@@ -204,15 +203,17 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         estimate.update(observation)
 
         with clock.stage("plan"):
-            plan = spec.plan
-            if plan is None:
-                from clasp_cli.planning import PlanningError
+            from clasp_cli.planning import PlanningError
 
-                try:
-                    plan = _first_plan(spec, policy, observation, closed)
-                except PlanningError as exc:
-                    result.stage, result.reason, result.diagnostics = "plan", exc.message, exc.diagnostics
-                    return result
+            plan, planner = spec.plan, None
+            try:
+                if plan is None or (not spec.open_loop and policy.mode == "until_done"):
+                    planner = _make_planner(spec, observation)
+                if plan is None:
+                    plan = _first_plan(spec, planner, policy, observation)
+            except PlanningError as exc:
+                result.stage, result.reason, result.diagnostics = "plan", exc.message, exc.diagnostics
+                return result
         result.plan_text = plan_to_text(plan)
 
         with clock.stage("validate"):
@@ -234,10 +235,12 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         if spec.record_frames:
             frames.append(observation.depth)
         with clock.stage("execute"):
-            if closed:
+            if not spec.open_loop:
                 from clasp_cli.loop.episode_loop import ClosedLoop
 
-                loop = ClosedLoop(spec, policy, scene, observer, executor, estimate, clock, on_step, on_cycle)
+                loop = ClosedLoop(
+                    spec, policy, scene, observer, executor, estimate, clock, planner, on_step, on_cycle
+                )
                 failure = loop.run(plan, observation)
                 result.cycles, result.loop = loop.records, loop.summary()
             else:
@@ -275,19 +278,24 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         scene.close()
 
 
-def _first_plan(spec: EpisodeSpec, policy, observation, closed: bool) -> Plan:
+def _make_planner(spec: EpisodeSpec, observation):
+    """The episode's planner; the embedded one measures lengths in the observation's real image scale."""
+    from clasp_cli.planning import make_planner
+
+    options = dict(spec.planner_options)
+    if spec.planner == "embedded":
+        options.setdefault("camera_width_m", observation.table_width_m)
+    return make_planner(spec.planner, **options)
+
+
+def _first_plan(spec: EpisodeSpec, planner, policy, observation) -> Plan:
     """The plan to start from: the whole plan (open loop, or a family that follows its plan), or the
     first cycle from the observation (a family the closed loop plans cycle by cycle)."""
     from clasp_cli.dsl.task_library import default_tasks
-    from clasp_cli.planning import make_planner
     from clasp_cli.planning.base import ReplanRequest
 
     task = spec.task.task
-    options = dict(spec.planner_options)
-    if spec.planner == "embedded":  # the real scale of the image the keypoints are in
-        options.setdefault("camera_width_m", observation.table_width_m)
-    planner = make_planner(spec.planner, **options)
-    if closed and policy.mode == "until_done":
+    if not spec.open_loop and policy.mode == "until_done":
         request = ReplanRequest(spec.instruction, task.garment, task.family, observation, task.scene)
         return planner.replan(request).plan
     return planner.plan(

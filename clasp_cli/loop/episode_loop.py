@@ -25,7 +25,7 @@ from clasp_cli.observation import Observation
 
 class ClosedLoop:
     def __init__(self, spec, policy: LoopPolicy, scene, observer, executor, estimate: FlatEstimate, clock,
-                 on_step=None, on_cycle=None):  # fmt: skip
+                 planner=None, on_step=None, on_cycle=None):  # fmt: skip
         self.spec, self.policy, self.scene, self.observer = spec, policy, scene, observer
         self.executor, self.estimate, self.clock = executor, estimate, clock
         self.on_step, self.on_cycle = on_step, on_cycle
@@ -34,7 +34,7 @@ class ClosedLoop:
         self.records: list[dict[str, Any]] = []
         self.state = LoopState()
         self.stop_reason = ""
-        self._planner = None
+        self.planner = planner  # asked for the rest of the task (until_done); None: follow the plan only
 
     # ----- the loop -------------------------------------------------------------------------------
     def run(self, plan: Plan, observation: Observation) -> str:
@@ -165,21 +165,19 @@ class ClosedLoop:
         ]
 
     def _replan(self, observation: Observation, correct: bool = False) -> list[Step]:
-        from clasp_cli.planning import PlanningError, make_planner
+        from clasp_cli.planning import PlanningError
         from clasp_cli.planning.base import ReplanRequest
 
-        if self._planner is None:
-            options = dict(self.spec.planner_options)
-            if self.spec.planner == "embedded":
-                options.setdefault("camera_width_m", observation.table_width_m)
-            self._planner = make_planner(self.spec.planner, **options)
+        if self.planner is None:
+            self.stop_reason = "no planner to ask for the rest of the task"
+            return []
         request = ReplanRequest(
             self.spec.instruction, self.task.garment, self.task.family, observation, self.task.scene,
             history=self.records, flat=self.estimate.layout(), correct=correct,
         )  # fmt: skip
         with self.clock.stage("plan"):
             try:
-                result = self._planner.replan(request)
+                result = self.planner.replan(request)
             except PlanningError as exc:
                 self.stop_reason = f"replanning failed: {exc.message}"
                 return []
