@@ -3,11 +3,11 @@
 A real robot does not know the instance's flat size; it knows the category's typical layout (the mean
 layout of clasp_cli/garments/flat_layouts.py) and what its camera has seen. Each observation with
 enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
-garment's two axes says how large the garment is (a pile fits badly or reads small, never large:
-cloth barely stretches), so only fits with a small residual count, and the estimate is their mean; before
-any fit is accepted it is the category's typical size (the prior). The reference area for the coverage
-estimate is that layout's outline area times the category's ratio of garment area to keypoint-outline
-area (measured on the train meshes; tests/test_loop.py checks it).
+garment's two axes says how large the garment is, when the garment lies flat: so only fits with a small
+residual whose outline the observed footprint fills count, and the estimate is their mean; before any
+fit is accepted it is the category's typical size. The reference area for the coverage estimate is that
+layout's outline area times the category's ratio of garment area to keypoint-outline area (measured on
+the train meshes; tests/test_loop.py checks it).
 """
 
 from __future__ import annotations
@@ -22,6 +22,10 @@ PRIOR_SCALE = 1.0  # of the nominal size, before any good fit: variants run 0.65
 SCALE_RANGE = (0.5, 1.6)
 MAX_FIT_RESIDUAL = 0.05  # RMS residual of an accepted fit over the fitted size: flat 0-4.8%, piles 6-45%
 MIN_POINTS = 4
+# A fit is of a flat garment only if the observed footprint fills the fitted outline: within these
+# bounds of the fitted area (flat train meshes: 0.9-1.1 of it; a pile whose keypoints bunch into a
+# plausible small layout covers more than that layout could, a folded one less).
+FILL_RANGE = (0.8, 1.2)
 # Garment area / area of the polygon through its outline keypoints, mean over the 40 train meshes
 # (std 0.000 / 0.016 / 0.025 / 0.006): sleeves and curved hems stick out of the keypoint polygon.
 AREA_FACTOR = {"towel": 1.0, "tshirt": 1.093, "trousers": 1.024, "skirt": 1.008}
@@ -65,6 +69,10 @@ class FlatEstimate:
         size = float(np.mean(scale * np.ptp(self._nominal, axis=0)))
         residual = float(np.sqrt(np.mean(np.sum((design @ coeffs - dst) ** 2, axis=1))))
         if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
+            return
+        fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * AREA_FACTOR[self.garment]
+        fill = observation.covered_area(exclude) / fitted_area if fitted_area > 0 else 0.0
+        if not FILL_RANGE[0] <= fill <= FILL_RANGE[1]:
             return
         scale = np.clip(scale, *SCALE_RANGE)
         # The mean of the good fits: it replaces the prior at the first one. Not their maximum: a garment

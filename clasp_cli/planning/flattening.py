@@ -22,7 +22,7 @@ import numpy as np
 
 from clasp_cli.dsl.models import KeypointArg, Step
 from clasp_cli.observation import Observation
-from clasp_cli.planning.layout import LAY_EDGES, LAY_EDGES_RANKED
+from clasp_cli.planning.layout import LAY_EDGES, LAY_EDGES_RANKED, OUTLINE
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
 UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold
@@ -70,7 +70,10 @@ def worst_misplaced(
 
     names = [n for n in observation.visible() if n in observation.points and n in flat]
     errors = misplacements(flat, observation.points, names, UNFOLD_FIT)
-    errors = {n: e for n, e in errors.items() if n not in skip}
+    # Only outline keypoints (corners, sleeves, legs) are picked: moving an inner one (the centre) drags
+    # the whole garment (measured: a skirt went from 0.95 to 0.44 coverage).
+    garment = observation.keypoints.garment
+    errors = {n: e for n, e in errors.items() if n not in skip and n in OUTLINE[garment]}
     if not errors:
         return None
     name = max(errors, key=errors.get)
