@@ -35,6 +35,7 @@ class ClosedLoop:
         self.state = LoopState()
         self.stop_reason = ""
         self.planner = planner  # asked for the rest of the task (until_done); None: follow the plan only
+        self._target_grounding = None  # a correction's target, grounded before the cycle that missed it
 
     # ----- the loop -------------------------------------------------------------------------------
     def run(self, plan: Plan, observation: Observation) -> str:
@@ -106,10 +107,7 @@ class ClosedLoop:
             flat=self.estimate.layout(),
             trusted=set(observation.visible()),
         )
-        if getattr(self, "_target_grounding", None) is not None:
-            target_grounding, self._target_grounding = self._target_grounding, None
-        else:
-            target_grounding = grounding
+        target_grounding, self._target_grounding = self._target_grounding or grounding, None
         arm_state = ArmState(
             positions={a: np.array(p, dtype=float) for a, p in self.scene.gripper_positions().items()}
         )
