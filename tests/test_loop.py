@@ -205,7 +205,7 @@ def test_the_mean_layouts_are_those_of_the_train_meshes():
 def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():
     scene = towel(lay_out=0.0)  # lay-outs change nothing ...
     scene.keypoints["top left"][:2] = [-0.02, 0.02]  # ... and one corner is folded over to the middle
-    result = _run("flatten-towel", scene, max_cycles=6, max_corrections=1, target_coverage=1.5)
+    result = _run("flatten-towel", scene, max_cycles=6, max_corrections=1, target_coverage=1.5)  # opt in
     kinds = [c["kind"] for c in result.cycles]
     assert kinds[0] == "plan" and "correction" in kinds
     correction = result.cycles[kinds.index("correction")]

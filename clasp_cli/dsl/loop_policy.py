@@ -28,12 +28,6 @@ class LoopPolicy(BaseModel):
     min_progress: float = Field(
         0.01, ge=0, description="until_done: an estimated-coverage gain below this is no progress."
     )
-    done_gain: float = Field(
-        0.05,
-        ge=0,
-        description="until_done: the target coverage only ends the loop once a cycle gains less than this "
-        "(the estimate alone misreads some piles as flat).",
-    )
     patience: int = Field(
         2, ge=1, description="until_done: cycles in a row without progress before stopping."
     )
@@ -55,9 +49,11 @@ class LoopPolicy(BaseModel):
 # Fold, hang and place follow their plans and measure; corrections stay off there until measured not to
 # lower those families' rates (docs/bench.md). Flattening replans every cycle from what it sees.
 FAMILY_DEFAULTS: dict[str, dict] = {
-    # patience 1: a lay-out that does not gain is not repeated; every extra cycle risks the cloth (a
-    # laid-out garment lost coverage, or the simulation failed, in later cycles on the tuning seeds).
-    "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 1},
+    # patience 1: a lay-out that does not gain is not repeated; every extra cycle risks the cloth (in 54
+    # cycles run after one that had reached 0.93 true coverage, 28 lowered it; docs/loop.md). No
+    # corrections by default: 1 of 5 unfold() corrections gained coverage (docs/loop.md); a task file
+    # may turn them on with `loop: {max_corrections: 2}`.
+    "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 1, "max_corrections": 0},
     "fold": {"mode": "follow"},
     "hang": {"mode": "follow"},
     "place": {"mode": "follow"},

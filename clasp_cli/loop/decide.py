@@ -49,7 +49,7 @@ def decide(
         return Decision("stop", f"the grasp found no cloth after {policy.max_retries} retries")
     assert measure is not None
     if policy.mode == "until_done":
-        if measure.coverage >= policy.target_coverage and measure.progress < policy.done_gain:
+        if measure.coverage >= policy.target_coverage:
             return Decision(
                 "stop", f"estimated coverage {measure.coverage:.2f} reached {policy.target_coverage:.2f}"
             )
