@@ -1,6 +1,6 @@
 """Two bench record files, trial by trial: which (task, trial) pairs ended with the same metric values.
 
-    python benchmarks/compare_records.py docs/bench/trials10.jsonl docs/bench/closed-loop-fold-hang-place-t1.jsonl
+    python benchmarks/compare_records.py BEFORE.jsonl AFTER.jsonl
 
 Only pairs present in both files (same task and trial index, hence the same seed and garment) are
 compared. Exit code 0 when every compared pair is identical, 1 otherwise.
@@ -35,9 +35,8 @@ def main() -> None:
         f"{len(keys)} pairs compared, {len(keys) - len(changed)} identical; successes {wins[1]} -> {wins[0]}"
     )
     for task, trial in changed:
-        print(
-            f"  changed: {task} #{trial}: {before[(task, trial)]['reason']!r} -> {after[(task, trial)]['reason']!r}"
-        )
+        was, now = before[(task, trial)]["reason"], after[(task, trial)]["reason"]
+        print(f"  changed: {task} #{trial}: {was!r} -> {now!r}")
     sys.exit(1 if changed else 0)
 
 
