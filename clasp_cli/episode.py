@@ -67,7 +67,7 @@ class EpisodeResult:
     frames: list[np.ndarray] = field(default_factory=list)
     trajectory: Any = None  # motion.ArmPlan of what was played
     sim_steps: int = 0
-    stage: str = "done"  # where it ended: plan, validate, execute, evaluate, done
+    stage: str = "done"  # where it ended: setup, plan, validate, execute, evaluate, done
     keypoint_source: str = "oracle"  # oracle (simulator ground truth) or model (the detector)
     cycles: list[dict[str, Any]] = field(default_factory=list)  # closed loop: one record per cycle
     loop: dict[str, Any] = field(default_factory=dict)  # closed loop: policy and why it stopped
@@ -195,6 +195,10 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         else:
             scene = make_scene(task, mesh, state_name, spec.seed)
     try:
+        if not scene.status.ok:  # preparing the initial state (crumpling) already tripped the guard
+            result.stage = "setup"
+            result.reason = f"the {state_name} initial state did not simulate stably: {scene.status.reason}"
+            return result
         scene.set_gripper_positions({arm: pos for arm, pos in HOME.items()})
         observer = make_observer(spec.keypoints)
         with clock.stage("observe"):

@@ -213,3 +213,11 @@ def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():
     # back near its corner (the fitted template is the mean towel's, not this square one's)
     assert np.linalg.norm(scene.keypoints["top left"][:2] - [-0.2, 0.2]) < 0.05
     assert correction["measure"]["progress"] > 0.1
+
+
+def test_an_initial_state_that_failed_to_simulate_is_reported_as_such():
+    scene = towel()
+    scene.status.ok, scene.status.reason = False, "node 7 went through the table"
+    result = _run("flatten-towel", scene)
+    assert result.stage == "setup" and not result.success and result.sim_steps == 0
+    assert "initial state did not simulate stably: node 7" in result.reason
