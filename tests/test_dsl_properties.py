@@ -130,3 +130,15 @@ def test_deep_nesting_and_alias_bombs(tmp_path):
     huge = tmp_path / "huge.clasp"
     huge.write_text("garment towel\n" + 'grasp("top left")\nrelease()\n' * 120_000)
     assert validate_path(huge)[0].code == "too-large"
+
+
+def test_non_finite_yaml_numbers_are_diagnostics_with_a_place():
+    """Found by the fuzz test above: `.inf` reached the model and raised a bare ValidationError."""
+    import pytest
+
+    for number in (".inf", "-.inf", ".nan", str(10**400)):
+        text = f"garment: towel\nsteps:\n  - grasp: [top left]\n  - rotate: [{number}]\n  - release: []\n"
+        with pytest.raises(DslError) as caught:
+            parse_plan_source(Source(text, "odd.yaml"))
+        (problem,) = [d for d in caught.value.diagnostics if d.code == "not-finite"]
+        assert problem.span.line == 4 and problem.path == "steps[1].rotate[0]"

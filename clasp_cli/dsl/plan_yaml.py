@@ -14,6 +14,7 @@ each argument is read by the type the primitive's spec declares: for a `target`,
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import yaml
@@ -29,6 +30,14 @@ PLAN_KEYS = ("garment", "instruction", "steps")
 
 def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _is_finite(value: Any) -> bool:
+    """A number a float can hold that is neither infinite nor NaN (YAML reads .inf, .nan, 1e999)."""
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:  # an integer too large for a float
+        return False
 
 
 def _arg_from_yaml(
@@ -49,7 +58,7 @@ def _arg_from_yaml(
                     )
                 )
                 return None
-            if not 0.0 <= float(fraction) <= 1.0:
+            if not _is_finite(fraction) or not 0.0 <= float(fraction) <= 1.0:
                 problems.append(
                     doc.diagnostic(
                         "between-fraction",
@@ -71,6 +80,16 @@ def _arg_from_yaml(
                 )
             )
             return None
+    elif _is_number(value) and not _is_finite(value):
+        problems.append(
+            doc.diagnostic(
+                "not-finite",
+                f"argument {_short(value)} is not a finite number",
+                path,
+                hint="write an ordinary number, e.g. 90",
+            )
+        )
+        return None
     elif _is_number(value):
         arg = NumberArg(value=float(value))
     elif isinstance(value, str) and value.strip():
