@@ -142,3 +142,14 @@ def test_non_finite_yaml_numbers_are_diagnostics_with_a_place():
             parse_plan_source(Source(text, "odd.yaml"))
         (problem,) = [d for d in caught.value.diagnostics if d.code == "not-finite"]
         assert problem.span.line == 4 and problem.path == "steps[1].rotate[0]"
+
+
+def test_non_finite_text_numbers_are_diagnostics_with_a_place():
+    import pytest
+
+    for number in ("1e999", "9" * 400):
+        text = f'garment towel\ngrasp("top left")\nrotate({number})\nrelease()\n'
+        with pytest.raises(DslError) as caught:
+            parse_plan_source(Source(text, "odd.clasp"))
+        (problem,) = caught.value.diagnostics
+        assert problem.code == "not-finite" and (problem.span.line, problem.span.column) == (3, 8)

@@ -12,6 +12,7 @@ other comments are ignored.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 from lark import Lark, Token, Transformer, Tree, v_args
@@ -65,7 +66,10 @@ class _ToModel(Transformer):
 
     def number(self, children):
         (token,) = children
-        arg = NumberArg(value=float(token))
+        value = float(token)  # a float(): digits alone never overflow, they become inf
+        if not math.isfinite(value):
+            raise _Located(_span(token), "not-finite", f"{token} is not a finite number", "write e.g. 90")
+        arg = NumberArg(value=value)
         arg._span = _span(token)
         return arg
 
@@ -80,7 +84,7 @@ class _ToModel(Transformer):
     def between(self, meta, children):
         start, end, fraction = children
         value = float(fraction)
-        if not 0.0 <= value <= 1.0:
+        if not math.isfinite(value) or not 0.0 <= value <= 1.0:
             raise _Located(
                 _span(fraction),
                 "between-fraction",
