@@ -14,7 +14,8 @@ import numpy as np
 
 from clasp_cli.primitives.base import ExpandContext, PrimitiveError
 
-# Without a flat-layout estimate: a pile's held points lie closer than flat; this is a typical ratio.
+# Without a flat-layout estimate (the episode always gives one; a library caller may not): a pile's held
+# points lie closer than flat, so the flat length is guessed at this multiple of their distance.
 _PILE_GAP_TO_FLAT = 1.6
 
 
