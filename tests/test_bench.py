@@ -137,3 +137,62 @@ def test_ray_executor_runs_the_same_trials(tmp_path):
     finally:
         ray.shutdown()
     assert summ["trials"] == 2 and summ["successes"] == 1
+
+
+def test_every_record_and_the_summary_carry_the_bench_configuration(tmp_path):
+    from clasp_cli.bench.runner import TrialConfig
+
+    summ = run_bench(tasks("fold-towel"), 2, tmp_path, TrialConfig(open_loop=True), base_seed=3, fn=quick)
+    for record in ResultStore(tmp_path / RESULTS).load().values():
+        assert record["config"]["open_loop"] is True and record["config"]["base_seed"] == 3
+    assert summ["config"] == record["config"]
+    assert json.loads((tmp_path / "summary.json").read_text())["config"]["keypoints"] == "oracle"
+
+
+def test_finished_trials_are_not_overwritten_without_force(tmp_path):
+    from clasp_cli.bench.bench import BenchFolderInUse
+
+    run_bench(tasks("fold-towel"), 2, tmp_path, fn=quick)
+    with pytest.raises(BenchFolderInUse, match="2 finished trial"):
+        run_bench(tasks("fold-towel"), 2, tmp_path, fn=quick)
+    assert len(ResultStore(tmp_path / RESULTS).load()) == 2  # untouched
+    seen = []
+    run_bench(tasks("fold-towel"), 1, tmp_path, fn=quick, force=True, on_record=seen.append)
+    assert len(seen) == 1 and len(ResultStore(tmp_path / RESULTS).load()) == 1
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [({"base_seed": 1}, "base_seed"), ({"config": {"keypoints": "model"}}, "keypoints"),
+     ({"config": {"open_loop": True}}, "open_loop")],
+)  # fmt: skip
+def test_resume_refuses_a_folder_made_with_another_configuration(tmp_path, change, field):
+    from clasp_cli.bench.bench import BenchFolderInUse
+    from clasp_cli.bench.runner import TrialConfig
+
+    run_bench(tasks("fold-towel"), 2, tmp_path, fn=quick)
+    config = TrialConfig(**change.get("config", {}))
+    with pytest.raises(BenchFolderInUse, match=field):
+        run_bench(
+            tasks("fold-towel"),
+            3,
+            tmp_path,
+            config,
+            resume=True,
+            base_seed=change.get("base_seed", 0),
+            fn=quick,
+        )
+    seen = []
+    run_bench(tasks("fold-towel"), 3, tmp_path, resume=True, fn=quick, on_record=seen.append)
+    assert len(seen) == 1  # the same configuration resumes
+
+
+def test_bench_cli_says_how_to_go_on_when_the_folder_is_in_use(tmp_path):
+    from typer.testing import CliRunner
+
+    from clasp_cli.cli import app
+
+    ResultStore(tmp_path / RESULTS).append({"task": "fold-towel", "trial": 0, "success": True})
+    result = CliRunner().invoke(app, ["bench", "--tasks", "fold-towel", "--trials", "1", "-o", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "already holds 1 finished trial" in result.output and "--resume" in result.output

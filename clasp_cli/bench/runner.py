@@ -23,6 +23,18 @@ class TrialConfig:
     max_cycles: int | None = None  # closed loop: override the families' cycle budgets
     audit_coverage: bool = False  # record the true coverage after each cycle (analysing the estimate)
 
+    def identity(self) -> dict[str, Any]:
+        """What makes two runs' records comparable: stored in every record, checked on --resume. The
+        planner options say which model and server (an API key never enters them: it is read from the
+        environment by the planner)."""
+        return {
+            "keypoints": self.keypoints,
+            "planner": self.planner,
+            "planner_options": dict(sorted(self.planner_options.items())),
+            "open_loop": self.open_loop,
+            "max_cycles": self.max_cycles,
+        }
+
 
 def run_trial(trial: Trial, config: TrialConfig) -> dict:
     """One trial as a result record. Never raises: a crash is a failed trial with its reason."""

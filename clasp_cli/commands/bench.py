@@ -22,6 +22,9 @@ def bench(
     model: str | None = typer.Option(None, "--model", help="LLM model name (with --planner llm)."),
     llm_url: str | None = typer.Option(None, "--llm-url", help="OpenAI-compatible server URL."),
     outdir: Path = typer.Option(Path("results"), "-o", "--outdir", help="Output folder."),
+    force: bool = typer.Option(
+        False, "--force", help="Start afresh in an OUTDIR that holds finished trials (they are deleted)."
+    ),
     resume: bool = typer.Option(
         False, "--resume", help="Continue a killed bench in OUTDIR: finished trials are kept, the rest run."
     ),
@@ -47,25 +50,28 @@ def bench(
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Run each task for N trials with distinct seeds and garment instances (test instances for
-    unseen-object tasks); report success rates with 95% confidence intervals laid out like the paper's
-    Table II, beside the paper's numbers (measured on a different simulator).
+        unseen-object tasks); report success rates with 95% confidence intervals laid out like the paper's
+        Table II, beside the paper's numbers (measured on a different simulator).
 
-    Writes OUTDIR/results.jsonl (one line per trial, fsync'd as it finishes), summary.json, table.md and
-    table_ii.png. A killed bench continues with --resume: no trial lost or counted twice.
+        Writes OUTDIR/results.jsonl (one line per trial, fsync'd as it finishes), summary.json, table.md and
+        table_ii.png. A killed bench continues with --resume: no trial lost or counted twice. Every record
+    stores the bench's configuration (base seed, keypoint source, planner and its options, open or closed
+    loop, cycle budget); --resume refuses a folder made with another one, and a folder with finished trials
+    is only started afresh with --force.
 
-    [bold]Examples[/]
+        [bold]Examples[/]
 
-      clasp bench --trials 3
+          clasp bench --trials 3
 
-      clasp bench --tasks 'fold-towel*' --trials 20 --workers 2 -o results/fold
+          clasp bench --tasks 'fold-towel*' --trials 20 --workers 2 -o results/fold
 
-      clasp bench --trials 120 --workers 2 --resume -o results/full
+          clasp bench --trials 120 --workers 2 --resume -o results/full
     """
     if keypoints not in ("oracle", "model") or planner not in ("embedded", "llm"):
         raise fail("--keypoints is oracle|model and --planner embedded|llm", code=EXIT_USAGE)
     if executor not in ("local", "ray"):
         raise fail(f"--executor must be local or ray, not {executor!r}", code=EXIT_USAGE)
-    from clasp_cli.bench.bench import run_bench
+    from clasp_cli.bench.bench import BenchFolderInUse, run_bench
     from clasp_cli.bench.report import markdown_table
     from clasp_cli.bench.runner import TrialConfig
     from clasp_cli.dsl.diagnostics import DslError
@@ -134,7 +140,10 @@ def bench(
                 seed,
                 on_start=on_start,
                 on_record=on_record,
+                force=force,
             )
+        except BenchFolderInUse as exc:
+            raise fail(exc.args[0], exc.args[1], code=EXIT_USAGE) from None
         except RuntimeError as exc:
             raise fail(str(exc)) from None
     if as_json:
