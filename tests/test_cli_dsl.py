@@ -195,3 +195,20 @@ def test_python_m_entry_point(repo):
         [sys.executable, "-m", "clasp_cli", "--version"], cwd=repo, capture_output=True, text=True, timeout=60
     )
     assert out.returncode == 0 and out.stdout.startswith("clasp ")
+
+
+@pytest.mark.parametrize(
+    ("content", "field"),
+    [
+        ('{"garment": "towel", "image_size": [0, 224], "keypoints": {}}', "image_size.0"),
+        ('{"garment": "towel", "keypoints": {"top left": {"u": NaN, "v": 3}}}', "keypoints.top left.u"),
+        ('{"garment": "towel", "keypoints": {"top left": {"u": 3, "v": 1e300}}}', "keypoints.top left.v"),
+    ],
+)
+def test_broken_keypoints_files_are_refused_at_the_field(tmp_path, content, field):
+    """Non-finite or absurd coordinates and an empty image size (a ZeroDivisionError in `plan` before)."""
+    kps = tmp_path / "kps.json"
+    kps.write_text(content)
+    result = run("plan", "fold the towel", "--keypoints", str(kps))
+    assert result.exit_code == 1 and "not a valid keypoints file" in result.output
+    assert field in result.output and "Traceback" not in result.output

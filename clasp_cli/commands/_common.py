@@ -83,11 +83,22 @@ def lookup_task(task_id: str):
 
 def load_keypoints_file(path: Path):
     """A KeypointSet from a file, or a clean exit saying what the file should look like."""
+    from pydantic import ValidationError
+
     from clasp_cli.dsl.keypoints import KeypointSet
 
     require_file(path)
     try:
         return KeypointSet.load(path)
+    except ValidationError as exc:
+        # Each problem at its field path ("keypoints.top left.u: Input should be a finite number").
+        problems = [
+            f"{'.'.join(str(p) for p in e['loc']) or '(top level)'}: {e['msg']}" for e in exc.errors()[:5]
+        ]
+        raise fail(
+            f"{path}: not a valid keypoints file: " + "; ".join(problems),
+            'expected {"garment": ..., "image_size": [w, h], "keypoints": {...}}',
+        ) from None
     except (ValueError, OSError) as exc:
         raise fail(
             f"{path}: not a valid keypoints file: {str(exc).splitlines()[0]}",

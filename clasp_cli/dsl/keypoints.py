@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveInt, model_validator
 
 from clasp_cli.dsl.types import GarmentName
 from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor
@@ -19,8 +19,10 @@ from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor
 class Keypoint(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    u: float = Field(description="Column in pixels (0 = left edge).")
-    v: float = Field(description="Row in pixels (0 = top edge).")
+    # Finite, and within a wide margin of any image (a keypoint may lie a little outside the view): a
+    # coordinate such as 1e300 is a broken file, and it made `clasp plan` compute a wrong plan.
+    u: float = Field(allow_inf_nan=False, ge=-1e5, le=1e5, description="Column in pixels (0 = left edge).")
+    v: float = Field(allow_inf_nan=False, ge=-1e5, le=1e5, description="Row in pixels (0 = top edge).")
     visible: bool = Field(True, description="False when another layer of cloth covers the point.")
     score: float | None = Field(None, ge=0, le=1, description="Detector confidence in [0, 1].")
 
@@ -29,7 +31,9 @@ class KeypointSet(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     garment: GarmentName = Field(description="Garment category (aliases accepted, stored canonical).")
-    image_size: tuple[int, int] = Field((224, 224), description="[width, height] of the image in pixels.")
+    image_size: tuple[PositiveInt, PositiveInt] = Field(
+        (224, 224), description="[width, height] of the image in pixels."
+    )
     keypoints: dict[str, Keypoint] = Field(default_factory=dict)
 
     @model_validator(mode="after")
