@@ -212,3 +212,19 @@ def test_broken_keypoints_files_are_refused_at_the_field(tmp_path, content, fiel
     result = run("plan", "fold the towel", "--keypoints", str(kps))
     assert result.exit_code == 1 and "not a valid keypoints file" in result.output
     assert field in result.output and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["run", "--task", "fold-towel", "--seed", "-1"],
+        ["run", "--task", "fold-towel", "--variant", "50"],
+        ["bench", "--seed", "-3"],
+        ["sim", "render", "--garment", "towel", "--seed", "-1", "-o", "x.png"],
+        ["plan", "fold the towel", "--camera-width", "0"],
+        ["plan", "fold the towel", "--planner", "llm", "--timeout", "inf"],
+    ],
+)
+def test_out_of_range_options_are_usage_errors(args):
+    result = run(*args)
+    assert result.exit_code == 2 and "Traceback" not in result.output

@@ -33,7 +33,7 @@ def bench(
     ),
     ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address."),
     seed: int = typer.Option(
-        0, "--seed", help="Base seed: trial seeds derive from it, the task and the index."
+        0, "--seed", min=0, help="Base seed: trial seeds derive from it, the task and the index."
     ),
     open_loop: bool = typer.Option(
         False, "--open-loop", help="Execute each plan whole, as the paper does (no observing between cycles)."

@@ -43,7 +43,11 @@ def plan(
         False, "--embed", help="embedded: retrieve with sentence embeddings (needs the [embed] extra)."
     ),
     camera_width: float = typer.Option(
-        0.9, "--camera-width", help="embedded: metres the 224 px image spans, for 'leave 5 cm'."
+        0.9,
+        "--camera-width",
+        min=0.01,
+        max=100.0,
+        help="embedded: metres the 224 px image spans, for 'leave 5 cm'.",
     ),
     llm_url: str | None = typer.Option(
         None, "--llm-url", help="llm: OpenAI-compatible base URL [default: $CLASP_LLM_URL or Ollama's]."
@@ -56,7 +60,7 @@ def plan(
     ),
     max_repairs: int = typer.Option(2, "--max-repairs", help="llm: follow-up turns with the diagnostics."),
     reasoning: bool = typer.Option(False, "--reasoning", help="llm: a chain-of-thought turn first."),
-    timeout: float = typer.Option(60.0, "--timeout", help="llm: seconds per request."),
+    timeout: float = typer.Option(60.0, "--timeout", min=0.1, max=3600.0, help="llm: seconds per request."),
     retries: int = typer.Option(2, "--retries", help="llm: retries of a failed request, with backoff."),
 ) -> None:
     """Plan an instruction: print a plan that passes `clasp validate`, or fail with exit code 1.

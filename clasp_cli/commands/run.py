@@ -47,10 +47,14 @@ def run(
         None, "--garment", "-g", help="Garment category, when the instruction does not say."
     ),
     variant: int | None = typer.Option(
-        None, "--variant", help="Garment instance (default: drawn from the task's split with the seed)."
+        None,
+        "--variant",
+        min=0,
+        max=49,
+        help="Garment instance (default: drawn from the task's split with the seed).",
     ),
     seed: int = typer.Option(
-        0, "--seed", "-s", help="Seed for the garment, initial state and everything random."
+        0, "--seed", "-s", min=0, help="Seed for the garment, initial state and everything random."
     ),
     plan_file: Path | None = typer.Option(
         None, "--plan", help="Run this hand-written plan (.clasp or .yaml) instead of planning."
@@ -73,7 +77,11 @@ def run(
     ),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Record an animated GIF of the episode."),
     resolution: float | None = typer.Option(
-        None, "--resolution", help="Cloth node spacing in cm (default 2.5; coarser is faster, e.g. 4)."
+        None,
+        "--resolution",
+        min=1.0,
+        max=10.0,
+        help="Cloth node spacing in cm (default 2.5; coarser is faster, e.g. 4).",
     ),
     open_loop: bool = typer.Option(
         False, "--open-loop", help="Execute the plan whole, as the paper does (no observing between cycles)."

@@ -30,7 +30,7 @@ def render(
         0, "--variant", help="Garment instance, 0-49 (every fifth, 4, 9, ..., is a test one)."
     ),
     state: str = typer.Option("flat", "--state", help="Initial state: flat, rotated or crumpled."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the rotated/crumpled initial state."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the rotated/crumpled initial state."),
     out: Path = typer.Option(
         ..., "--out", "-o", help="Colour-mapped depth picture (PNG) with keypoints labelled."
     ),
