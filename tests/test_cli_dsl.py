@@ -228,3 +228,12 @@ def test_broken_keypoints_files_are_refused_at_the_field(tmp_path, content, fiel
 def test_out_of_range_options_are_usage_errors(args):
     result = run(*args)
     assert result.exit_code == 2 and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("command", [["run", "--task", "fold-towel"], ["bench", "--tasks", "fold-towel"]])
+def test_an_output_folder_that_is_a_file_is_refused_before_any_work(tmp_path, command):
+    taken = tmp_path / "taken"
+    taken.write_text("not a folder")
+    result = run(*command, "-o", str(taken))
+    assert result.exit_code == 2 and "is a file, expected a folder" in result.output
+    assert taken.read_text() == "not a folder"

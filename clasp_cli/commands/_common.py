@@ -52,6 +52,21 @@ def require_file(path: Path) -> None:
         raise fail(f"{path}: is a directory, expected a file", code=EXIT_USAGE)
 
 
+def require_writable_dir(path: Path, option: str = "-o") -> None:
+    """An output folder that exists or can be made, and takes a file: checked before any long work, so
+    that an episode or a bench never runs only to fail at its end (exit 2 when it cannot be)."""
+    import tempfile
+
+    if path.exists() and not path.is_dir():
+        raise fail(f"{option} {path}: is a file, expected a folder", "choose a folder name", code=EXIT_USAGE)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".clasp-write-check-"):
+            pass
+    except OSError as exc:
+        raise fail(f"{option} {path}: cannot write there ({exc.strerror or exc})", code=EXIT_USAGE) from None
+
+
 def print_json(data) -> None:
     sys.stdout.write(json.dumps(data, indent=2) + "\n")
 

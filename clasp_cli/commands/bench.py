@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import EXIT_USAGE, console, fail, fail_dsl, print_json
+from clasp_cli.commands._common import EXIT_USAGE, console, fail, fail_dsl, print_json, require_writable_dir
 
 
 def bench(
@@ -69,6 +69,7 @@ def bench(
     """
     if keypoints not in ("oracle", "model") or planner not in ("embedded", "llm"):
         raise fail("--keypoints is oracle|model and --planner embedded|llm", code=EXIT_USAGE)
+    require_writable_dir(outdir)
     if executor not in ("local", "ray"):
         raise fail(f"--executor must be local or ray, not {executor!r}", code=EXIT_USAGE)
     from clasp_cli.bench.bench import BenchFolderInUse, run_bench

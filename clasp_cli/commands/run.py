@@ -19,6 +19,7 @@ from clasp_cli.commands._common import (
     print_diagnostics,
     print_json,
     require_file,
+    require_writable_dir,
     task_library,
 )
 
@@ -112,6 +113,9 @@ def run(
         raise fail(f"--keypoints must be oracle or model, not {keypoints!r}", code=EXIT_USAGE)
     if planner not in ("embedded", "llm"):
         raise fail(f"--planner must be embedded or llm, not {planner!r}", code=EXIT_USAGE)
+    require_writable_dir(outdir)
+    if export is not None:
+        require_writable_dir(export.parent, "--export")
     if instruction is None and task is None and plan_file is None:
         raise fail(
             "give an instruction, --task ID or --plan FILE",
