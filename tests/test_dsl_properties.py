@@ -153,3 +153,21 @@ def test_non_finite_text_numbers_are_diagnostics_with_a_place():
             parse_plan_source(Source(text, "odd.clasp"))
         (problem,) = caught.value.diagnostics
         assert problem.code == "not-finite" and (problem.span.line, problem.span.column) == (3, 8)
+
+
+def test_a_duplicate_yaml_key_is_an_error_at_the_second_one():
+    """YAML itself keeps the last silently: a task with a second `threshold:` could never fail."""
+    import pytest
+
+    text = "garment: towel\nsteps:\n  - grasp: [top left]\n  - release: []\ngarment: tshirt\n"
+    with pytest.raises(DslError) as caught:
+        parse_plan_source(Source(text, "dup.yaml"))
+    (problem,) = caught.value.diagnostics
+    assert problem.code == "duplicate-key" and (problem.span.line, problem.span.column) == (5, 1)
+    nested = "garment: towel\nsteps:\n  - moveto: {between: [a, b, 0.5], between: [c, d, 0.5]}\n"
+    with pytest.raises(DslError) as caught:
+        parse_plan_source(Source(nested, "dup.yaml"))
+    assert (
+        caught.value.diagnostics[0].code == "duplicate-key"
+        and "steps[0].moveto" in caught.value.diagnostics[0].message
+    )

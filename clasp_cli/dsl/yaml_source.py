@@ -67,8 +67,13 @@ def _record_spans(root: yaml.Node) -> dict[KeyPath, Span]:
             raise _TooLarge()
         spans.setdefault(path, _span_of(node))
         if isinstance(node, yaml.MappingNode):
+            seen: set[str] = set()
             for key, value in node.value:
                 name = key.value if isinstance(key, yaml.ScalarNode) else str(key.start_mark.line)
+                if isinstance(key, yaml.ScalarNode) and name != "<<":
+                    if name in seen:  # YAML would keep the last silently: a second `threshold:` wins
+                        raise _DuplicateKey(name, path, _span_of(key))
+                    seen.add(name)
                 spans.setdefault(path + (name,), _span_of(value))
                 stack.append((value, path + (name,)))
         elif isinstance(node, yaml.SequenceNode):
@@ -79,6 +84,11 @@ def _record_spans(root: yaml.Node) -> dict[KeyPath, Span]:
 
 class _TooLarge(Exception):
     pass
+
+
+class _DuplicateKey(Exception):
+    def __init__(self, name: str, path: KeyPath, span: Span):
+        self.name, self.path, self.span = name, path, span
 
 
 def parse_yaml(text: str, name: str = "<input>") -> YamlDocument:
@@ -121,6 +131,19 @@ def parse_yaml(text: str, name: str = "<input>") -> YamlDocument:
                     "too-deep",
                     "YAML nesting is too deep",
                     hint="plans and task files are a few levels deep",
+                )
+            ]
+        ) from None
+    except _DuplicateKey as exc:
+        where = f" in {format_path(exc.path)}" if exc.path else ""
+        raise DslError(
+            [
+                source.diagnostic(
+                    "error",
+                    "duplicate-key",
+                    f"key {exc.name!r} appears twice{where}",
+                    exc.span,
+                    hint="YAML would silently keep the last one; remove one of them",
                 )
             ]
         ) from None
