@@ -44,7 +44,6 @@ class EpisodeSpec:
     frame_every: int = 12  # simulation steps per recorded frame
     initial_state: str | None = None  # override the task's
     resolution: float | None = None  # garment node spacing in metres (None: the garments' default)
-    dt: float | None = None  # simulation time step in seconds (None: chosen for the mesh, sim/params.py)
 
 
 @dataclass
@@ -191,7 +190,7 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         if make_scene is None:
             from clasp_cli.sim import ClothScene
 
-            scene = ClothScene(task.scene, mesh, state_name, seed=spec.seed, dt=spec.dt)
+            scene = ClothScene(task.scene, mesh, state_name, seed=spec.seed)
         else:
             scene = make_scene(task, mesh, state_name, spec.seed)
     try:

@@ -52,12 +52,9 @@ class Observation:
         h = float(self.camera.camera_height)
         return (h / float(self.camera.fx)) * (h / float(self.camera.fy))
 
-    def covered_area(self, exclude: np.ndarray | None = None) -> float:
-        """Table area (m^2) the mask covers, as a top-down footprint (pixels x pixel area).
-
-        `exclude` masks out pixels that are not the garment (a receptacle's footprint)."""
-        mask = self.mask if exclude is None else self.mask & ~exclude
-        return float(mask.sum()) * self.pixel_area_m2()
+    def covered_area(self) -> float:
+        """Table area (m^2) the mask covers, as a top-down footprint (pixels x pixel area)."""
+        return float(self.mask.sum()) * self.pixel_area_m2()
 
     def visible(self) -> list[str]:
         return list(self.keypoints.visible_names())

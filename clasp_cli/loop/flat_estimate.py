@@ -40,7 +40,6 @@ def _polygon_area(xy: np.ndarray) -> float:
 class FlatEstimate:
     garment: str
     scale: np.ndarray = field(default_factory=lambda: np.full(2, PRIOR_SCALE))  # per garment axis
-    largest_area: float = 0.0  # m^2, the largest garment footprint observed
     fits: int = 0  # observations whose fit was accepted
     _fitted: list = field(default_factory=list, repr=False)
 
@@ -53,8 +52,7 @@ class FlatEstimate:
         self._nominal = np.array([template[n] for n in self._names])  # metres, x right, y down
         self._outline = np.array([template[n] for n in OUTLINE[self.garment]])
 
-    def update(self, observation: Observation, exclude: np.ndarray | None = None) -> None:
-        self.largest_area = max(self.largest_area, observation.covered_area(exclude))
+    def update(self, observation: Observation) -> None:
         seen = [n for n in observation.visible() if n in observation.points and n in self._names]
         if len(seen) < MIN_POINTS:
             return
@@ -71,7 +69,7 @@ class FlatEstimate:
         if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
             return
         fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * AREA_FACTOR[self.garment]
-        fill = observation.covered_area(exclude) / fitted_area if fitted_area > 0 else 0.0
+        fill = observation.covered_area() / fitted_area if fitted_area > 0 else 0.0
         if not FILL_RANGE[0] <= fill <= FILL_RANGE[1]:
             return
         scale = np.clip(scale, *SCALE_RANGE)
@@ -92,7 +90,7 @@ class FlatEstimate:
         further would read as fully flat, and the loop would stop at once."""
         return _polygon_area(self._outline * self.scale) * AREA_FACTOR[self.garment]
 
-    def coverage(self, observation: Observation, exclude: np.ndarray | None = None) -> float:
+    def coverage(self, observation: Observation) -> float:
         """Estimated coverage: the observed garment area over the reference area."""
         reference = self.reference_area()
-        return observation.covered_area(exclude) / reference if reference > 0 else 0.0
+        return observation.covered_area() / reference if reference > 0 else 0.0
