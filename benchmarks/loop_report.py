@@ -1,9 +1,10 @@
 """Closed-loop bench records, summarised: success, cycles, wall time, failure kinds per garment, and how
 well the loop's coverage estimate tracked the simulator's true coverage.
 
-    python benchmarks/loop_report.py results/flatten-closed/results.jsonl [--markdown]
+    python benchmarks/loop_report.py RESULTS.jsonl [MORE.jsonl ...] [--markdown]
 
-The true coverage per cycle is only in records made with `clasp bench --audit-coverage`.
+With several files the records are pooled. The true coverage per cycle, and so the tracking, the cycles
+after a flat one and the corrections' effect, is only in records made with `clasp bench --audit-coverage`.
 """
 
 from __future__ import annotations
@@ -56,7 +57,37 @@ def summarise(records: list[dict]) -> dict:
             "within_0.1": round(sum(abs(e) <= 0.1 for e in errors) / len(errors), 3),
         }
     total = {"trials": len(records), "successes": sum(bool(r["success"]) for r in records)}
-    return {"garments": rows, "total": total, "estimate_vs_true": tracking}
+    return {
+        "garments": rows,
+        "total": total,
+        "estimate_vs_true": tracking,
+        "after_a_flat_cycle": _after_flat(records),
+        "corrections": _corrections(records),
+    }
+
+
+FLAT = 0.93  # true coverage from which a garment counts as laid out
+
+
+def _audited_pairs(records: list[dict]):
+    """(cycle, next cycle) pairs whose true coverages were both recorded."""
+    for r in records:
+        cycles = r.get("cycles") or []
+        for a, b in zip(cycles, cycles[1:], strict=False):
+            if a.get("true_coverage") is not None and b.get("true_coverage") is not None:
+                yield a, b
+
+
+def _after_flat(records: list[dict]) -> dict:
+    """Cycles run after one that had reached FLAT true coverage, and how many lowered it."""
+    pairs = [(a, b) for a, b in _audited_pairs(records) if a["true_coverage"] >= FLAT]
+    return {"cycles": len(pairs), "lowered": sum(b["true_coverage"] < a["true_coverage"] for a, b in pairs)}
+
+
+def _corrections(records: list[dict]) -> dict:
+    """Correction cycles and how many raised the true coverage."""
+    pairs = [(a, b) for a, b in _audited_pairs(records) if b["kind"] == "correction"]
+    return {"cycles": len(pairs), "gained": sum(b["true_coverage"] > a["true_coverage"] for a, b in pairs)}
 
 
 def markdown(summary: dict) -> str:
@@ -77,11 +108,13 @@ def markdown(summary: dict) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("records", help="results.jsonl of a bench run")
+    parser.add_argument("records", nargs="+", help="results.jsonl of one or more bench runs")
     parser.add_argument("--markdown", action="store_true", help="print the per-garment table as Markdown")
     args = parser.parse_args()
-    with open(args.records, encoding="utf-8") as handle:
-        records = [json.loads(line) for line in handle if line.strip()]
+    records = []
+    for path in args.records:
+        with open(path, encoding="utf-8") as handle:
+            records += [json.loads(line) for line in handle if line.strip()]
     summary = summarise(records)
     print(markdown(summary) if args.markdown else json.dumps(summary, indent=2))
 

@@ -50,8 +50,8 @@ class LoopPolicy(BaseModel):
 # lower those families' rates (docs/bench.md). Flattening replans every cycle from what it sees.
 FAMILY_DEFAULTS: dict[str, dict] = {
     # patience 1: a lay-out that does not gain is not repeated; every extra cycle risks the cloth (in 54
-    # cycles run after one that had reached 0.93 true coverage, 28 lowered it; docs/loop.md). No
-    # corrections by default: 1 of 5 unfold() corrections gained coverage (docs/loop.md); a task file
+    # cycles run after one that had reached 0.93 true coverage, 28 lowered it; docs/bench.md). No
+    # corrections by default: 1 of 5 unfold() corrections gained coverage (docs/bench.md); a task file
     # may turn them on with `loop: {max_corrections: 2}`.
     "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 1, "max_corrections": 0},
     "fold": {"mode": "follow"},
