@@ -11,7 +11,7 @@ import pytest
 
 from clasp_cli.dsl.scene import BoxSpec, HangerSpec, SceneSpec
 from clasp_cli.garments import make_garment
-from clasp_cli.sim import ClothParams, ClothScene, choose_dt
+from clasp_cli.sim import ClothParams, choose_dt
 
 COARSE = 0.04
 
@@ -32,8 +32,8 @@ def test_coarse_meshes_get_the_large_step_and_fine_ones_a_smaller_one(towel):
     assert choose_dt(ClothParams(), fine.area, fine.num_nodes) == pytest.approx(1 / 240)
 
 
-def test_flat_towel_dropped_on_the_table_settles_without_exploding(towel):
-    with ClothScene(None, towel, "flat", seed=0) as scene:
+def test_flat_towel_dropped_on_the_table_settles_without_exploding(make_scene, towel):
+    with make_scene(None, towel, "flat", seed=0) as scene:
         start = scene.node_positions()
         assert np.allclose(start[:, 2], scene.rest_height)
         scene.set_node_positions(start + [0.0, 0.0, 0.05])
@@ -46,8 +46,8 @@ def test_flat_towel_dropped_on_the_table_settles_without_exploding(towel):
         assert scene.keypoints_3d()["center"] == pytest.approx(nodes[towel.keypoint_vertices["center"]])
 
 
-def test_grasp_lift_release_moves_the_held_corner_and_lets_it_fall(towel):
-    with ClothScene(None, towel, "flat", seed=0) as scene:
+def test_grasp_lift_release_moves_the_held_corner_and_lets_it_fall(make_scene, towel):
+    with make_scene(None, towel, "flat", seed=0) as scene:
         corner = scene.keypoints_3d()["top left"]
         far = towel.keypoint_vertices["bottom right"]
         result = scene.grasp("left", corner, radius=0.045)
@@ -66,8 +66,8 @@ def test_grasp_lift_release_moves_the_held_corner_and_lets_it_fall(towel):
         assert scene.status.ok
 
 
-def test_grasp_with_no_cloth_in_reach_fails_with_a_reason(towel):
-    with ClothScene(None, towel) as scene:
+def test_grasp_with_no_cloth_in_reach_fails_with_a_reason(make_scene, towel):
+    with make_scene(None, towel) as scene:
         missed = scene.grasp("right", (0.4, 0.4, 0.003), radius=0.02)
         assert not missed.ok and "no cloth within 2.0 cm" in missed.reason and missed.nodes == []
         outside = scene.grasp("right", (0.0, 0.0, -0.5), radius=0.02)
@@ -80,17 +80,17 @@ def test_grasp_with_no_cloth_in_reach_fails_with_a_reason(towel):
             scene.grasp("middle", (0, 0, 0), 0.02)
 
 
-def test_the_two_arms_never_hold_the_same_node(towel):
-    with ClothScene(None, towel) as scene:
+def test_the_two_arms_never_hold_the_same_node(make_scene, towel):
+    with make_scene(None, towel) as scene:
         point = scene.keypoints_3d()["center"]
         left = scene.grasp("left", point, 0.05)
         right = scene.grasp("right", point, 0.09)
         assert left.ok and right.ok and not set(left.nodes) & set(right.nodes)
 
 
-def test_cloth_dropped_over_the_hanger_drapes_over_the_bar(towel):
+def test_cloth_dropped_over_the_hanger_drapes_over_the_bar(make_scene, towel):
     bar = HangerSpec(position=(0.0, 0.0, 0.25), length=0.6, radius=0.01)
-    with ClothScene(SceneSpec(hanger=bar), towel) as scene:
+    with make_scene(SceneSpec(hanger=bar), towel) as scene:
         scene.set_node_positions(scene.node_positions() + [0.0, 0.0, 0.28])
         scene.step(150)
         nodes = scene.node_positions()
@@ -101,9 +101,9 @@ def test_cloth_dropped_over_the_hanger_drapes_over_the_bar(towel):
         assert nodes[:, 2].min() < 0.2, "the sides hang down"
 
 
-def test_cloth_dropped_into_the_box_stays_inside_its_walls(towel):
+def test_cloth_dropped_into_the_box_stays_inside_its_walls(make_scene, towel):
     box = BoxSpec(position=(0.05, -0.05), inner_size=(0.45, 0.40), wall_height=0.1, wall_thickness=0.04)
-    with ClothScene(SceneSpec(box=box), towel) as scene:
+    with make_scene(SceneSpec(box=box), towel) as scene:
         assert scene.box_floor_z == pytest.approx(0.01)
         scene.set_node_positions(scene.node_positions() + [0.05, -0.05, 0.12])
         scene.step(150)
@@ -113,8 +113,8 @@ def test_cloth_dropped_into_the_box_stays_inside_its_walls(towel):
         assert nodes[:, 2].min() > scene.box_floor_z - 0.002 and nodes[:, 2].max() < 0.03
 
 
-def _episode(towel, seed: int, isolated: bool = True) -> np.ndarray:
-    with ClothScene(None, towel, "rotated", seed=seed, isolated=isolated) as scene:
+def _episode(make_scene, towel, seed: int, isolated: bool = True) -> np.ndarray:
+    with make_scene(None, towel, "rotated", seed=seed, isolated=isolated) as scene:
         corner = scene.keypoints_3d()["top left"]
         assert scene.grasp("left", corner, 0.045).ok
         still = np.repeat([[0.3, -0.6, 0.3]], 30, axis=0)
@@ -124,18 +124,20 @@ def _episode(towel, seed: int, isolated: bool = True) -> np.ndarray:
         return scene.node_positions()
 
 
-def test_same_seed_and_actions_give_bit_identical_nodes(towel):
-    a, b = _episode(towel, 11), _episode(towel, 11)
+def test_same_seed_and_actions_give_bit_identical_nodes(make_scene, towel):
+    a, b = _episode(make_scene, towel, 11), _episode(make_scene, towel, 11)
     assert a.tobytes() == b.tobytes()
-    assert not np.array_equal(a, _episode(towel, 12))
+    assert not np.array_equal(a, _episode(make_scene, towel, 12))
 
 
-def test_the_in_process_engine_runs_the_same_physics(towel):
-    assert _episode(towel, 11, isolated=False).tobytes() == _episode(towel, 11).tobytes()
+def test_the_in_process_engine_runs_the_same_physics(make_scene, towel):
+    assert (
+        _episode(make_scene, towel, 11, isolated=False).tobytes() == _episode(make_scene, towel, 11).tobytes()
+    )
 
 
-def test_a_dead_physics_worker_fails_the_status_instead_of_raising(towel):
-    with ClothScene(None, towel) as scene:
+def test_a_dead_physics_worker_fails_the_status_instead_of_raising(make_scene, towel):
+    with make_scene(None, towel) as scene:
         scene._engine._process.kill()
         status = scene.step(5)
         assert not status.ok and "simulation process died" in status.reason
@@ -143,8 +145,8 @@ def test_a_dead_physics_worker_fails_the_status_instead_of_raising(towel):
         assert scene.node_positions().shape == (towel.num_nodes, 3), "the last state stays readable"
 
 
-def test_rotated_state_is_turned_and_shifted_but_stays_in_view(towel):
-    with ClothScene(None, towel, "rotated", seed=3) as scene:
+def test_rotated_state_is_turned_and_shifted_but_stays_in_view(make_scene, towel):
+    with make_scene(None, towel, "rotated", seed=3) as scene:
         nodes = scene.node_positions()
         lo, hi = scene.camera.view_footprint()
         assert np.all(nodes[:, :2] > lo) and np.all(nodes[:, :2] < hi)
@@ -158,20 +160,20 @@ def test_rotated_state_is_turned_and_shifted_but_stays_in_view(towel):
         assert named["bottom left"][1] < named["center"][1] < named["top right"][1]
 
 
-def test_crumpled_state_is_piled_up_settled_and_reproducible():
+def test_crumpled_state_is_piled_up_settled_and_reproducible(make_scene):
     mesh = make_garment("towel", 2, resolution=COARSE)
-    with ClothScene(None, mesh, "crumpled", seed=5) as scene:
+    with make_scene(None, mesh, "crumpled", seed=5) as scene:
         nodes = scene.node_positions()
         assert scene.status.ok, scene.status.reason
         assert nodes[:, 2].max() > 0.012, "layers lie on layers"
         assert scene.gripper_state()["left"].nodes == (), "the crumpling gripper let go"
         assert scene.mean_speed() < 0.05
-    with ClothScene(None, mesh, "crumpled", seed=5) as again:
+    with make_scene(None, mesh, "crumpled", seed=5) as again:
         assert again.node_positions().tobytes() == nodes.tobytes()
 
 
-def test_nan_injection_fails_the_status_and_further_steps_do_nothing(towel):
-    with ClothScene(None, towel) as scene:
+def test_nan_injection_fails_the_status_and_further_steps_do_nothing(make_scene, towel):
+    with make_scene(None, towel) as scene:
         nodes = scene.node_positions()
         nodes[7] = np.nan
         scene.set_node_positions(nodes)
@@ -184,8 +186,8 @@ def test_nan_injection_fails_the_status_and_further_steps_do_nothing(towel):
         assert not scene.grasp("left", (0, 0, 0.003), 0.05).ok
 
 
-def test_a_node_through_the_table_fails_the_status(towel):
-    with ClothScene(None, towel) as scene:
+def test_a_node_through_the_table_fails_the_status(make_scene, towel):
+    with make_scene(None, towel) as scene:
         nodes = scene.node_positions()
         nodes[3, 2] = -0.5
         scene.set_node_positions(nodes)
@@ -193,16 +195,18 @@ def test_a_node_through_the_table_fails_the_status(towel):
         assert not status.ok and "through the table" in status.reason
 
 
-def test_a_gripper_yank_is_caught_as_an_explosion(towel):
-    with ClothScene(None, towel) as scene:
+def test_a_gripper_yank_ends_the_episode_with_a_reason(make_scene, towel):
+    """PyBullet's rigid anchors drag the cloth until it explodes; MuJoCo's grasp constraints are outrun."""
+    with make_scene(None, towel) as scene:
         corner = scene.keypoints_3d()["top left"]
         assert scene.grasp("left", corner, 0.045).ok
         status = scene.follow({"left": np.array([corner + [0.6, 0.0, 0.6]] * 3)})
-        assert not status.ok and "exploded" in status.reason and scene.steps <= 3
+        assert not status.ok and scene.steps <= 3
+        assert "exploded" in status.reason or "slipped out of the left gripper" in status.reason
 
 
-def test_follow_stops_before_a_sample_outside_the_workspace(towel):
-    with ClothScene(None, towel) as scene:
+def test_follow_stops_before_a_sample_outside_the_workspace(make_scene, towel):
+    with make_scene(None, towel) as scene:
         path = np.linspace([0.0, -0.6, 0.3], [0.0, -0.6, 1.5], 20)
         status = scene.follow({"right": path})
         assert not status.ok and "outside the workspace" in status.reason
@@ -210,8 +214,8 @@ def test_follow_stops_before_a_sample_outside_the_workspace(towel):
         assert 0 < scene.steps < 20
 
 
-def test_set_gripper_positions_rejects_unreachable_targets(towel):
-    with ClothScene(None, towel) as scene:
+def test_set_gripper_positions_rejects_unreachable_targets(make_scene, towel):
+    with make_scene(None, towel) as scene:
         result = scene.set_gripper_positions({"left": (0.0, 0.0, 0.2), "right": (5.0, 0.0, 0.2)})
         assert not result.ok and "right gripper" in result.reason
         assert np.allclose(scene.gripper_positions()["left"], [0.0, 0.0, 0.2])
@@ -219,16 +223,16 @@ def test_set_gripper_positions_rejects_unreachable_targets(towel):
         assert scene.status.ok
 
 
-def test_follow_checks_its_samples(towel):
-    with ClothScene(None, towel) as scene:
+def test_follow_checks_its_samples(make_scene, towel):
+    with make_scene(None, towel) as scene:
         with pytest.raises(ValueError, match="different lengths"):
             scene.follow({"left": np.zeros((3, 3)), "right": np.zeros((4, 3))})
         assert scene.follow({}).ok and scene.steps == 0
 
 
-def test_scenes_coexist_in_one_process_and_close_cleanly(towel):
-    first = ClothScene(None, towel)
-    with ClothScene(None, towel, "rotated", seed=1) as second:
+def test_scenes_coexist_in_one_process_and_close_cleanly(make_scene, towel):
+    first = make_scene(None, towel)
+    with make_scene(None, towel, "rotated", seed=1) as second:
         first.step(3)
         assert second.steps == 0 and first.steps == 3
         depth = second.observe()
@@ -238,15 +242,15 @@ def test_scenes_coexist_in_one_process_and_close_cleanly(towel):
     first.close()  # idempotent
 
 
-def test_unknown_state_is_an_error(towel):
+def test_unknown_state_is_an_error(make_scene, towel):
     with pytest.raises(ValueError, match="unknown initial state"):
-        ClothScene(None, towel, "folded")
+        make_scene(None, towel, "folded")
 
 
-def test_a_diagonal_fold_hides_the_centre_under_the_top_layer(towel):
-    from clasp_cli.sim.render import project_keypoints
+def test_a_diagonal_fold_hides_the_lower_half_under_the_top_layer(make_scene, towel):
+    from clasp_cli.sim.render import project_keypoints, visible_points
 
-    with ClothScene(None, towel) as scene:
+    with make_scene(None, towel) as scene:
         k = scene.keypoints_3d()
         a, b = k["top left"], k["bottom right"]
         assert scene.grasp("left", a, 0.03).ok
@@ -259,4 +263,6 @@ def test_a_diagonal_fold_hides_the_centre_under_the_top_layer(towel):
         bound = towel.keypoint_positions(scene.node_positions())
         assert bound["top left"][2] > bound["bottom right"][2] + 0.003, "the moved corner lies on the other"
         seen = project_keypoints(scene.camera, scene.observe(), bound, towel).keypoints
-        assert not seen["center"].visible and seen["top left"].visible
+        assert seen["top left"].visible
+        hidden = ~visible_points(scene.camera, scene.observe(), scene.node_positions())
+        assert 0.15 < hidden.mean() < 0.6, "the folded half hides much of the half it lies on"

@@ -1,9 +1,9 @@
-"""The two grippers: kinematic points that hold cloth nodes through soft-body anchors.
+"""The two grippers: kinematic points that hold cloth nodes, whichever engine simulates them.
 
-A gripper is a massless PyBullet body without a collision shape (so it never pushes the cloth), moved by
-resetBasePositionAndOrientation, which it tracks exactly. Grasping anchors the cloth nodes within a
-radius of the grasp point, nearest first; an anchor keeps the node at its offset from the gripper, so the
-held patch moves rigidly with it. Releasing removes the anchors.
+What is grasped is decided here, the same for every backend: the cloth nodes within a radius of the grasp
+point, nearest first; the engine's `Hands` then attach them so the held patch moves rigidly with the
+gripper (PyBullet: soft-body anchors on a massless body without collision shape; MuJoCo: connect
+equalities to a mocap body). Releasing detaches them.
 
 Only the patch of the nearest node is taken: the nodes within the radius that are connected to it through
 mesh edges inside the radius. On a crumpled pile a 3 cm ball also reaches nodes of the layers underneath;
@@ -14,6 +14,7 @@ self-collision solve exploded (90 km/s within 6 steps). A pinch from above takes
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -43,30 +44,32 @@ class GripperState:
     nodes: tuple[int, ...]  # cloth nodes it holds, nearest to the grasp point first
 
 
-class Grippers:
-    """Both arms' gripper bodies and anchors in one PyBullet client."""
+class Hands(Protocol):
+    """What an engine does for the grippers; Grippers decides what and checks where."""
 
-    def __init__(self, p, client: int, cloth: int, workspace: Workspace, edges: np.ndarray):
-        self._p, self._client, self._cloth = p, client, cloth
+    def place(self, arm: str, point: np.ndarray) -> None:
+        """Put the arm's gripper at `point` (tracked exactly from the next step on)."""
+
+    def attach(self, arm: str, nodes: list[int]) -> None:
+        """Hold `nodes` at their current offsets from the gripper."""
+
+    def detach(self, arm: str) -> None:
+        """Let go of everything the arm holds."""
+
+
+class Grippers:
+    """Both arms' positions and held nodes; the engine's Hands make them physical."""
+
+    def __init__(self, hands: Hands, workspace: Workspace, edges: np.ndarray):
+        self._hands = hands
         self._edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
         self.workspace = workspace
         self.positions = {arm: np.array(HOME[arm], dtype=float) for arm in ARMS}
         self.held: dict[str, list[int]] = {arm: [] for arm in ARMS}
-        self._anchors: dict[str, list[int]] = {arm: [] for arm in ARMS}
-        self._bodies = {
-            arm: p.createMultiBody(
-                baseMass=0.0,
-                baseCollisionShapeIndex=-1,
-                baseVisualShapeIndex=-1,
-                basePosition=list(HOME[arm]),
-                physicsClientId=client,
-            )
-            for arm in ARMS
-        }
-        self._identity = [0.0, 0.0, 0.0, 1.0]
+        self.offsets: dict[str, np.ndarray] = {arm: np.zeros((0, 3)) for arm in ARMS}  # node - gripper
 
     def check_arm(self, arm: str) -> None:
-        if arm not in self._bodies:
+        if arm not in self.positions:
             raise ValueError(f"unknown arm {arm!r}; expected one of {', '.join(ARMS)}")
 
     def outside(self, arm: str, point: np.ndarray) -> str:
@@ -84,10 +87,7 @@ class Grippers:
     def move(self, arm: str, point: np.ndarray) -> None:
         """Place the gripper (no checks: the caller has validated the point)."""
         self.positions[arm] = point
-        self._p.resetBasePositionAndOrientation(
-            self._bodies[arm], (float(point[0]), float(point[1]), float(point[2])), self._identity,
-            physicsClientId=self._client,
-        )  # fmt: skip
+        self._hands.place(arm, point)
 
     def grasp(self, arm: str, point: np.ndarray, radius: float, nodes: np.ndarray) -> GraspResult:
         """Anchor the nodes (current positions `nodes`, (N, 3)) within `radius` of `point` to `arm`."""
@@ -118,21 +118,31 @@ class Grippers:
         if not within:
             return GraspResult(False, f"all cloth within reach is already held by the {_other(arm)} gripper")
         self.move(arm, point)
-        for node in within:
-            anchor = self._p.createSoftBodyAnchor(
-                self._cloth, node, self._bodies[arm], -1, physicsClientId=self._client
-            )
-            self._anchors[arm].append(anchor)
+        self._hands.attach(arm, within)
         self.held[arm] = within
+        self.offsets[arm] = nodes[within] - point
         return GraspResult(True, f"{arm} gripper holds {len(within)} nodes", list(within))
 
     def release(self, arm: str) -> list[int]:
         """Drop whatever the arm holds; returns the released nodes."""
         self.check_arm(arm)
-        for anchor in self._anchors[arm]:
-            self._p.removeConstraint(anchor, physicsClientId=self._client)
-        released, self.held[arm], self._anchors[arm] = self.held[arm], [], []
+        self._hands.detach(arm)
+        released, self.held[arm] = self.held[arm], []
+        self.offsets[arm] = np.zeros((0, 3))
         return released
+
+    def worst_lag(self, nodes: np.ndarray) -> tuple[str, float]:
+        """The arm whose held nodes are farthest from where it holds them, and that distance (m)."""
+        worst = ("", 0.0)
+        for arm in ARMS:
+            if self.held[arm]:
+                lag = float(
+                    np.linalg.norm(
+                        nodes[self.held[arm]] - self.positions[arm] - self.offsets[arm], axis=1
+                    ).max()
+                )
+                worst = max(worst, (arm, lag), key=lambda w: w[1])
+        return worst
 
     def state(self) -> dict[str, GripperState]:
         return {arm: GripperState(self.positions[arm].copy(), tuple(self.held[arm])) for arm in ARMS}

@@ -75,3 +75,36 @@ class GuardLimits:
     max_speed: float = 25.0  # m/s; cloth moved by grippers stays under 3 m/s, explosions exceed 100
     min_z: float = -0.02  # below the table top: a node tunnelled through the table
     max_distance: float = 2.5  # from the origin: far outside any workspace
+    # A held node this far from where its gripper holds it has slipped out of the grasp (PyBullet's
+    # anchors are rigid; MuJoCo's connect equalities can be outrun by a jerk the robot could not make).
+    max_grasp_lag: float = 0.05
+
+
+@dataclass(frozen=True)
+class MujocoParams:
+    """MuJoCo flex cloth parameters (clasp_cli/sim/mujoco_physics.py); shared ones (density, friction,
+    margin, gravity) come from ClothParams. Measured choices are in docs/sim.md, "Backends"."""
+
+    young: float = 5e4  # Pa, membrane Young's modulus of the 2-D elastic flex
+    poisson: float = 0.3
+    thickness: float = 2e-3  # m; elastic2d's shell thickness (defaults to -1: must be set)
+    damping: float = 0.005  # elasticity damping
+    self_collide: str = "auto"  # "none" is 2x faster but lets half a folded layer fall through
+    solver: str = "CG"  # Newton was 0.46-0.67x slower on folds
+    iterations: int = 30
+    grasp_pool: int = 24  # connect equalities per arm: the most nodes one gripper holds at once
+    # A grasp's connect equalities: the default impedance (0.9 0.95) let a held T-shirt sag 3.2 cm below
+    # its grasp offsets, this one 0.6 mm
+    grasp_solimp: str = "0.999 0.9999 0.0001"
+    # stiffness and damping given directly: as a time constant MuJoCo allows no less than two steps
+    # (0.034 s), and a held node then trailed a 1.2 m/s lift by 6.4 cm; this way by 2.9 mm
+    grasp_solref: str = "-1e5 -300"
+    dt: float = 1.0 / 60.0  # the step at which every scene tried stayed stable
+    # MuJoCo collides a flex's node spheres with geoms: a 25 mm mesh dropped on a 2 cm bar slipped
+    # between its nodes (at 1/60 and at 1/240). A contact margin on the bar of about half the node
+    # spacing catches it; the cloth then rests this much above the drawn bar.
+    bar_margin: float = 0.012
+    # A node falling at 2+ m/s moves 4 cm in a 1/60 s step and is up to 3.1 cm inside the (10 cm thick)
+    # table for one step before the contact pushes it out (measured: a towel dropped from 28 cm); the
+    # guard allows that dip, not more.
+    min_z: float = -0.045

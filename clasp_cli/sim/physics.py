@@ -1,10 +1,16 @@
-"""The physics engine behind ClothScene: one PyBullet client with the rigid parts, the cloth, the grippers
-and the stability guard. It knows nothing of cameras, garments' semantics or initial states.
+"""The physics engine behind ClothScene: the rigid parts, the cloth, the grippers and the stability guard,
+in one engine (a backend: clasp_cli/sim/backends.py). It knows nothing of cameras, garments' semantics or
+initial states.
+
+ClothPhysics holds everything that is the same for every engine: stepping with the guard, playing gripper
+samples, settling, choosing what a grasp holds, snapshots. A backend subclasses it with the four things
+an engine does differently (`_advance`, `_read_nodes`, `_write_nodes`, `_close_engine`) and gives the
+Grippers its Hands.
 
 It runs either in the caller's process or in a worker process of its own (clasp_cli/sim/worker.py).
 Every method that changes the world returns what it did and a Snapshot of the state afterwards, so a
 remote caller needs one round trip per call. Inputs are plain data (PhysicsSetup), so a worker needs
-nothing but numpy and pybullet.
+nothing but numpy and its engine.
 """
 
 from __future__ import annotations
@@ -14,10 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from clasp_cli.sim import world
-from clasp_cli.sim.grippers import ARMS, GraspResult, Grippers, MoveResult
+from clasp_cli.sim.grippers import ARMS, GraspResult, Grippers, Hands, MoveResult
 from clasp_cli.sim.guard import OK, SimStatus, check_state
-from clasp_cli.sim.params import ClothParams, GuardLimits, Workspace
+from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, Workspace
 from clasp_cli.sim.rigid import Part
 
 
@@ -31,6 +36,8 @@ class PhysicsSetup:
     parts: list[Part]  # rigid parts, the table included
     params: ClothParams = field(default_factory=ClothParams)
     dt: float = 1.0 / 240.0
+    backend: str = "pybullet"  # a name in clasp_cli/sim/backends.py
+    mujoco: MujocoParams = field(default_factory=MujocoParams)  # used by the mujoco backend only
     workspace: Workspace = field(default_factory=Workspace)
     limits: GuardLimits = field(default_factory=GuardLimits)
 
@@ -48,29 +55,43 @@ class Snapshot:
 
 
 class ClothPhysics:
-    def __init__(self, setup: PhysicsSetup):
-        import pybullet as p  # here, not at module level: importing clasp_cli.sim must stay light
+    """The engine-independent half of a physics backend; subclasses build the world in __init__ and then
+    call `_ready(hands)`."""
 
-        self._p = p
+    def __init__(self, setup: PhysicsSetup):
         self.setup = setup
         self.dt = setup.dt
         self.steps = 0
         self.status = OK
-        self._client: int | None = world.connect(p, setup.dt, setup.params.gravity)
-        try:
-            world.add_rigid(p, self._client, setup.parts, setup.params.table_friction)
-            self._cloth = world.load_cloth(p, self._client, setup.obj_text, setup.mass, setup.params)
-            self._grippers = Grippers(p, self._client, self._cloth, setup.workspace, setup.edges)
-            self._nodes = world.read_nodes(p, self._client, self._cloth)
-            self._velocities = np.zeros_like(self._nodes)
-        except BaseException:
-            self.close()
-            raise
+
+    def _ready(self, hands: Hands) -> None:
+        self._grippers = Grippers(hands, self.setup.workspace, self.setup.edges)
+        self._nodes = self._read_nodes()
+        self._velocities = np.zeros_like(self._nodes)
+
+    # ----- what each engine implements -------------------------------------------------------------
+    def _advance(self) -> None:
+        """One time step of the engine."""
+        raise NotImplementedError
+
+    def _read_nodes(self) -> np.ndarray:
+        """(N, 3) cloth node positions in the mesh's vertex order."""
+        raise NotImplementedError
+
+    def _write_nodes(self, positions: np.ndarray) -> None:
+        """Put every node at `positions`, at rest."""
+        raise NotImplementedError
+
+    def _close_engine(self) -> None:
+        raise NotImplementedError
+
+    def _engine_trouble(self) -> str:
+        """Why the engine itself says its last step is not to be trusted ('' when it is fine)."""
+        return ""
 
     def close(self) -> None:
-        if self._client is not None:
-            self._p.disconnect(physicsClientId=self._client)
-            self._client = None
+        """Free the engine (idempotent)."""
+        self._close_engine()
 
     def snapshot(self) -> Snapshot:
         return Snapshot(
@@ -84,12 +105,24 @@ class ClothPhysics:
 
     # ----- stepping -------------------------------------------------------------------------------
     def _step_once(self) -> None:
-        self._p.stepSimulation(physicsClientId=self._client)
+        self._advance()
         self.steps += 1
-        nodes = world.read_nodes(self._p, self._client, self._cloth)
+        trouble = self._engine_trouble()
+        if trouble:  # the engine may already have reset its state: keep the last good nodes
+            self.status = SimStatus(False, f"{trouble} at step {self.steps}")
+            return
+        nodes = self._read_nodes()
         self._velocities = (nodes - self._nodes) / self.dt
         self._nodes = nodes
         self.status = check_state(nodes, self._velocities, self.setup.limits, self.steps)
+        if self.status.ok:
+            arm, lag = self._grippers.worst_lag(nodes)
+            if lag > self.setup.limits.max_grasp_lag:
+                self.status = SimStatus(
+                    False,
+                    f"the cloth slipped out of the {arm} gripper: a held node is {lag * 100:.1f} cm from "
+                    f"where it was held at step {self.steps}",
+                )
 
     def step(self, n: int) -> tuple[None, Snapshot]:
         for _ in range(max(0, int(n))):
@@ -154,17 +187,29 @@ class ClothPhysics:
         return MoveResult(not reasons, "; ".join(reasons)), self.snapshot()
 
     def set_nodes(self, positions: np.ndarray) -> tuple[None, Snapshot]:
-        world.write_nodes(self._p, self._client, self._cloth, positions)
-        self._nodes = world.read_nodes(self._p, self._client, self._cloth)
+        positions = np.asarray(positions, dtype=float)
+        if not np.isfinite(positions).all():  # no engine is handed NaN: the state is already lost
+            self._nodes = positions.copy()
+            self.status = check_state(self._nodes, np.zeros_like(positions), self.setup.limits, self.steps)
+            return None, self.snapshot()
+        self._write_nodes(positions)
+        self._nodes = self._read_nodes()
         self._velocities = np.zeros_like(self._nodes)
         return None, self.snapshot()
+
+
+def make_physics(setup: PhysicsSetup) -> ClothPhysics:
+    """The backend's ClothPhysics for `setup` (its engine is imported here, on first use)."""
+    from clasp_cli.sim.backends import physics_class
+
+    return physics_class(setup.backend)(setup)
 
 
 class LocalEngine:
     """ClothPhysics in this process: no start-up cost, but see docs/sim.md on determinism."""
 
     def __init__(self, setup: PhysicsSetup):
-        self._physics: ClothPhysics | None = ClothPhysics(setup)
+        self._physics: ClothPhysics | None = make_physics(setup)
         self.first = self._physics.snapshot()
 
     def call(self, method: str, *args, steps: int = 0):

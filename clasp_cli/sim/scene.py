@@ -1,5 +1,5 @@
-"""ClothScene: one garment in a PyBullet deformable world with a table, maybe a hanger and a box, two
-grippers, a stability guard and a top-down depth camera.
+"""ClothScene: one garment in a cloth world (PyBullet by default, or MuJoCo) with a table, maybe a hanger
+and a box, two grippers, a stability guard and a top-down depth camera.
 
 The episode's whole contact with physics goes through this class: build it from a SceneSpec and a
 GarmentMesh, move grippers (`follow` plays timed samples at the sim rate), grasp and release, read node
@@ -20,10 +20,11 @@ from clasp_cli.garments.mesh import GarmentMesh
 from clasp_cli.garments.naming import named_by_position
 from clasp_cli.garments.topology import edge_list
 from clasp_cli.sim import initial
+from clasp_cli.sim.backends import BACKENDS, check_backend
 from clasp_cli.sim.camera import Camera
 from clasp_cli.sim.grippers import ARMS, HOME, GraspResult, GripperState, MoveResult
 from clasp_cli.sim.guard import SimStatus
-from clasp_cli.sim.params import ClothParams, GuardLimits, Workspace, choose_dt
+from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, Workspace
 from clasp_cli.sim.physics import LocalEngine, PhysicsSetup, Snapshot
 from clasp_cli.sim.render import render_depth, visible_points
 from clasp_cli.sim.rigid import box_floor_z, scene_parts, table_part
@@ -37,7 +38,8 @@ class ClothScene:
 
     isolated=True (the default on POSIX) runs the physics in a fresh worker process; False runs it in
     this process, which starts faster but is only bit-reproducible for the first scene with cloth-cloth
-    contact in a process (see clasp_cli/sim/worker.py).
+    contact in a process (see clasp_cli/sim/worker.py). `backend` names the engine
+    (clasp_cli/sim/backends.py); its time-step rule picks dt unless one is given.
     """
 
     def __init__(
@@ -53,14 +55,18 @@ class ClothScene:
         workspace: Workspace | None = None,
         limits: GuardLimits | None = None,
         isolated: bool | None = None,
+        backend: str = "pybullet",
+        mujoco_params: MujocoParams | None = None,
     ):
         self.spec = scene if scene is not None else SceneSpec()
         self.garment = garment
         self.params = params or ClothParams()
         self.camera = camera or Camera()
         self.workspace = workspace or Workspace()
-        self.limits = limits or GuardLimits()
-        self.dt = float(dt) if dt is not None else choose_dt(self.params, garment.area, garment.num_nodes)
+        self.backend = check_backend(backend).name
+        self.limits = limits or BACKENDS[self.backend].limits
+        rule = BACKENDS[self.backend].dt
+        self.dt = float(dt) if dt is not None else rule(self.params, garment.area, garment.num_nodes)
         self.state_name = initial.check_state(state)
         self.isolated = (os.name == "posix") if isolated is None else bool(isolated)
         rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
@@ -74,6 +80,8 @@ class ClothScene:
             dt=self.dt,
             workspace=self.workspace,
             limits=self.limits,
+            backend=self.backend,
+            mujoco=mujoco_params or MujocoParams(),
         )
         self._engine = None
         if self.isolated:

@@ -19,7 +19,7 @@ import sys
 from multiprocessing.connection import Connection
 from pathlib import Path
 
-from clasp_cli.sim.physics import ClothPhysics, PhysicsSetup
+from clasp_cli.sim.physics import ClothPhysics, PhysicsSetup, make_physics
 
 BASE_TIMEOUT = 120.0  # seconds for any call, plus PER_STEP for each step it asks for
 PER_STEP = 1.0  # a healthy step takes 3-50 ms; an exploding one is stopped by the guard after one
@@ -102,7 +102,7 @@ def serve(read_fd: int, write_fd: int) -> None:
             break
         try:
             if method == "__init__":
-                physics = ClothPhysics(*args)
+                physics = make_physics(*args)
                 value = physics.snapshot()
             else:
                 value = getattr(physics, method)(*args)

@@ -1,0 +1,129 @@
+"""How the MuJoCo cloth compares with the PyBullet cloth on four physical behaviours.
+
+    python benchmarks/backend_calibration.py                      # towel and T-shirt, both backends
+    python benchmarks/backend_calibration.py --young 5e4,2e5 --json out.json
+
+For each garment and backend (and each MuJoCo Young's modulus given):
+- rest: mean node height of the flat garment after 1 s on the table (m);
+- hang stretch: two corners of the top edge lifted 0.6 m and held 1.5 s; the garment's hanging length
+  (highest minus lowest node) over its flat length along y, and the worst edge's stretch;
+- drag: a corner grasped and moved 15 cm along the table at 0.15 m/s; how far the opposite corner moved (m);
+- fold spacing: the bottom edge laid onto the top edge (a half fold); median height of the top layer
+  above the bottom layer's (m).
+Wall times are printed too; they are not a speed benchmark (benchmarks/backend_speed.py is).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+
+import numpy as np
+
+from clasp_cli.garments import make_garment
+from clasp_cli.sim import ClothScene
+from clasp_cli.sim.initial import smooth_path
+from clasp_cli.sim.params import MujocoParams
+
+CORNERS = {
+    "towel": ("top left", "top right", "bottom left", "bottom right"),
+    "tshirt": ("left shoulder", "right shoulder", "left hem", "right hem"),
+}
+
+
+def _scene(category: str, backend: str, young: float | None) -> ClothScene:
+    mj = MujocoParams() if young is None else dataclasses.replace(MujocoParams(), young=young)
+    mesh = make_garment(category, 0)
+    return ClothScene(None, mesh, "flat", seed=0, backend=backend, isolated=False, mujoco_params=mj)
+
+
+def _named(scene: ClothScene) -> dict[str, np.ndarray]:
+    return scene.garment.keypoint_positions(scene.node_positions())
+
+
+def _edges(scene: ClothScene) -> tuple[np.ndarray, np.ndarray]:
+    f = scene.garment.faces
+    e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    return e, np.linalg.norm(scene.garment.vertices[e[:, 0]] - scene.garment.vertices[e[:, 1]], axis=1)
+
+
+def measure(category: str, backend: str, young: float | None = None) -> dict:
+    a_name, b_name, c_name, d_name = CORNERS[category]
+    out: dict = {"garment": category, "backend": backend, "young": young}
+    with _scene(category, backend, young) as scene:
+        t0 = time.perf_counter()
+        scene.settle(1.0)
+        out["rest_z"] = float(scene.node_positions()[:, 2].mean())
+        k = _named(scene)
+        a, b = k[a_name], k[b_name]
+        flat_len = float(np.ptp(scene.garment.vertices[:, 1]))
+        scene.grasp("left", a, 0.02), scene.grasp("right", b, 0.02)
+        n = round(1.0 / scene.dt)
+        scene.follow({"left": smooth_path(a, a + [0, 0, 0.6], n), "right": smooth_path(b, b + [0, 0, 0.6], n)})
+        scene.settle(1.5)
+        nodes = scene.node_positions()
+        e, rest = _edges(scene)
+        out["hang_ratio"] = float(np.ptp(nodes[:, 2]) / flat_len)
+        out["hang_max_edge"] = float((np.linalg.norm(nodes[e[:, 0]] - nodes[e[:, 1]], axis=1) / rest).max())
+        out["hang_ok"] = scene.status.ok
+        out["wall_hang_s"] = time.perf_counter() - t0
+    with _scene(category, backend, young) as scene:
+        scene.settle(0.5)
+        k = _named(scene)
+        c, far = k[c_name], k[b_name]
+        scene.grasp("left", c, 0.02)
+        n = round(1.0 / scene.dt)
+        scene.follow({"left": smooth_path(c, c + [0.15, 0.0, 0.0], n)})
+        scene.settle(0.5)
+        out["drag_far_corner_m"] = float(np.linalg.norm(_named(scene)[b_name][:2] - far[:2]))
+        out["drag_ok"] = scene.status.ok
+    with _scene(category, backend, young) as scene:
+        scene.settle(0.5)
+        k = _named(scene)
+        c, d, a, b = k[c_name], k[d_name], k[a_name], k[b_name]
+        scene.grasp("left", c, 0.02), scene.grasp("right", d, 0.02)
+
+        def arc(p, q):
+            top = (p + q) / 2 + [0, 0, 0.15]
+            t = np.linspace(0, 1, round(0.8 / scene.dt))[:, None]
+            return np.concatenate([p + (top - p) * t, top + (q + [0, 0, 0.02] - top) * t])
+
+        scene.follow({"left": arc(c, a), "right": arc(d, b)})
+        scene.release("left"), scene.release("right")
+        scene.settle(1.5)
+        z = scene.node_positions()[:, 2]
+        low = z < z.min() + 0.003
+        out["fold_layer_gap_m"] = float(np.median(z[~low]) - np.median(z[low])) if (~low).any() else 0.0
+        out["fold_ok"] = scene.status.ok
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--garments", default="towel,tshirt")
+    ap.add_argument("--young", default="", help="MuJoCo Young's moduli to try (default: the shipped one)")
+    ap.add_argument("--json", default="")
+    args = ap.parse_args()
+    rows = []
+    youngs = [float(y) for y in args.young.split(",") if y] or [None]
+    for g in args.garments.split(","):
+        rows.append(measure(g, "pybullet"))
+        for y in youngs:
+            rows.append(measure(g, "mujoco", y))
+    cols = ["garment", "backend", "young", "rest_z", "hang_ratio", "hang_max_edge", "drag_far_corner_m",
+            "fold_layer_gap_m", "hang_ok", "drag_ok", "fold_ok"]  # fmt: skip
+    print("| " + " | ".join(cols) + " |")
+    print("|" + "---|" * len(cols))
+    for r in rows:
+        young = r["young"] if r["young"] is not None else (MujocoParams().young if r["backend"] == "mujoco" else "")
+        cells = [r["garment"], r["backend"], young] + [r[c] for c in cols[3:]]
+        print("| " + " | ".join(f"{c:.4g}" if isinstance(c, float) else str(c) for c in cells) + " |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,85 @@
+"""Physics backends by name: what simulates the cloth behind ClothScene.
+
+Each backend is a ClothPhysics subclass (clasp_cli/sim/physics.py says what one implements) in a module
+of its own, imported only when a scene uses it, plus its time-step rule. Adding an engine is one entry
+here and one module.
+"""
+
+from __future__ import annotations
+
+import difflib
+import importlib
+import importlib.util
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, choose_dt
+
+DEFAULT_BACKEND = "pybullet"
+
+
+class BackendError(ValueError):
+    """An unknown backend, or one whose optional package is not installed; the message says what to do."""
+
+
+@dataclass(frozen=True)
+class Backend:
+    name: str
+    module: str  # clasp_cli.sim.<module> holds the ClothPhysics subclass `cls`
+    cls: str
+    package: str  # the engine's import name
+    extra: str | None  # the pip extra that installs it (None: a core dependency)
+    summary: str
+    dt: Callable[[ClothParams, float, int], float]  # (params, garment area, nodes) -> time step
+    limits: GuardLimits  # the stability guard's default limits for this engine
+
+
+BACKENDS: dict[str, Backend] = {
+    b.name: b
+    for b in (
+        Backend(
+            "pybullet",
+            "pybullet_physics",
+            "PyBulletPhysics",
+            "pybullet",
+            None,
+            "mass-spring cloth (the default; stable at 1/240 s on 25 mm meshes)",
+            choose_dt,
+            GuardLimits(),
+        ),
+        Backend(
+            "mujoco",
+            "mujoco_physics",
+            "MujocoPhysics",
+            "mujoco",
+            "mujoco",
+            "MuJoCo elastic flex (optional extra; stable at 1/60 s)",
+            lambda params, area, nodes: MujocoParams().dt,
+            GuardLimits(min_z=MujocoParams().min_z),
+        ),
+    )
+}
+
+
+def available(name: str) -> bool:
+    """Whether the backend's engine can be imported here."""
+    return importlib.util.find_spec(BACKENDS[name].package) is not None
+
+
+def check_backend(name: str) -> Backend:
+    """The backend called `name`, ready to use, or a BackendError with a did-you-mean or an install hint."""
+    backend = BACKENDS.get(name)
+    if backend is None:
+        close = difflib.get_close_matches(name, list(BACKENDS), n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise BackendError(f"unknown backend {name!r}{hint}; expected one of {', '.join(BACKENDS)}")
+    if not available(name):
+        raise BackendError(
+            f"the {name} backend needs the {backend.package!r} package: pip install 'clasp[{backend.extra}]'"
+        )
+    return backend
+
+
+def physics_class(name: str):
+    backend = check_backend(name)
+    return getattr(importlib.import_module(f"clasp_cli.sim.{backend.module}"), backend.cls)
