@@ -61,7 +61,8 @@ def measure(category: str, backend: str, young: float | None = None) -> dict:
         flat_len = float(np.ptp(scene.garment.vertices[:, 1]))
         scene.grasp("left", a, 0.02), scene.grasp("right", b, 0.02)
         n = round(1.0 / scene.dt)
-        scene.follow({"left": smooth_path(a, a + [0, 0, 0.6], n), "right": smooth_path(b, b + [0, 0, 0.6], n)})
+        up = [0.0, 0.0, 0.6]
+        scene.follow({"left": smooth_path(a, a + up, n), "right": smooth_path(b, b + up, n)})
         scene.settle(1.5)
         nodes = scene.node_positions()
         e, rest = _edges(scene)
@@ -117,7 +118,8 @@ def main() -> None:
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
     for r in rows:
-        young = r["young"] if r["young"] is not None else (MujocoParams().young if r["backend"] == "mujoco" else "")
+        shipped = MujocoParams().young if r["backend"] == "mujoco" else ""
+        young = r["young"] if r["young"] is not None else shipped
         cells = [r["garment"], r["backend"], young] + [r[c] for c in cols[3:]]
         print("| " + " | ".join(f"{c:.4g}" if isinstance(c, float) else str(c) for c in cells) + " |")
     if args.json:

@@ -44,6 +44,7 @@ class EpisodeSpec:
     frame_every: int = 12  # simulation steps per recorded frame
     initial_state: str | None = None  # override the task's
     resolution: float | None = None  # garment node spacing in metres (None: the garments' default)
+    backend: str = "pybullet"  # cloth physics engine (clasp_cli/sim/backends.py)
 
 
 @dataclass
@@ -190,7 +191,7 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         if make_scene is None:
             from clasp_cli.sim import ClothScene
 
-            scene = ClothScene(task.scene, mesh, state_name, seed=spec.seed)
+            scene = ClothScene(task.scene, mesh, state_name, seed=spec.seed, backend=spec.backend)
         else:
             scene = make_scene(task, mesh, state_name, spec.seed)
     try:

@@ -22,6 +22,7 @@ class TrialConfig:
     open_loop: bool = False  # the paper's execution instead of the closed loop
     max_cycles: int | None = None  # closed loop: override the families' cycle budgets
     audit_coverage: bool = False  # record the true coverage after each cycle (analysing the estimate)
+    backend: str = "pybullet"  # cloth physics engine
 
     def identity(self) -> dict[str, Any]:
         """What makes two runs' records comparable: stored in every record, checked on --resume. The
@@ -33,6 +34,7 @@ class TrialConfig:
             "planner_options": dict(sorted(self.planner_options.items())),
             "open_loop": self.open_loop,
             "max_cycles": self.max_cycles,
+            "backend": self.backend,
         }
 
 
@@ -56,6 +58,7 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             open_loop=config.open_loop,
             max_cycles=config.max_cycles,
             audit_coverage=config.audit_coverage,
+            backend=config.backend,
         )
         result = run_episode(spec)
         episode = result.record()

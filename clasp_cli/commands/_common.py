@@ -119,3 +119,16 @@ def load_keypoints_file(path: Path):
             f"{path}: not a valid keypoints file: {str(exc).splitlines()[0]}",
             'expected {"garment": ..., "image_size": [w, h], "keypoints": {...}}',
         ) from None
+
+
+BACKEND_HELP = "Cloth physics: pybullet (default) or mujoco (pip install 'clasp[mujoco]')."
+
+
+def check_backend_option(name: str) -> str:
+    """The --backend value when usable here; unknown is a usage error (2), a missing extra exit 1."""
+    from clasp_cli.sim.backends import BACKENDS, BackendError, check_backend
+
+    try:
+        return check_backend(name).name
+    except BackendError as exc:
+        raise fail(str(exc), code=EXIT_USAGE if name not in BACKENDS else EXIT_INVALID) from None

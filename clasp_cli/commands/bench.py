@@ -6,7 +6,16 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import EXIT_USAGE, console, fail, fail_dsl, print_json, require_writable_dir
+from clasp_cli.commands._common import (
+    BACKEND_HELP,
+    EXIT_USAGE,
+    check_backend_option,
+    console,
+    fail,
+    fail_dsl,
+    print_json,
+    require_writable_dir,
+)
 
 
 def bench(
@@ -47,6 +56,7 @@ def bench(
         help="Also record the simulator's true coverage after every cycle, to compare with the loop's "
         "estimate (analysis only: the loop never decides on it).",
     ),
+    backend: str = typer.Option("pybullet", "--backend", help=BACKEND_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Run each task for N trials with distinct seeds and garment instances (test instances for
@@ -69,6 +79,7 @@ def bench(
     """
     if keypoints not in ("oracle", "model") or planner not in ("embedded", "llm"):
         raise fail("--keypoints is oracle|model and --planner embedded|llm", code=EXIT_USAGE)
+    backend = check_backend_option(backend)
     require_writable_dir(outdir)
     if executor not in ("local", "ray"):
         raise fail(f"--executor must be local or ray, not {executor!r}", code=EXIT_USAGE)
@@ -92,6 +103,7 @@ def bench(
         open_loop=open_loop,
         max_cycles=max_cycles,
         audit_coverage=audit_coverage,
+        backend=backend,
     )
     from rich.progress import (
         BarColumn,

@@ -6,7 +6,15 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import EXIT_USAGE, console, err_console, fail, print_json
+from clasp_cli.commands._common import (
+    BACKEND_HELP,
+    EXIT_USAGE,
+    check_backend_option,
+    console,
+    err_console,
+    fail,
+    print_json,
+)
 
 dataset_app = typer.Typer(
     help="Synthetic depth sequences with semantic keypoint labels.", no_args_is_help=True
@@ -34,6 +42,9 @@ def generate(
     physics_share: float = typer.Option(
         0.0, help="Share of sequences rendered from a cloth-simulator rollout (one per shard; seconds each)."
     ),
+    backend: str = typer.Option(
+        "pybullet", "--backend", help="Physics rollouts' " + BACKEND_HELP[0].lower() + BACKEND_HELP[1:]
+    ),
     workers: int = typer.Option(1, help="Worker processes."),
     resume: bool = typer.Option(False, "--resume", help="Complete an interrupted dataset in OUT."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
@@ -46,6 +57,7 @@ def generate(
     from clasp_cli.perception.dataset.generate import generate as run
     from clasp_cli.perception.dataset.shards import DatasetError
 
+    backend = check_backend_option(backend)
     names = tuple(canonical_garment(c) or c for c in categories.split(",") if c.strip())
     unknown = [c for c in names if canonical_garment(c) is None]
     if unknown or not names:
@@ -70,6 +82,7 @@ def generate(
         upright_share=upright_share,
         upright_yaw=upright_yaw,
         physics_share=physics_share,
+        physics_backend=backend,
     )
     total = sequences + val_sequences + test_sequences
     with Progress(

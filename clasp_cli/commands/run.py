@@ -7,10 +7,12 @@ from pathlib import Path
 import typer
 
 from clasp_cli.commands._common import (
+    BACKEND_HELP,
     EXIT_INVALID,
     EXIT_OK,
     EXIT_TASK_FAILED,
     EXIT_USAGE,
+    check_backend_option,
     console,
     err_console,
     fail,
@@ -90,6 +92,7 @@ def run(
     max_cycles: int | None = typer.Option(
         None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles (default: the task's)."
     ),
+    backend: str = typer.Option("pybullet", "--backend", help=BACKEND_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
 ) -> None:
     """Run one episode: observe, detect keypoints, plan, validate, execute in the cloth simulation, and
@@ -113,6 +116,7 @@ def run(
         raise fail(f"--keypoints must be oracle or model, not {keypoints!r}", code=EXIT_USAGE)
     if planner not in ("embedded", "llm"):
         raise fail(f"--planner must be embedded or llm, not {planner!r}", code=EXIT_USAGE)
+    backend = check_backend_option(backend)
     require_writable_dir(outdir)
     if export is not None:
         require_writable_dir(export.parent, "--export")
@@ -158,6 +162,7 @@ def run(
         resolution=None if resolution is None else resolution / 100,
         open_loop=open_loop,
         max_cycles=max_cycles,
+        backend=backend,
     )
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 

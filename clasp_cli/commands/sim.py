@@ -6,10 +6,11 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import console, fail
+from clasp_cli.commands._common import BACKEND_HELP, check_backend_option, console, fail
 
 sim_app = typer.Typer(
-    help="The PyBullet cloth world: procedural garments, scenes, depth camera.", no_args_is_help=True
+    help="The cloth world (PyBullet, or MuJoCo): procedural garments, scenes, depth camera.",
+    no_args_is_help=True,
 )
 
 _RENDER_EPILOG = (
@@ -42,6 +43,7 @@ def render(
         None, "--resolution", help="Mesh node spacing in cm (default 2.5; smaller is finer and slower)."
     ),
     size: int = typer.Option(224, "--size", help="Image width and height in pixels."),
+    backend: str = typer.Option("pybullet", "--backend", help=BACKEND_HELP),
 ) -> None:
     """Build a garment in its initial state, render its depth image and keypoints, write the files."""
     import io
@@ -55,6 +57,7 @@ def render(
     from clasp_cli.sim.render import depth_to_png, png_bytes, project_keypoints
     from clasp_cli.sim.scene import ClothScene
 
+    backend = check_backend_option(backend)
     if state not in STATES:
         raise fail(f"unknown state {state!r}", hint=f"use one of {', '.join(STATES)}")
     if not 32 <= size <= 2048:
@@ -65,7 +68,7 @@ def render(
     except GarmentError as exc:
         raise fail(str(exc)) from None
     camera = Camera.top_down(size=size)
-    with ClothScene(None, mesh, state, seed, camera=camera) as scene:
+    with ClothScene(None, mesh, state, seed, camera=camera, backend=backend) as scene:
         if not scene.status.ok:
             raise fail(f"the simulation failed while preparing the {state} state: {scene.status.reason}")
         depth = scene.observe()

@@ -42,6 +42,13 @@ def parse_obj(text: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _geom(part: Part, friction: float, bar_margin: float) -> str:
+    if isinstance(part, BoxPart) and part.name == "table":
+        # a plane is a half-space: nothing passes through it however fast, and it is cheaper to collide
+        top = part.centre[2] + part.half[2]
+        return (
+            f'<geom name="table" type="plane" size="0 0 1" pos="0 0 {top:.6f}" '
+            f'friction="{friction} 0.005 0.0001"/>'
+        )
     if isinstance(part, BoxPart):
         cx, cy, cz = part.centre
         hx, hy, hz = part.half
@@ -81,7 +88,7 @@ def model_xml(setup: PhysicsSetup) -> str:
     )
     return f"""<mujoco model="clasp cloth">
   <option timestep="{setup.dt:.12g}" gravity="0 0 {cloth.gravity}" integrator="discrete"
-          solver="{mj.solver}" iterations="{mj.iterations}"/>
+          solver="{mj.solver}" iterations="{mj.iterations}" cone="{mj.cone}"/>
   <worldbody>
     {geoms}
     {grippers}

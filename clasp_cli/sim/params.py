@@ -91,6 +91,7 @@ class MujocoParams:
     damping: float = 0.005  # elasticity damping
     self_collide: str = "auto"  # "none" is 2x faster but lets half a folded layer fall through
     solver: str = "CG"  # Newton was 0.46-0.67x slower on folds
+    cone: str = "elliptic"  # friction cone: 3 constraint rows a contact, not 4; a folded towel 13% faster
     iterations: int = 30
     grasp_pool: int = 24  # connect equalities per arm: the most nodes one gripper holds at once
     # A grasp's connect equalities: the default impedance (0.9 0.95) let a held T-shirt sag 3.2 cm below

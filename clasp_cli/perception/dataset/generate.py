@@ -58,6 +58,7 @@ class GenerateConfig:
     # Share of sequences rendered from a physics rollout (dataset/physics.py: one per shard, re-rendered
     # under each sequence's own pose); 0 = geometric programs only (the first datasets).
     physics_share: float = 0.0
+    physics_backend: str = "pybullet"  # the cloth engine of those rollouts
 
     @property
     def metres_per_pixel(self) -> float:
@@ -66,7 +67,10 @@ class GenerateConfig:
         return DEFAULT_VIEW / self.size
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self) | {"categories": list(self.categories), "metres_per_pixel": self.metres_per_pixel}
+        out = asdict(self) | {"categories": list(self.categories), "metres_per_pixel": self.metres_per_pixel}
+        if out["physics_backend"] == "pybullet":  # the default is left out: older manifests still resume
+            del out["physics_backend"]
+        return out
 
 
 def split_variants(category: str) -> dict[str, list[int]]:
@@ -178,7 +182,9 @@ def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str,
     if physical.any():
         from clasp_cli.perception.dataset.physics import physics_rollout
 
-        rollout = physics_rollout(mesh, np.random.default_rng([spec.seed, 1]), config.frames)
+        rollout = physics_rollout(
+            mesh, np.random.default_rng([spec.seed, 1]), config.frames, backend=config.physics_backend
+        )
     parts = [
         render_sequence(
             mesh,

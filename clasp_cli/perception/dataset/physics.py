@@ -19,14 +19,16 @@ LIFT = (0.08, 0.18)  # metres above the table
 CARRY = 0.12  # metres: standard deviation of the horizontal carry
 
 
-def physics_rollout(mesh, rng: np.random.Generator, frames: int) -> list[np.ndarray] | None:
+def physics_rollout(
+    mesh, rng: np.random.Generator, frames: int, backend: str = "pybullet"
+) -> list[np.ndarray] | None:
     """``frames`` node-position states (N, 3) in the garment's own frame (xy centred on the first
     state, z above the table minus the cloth's rest height), or None if the simulation failed."""
     from clasp_cli.sim import ClothScene
     from clasp_cli.sim.initial import smooth_path
     from clasp_cli.sim.render import visible_points
 
-    with ClothScene(None, mesh, "crumpled", seed=rng) as scene:
+    with ClothScene(None, mesh, "crumpled", seed=rng, backend=backend) as scene:
         if not scene.status.ok:
             return None
         states = [scene.node_positions()]
