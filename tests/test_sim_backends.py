@@ -1,0 +1,79 @@
+"""Physics backends: chosen by name everywhere a scene is built, with clear errors and the same contract."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from clasp_cli.cli import app
+from clasp_cli.garments import make_garment
+from clasp_cli.sim.backends import BACKENDS, BackendError, check_backend
+
+runner = CliRunner()
+
+
+def test_every_registered_backend_names_its_module_class_and_install_hint():
+    for name, backend in BACKENDS.items():
+        assert backend.name == name and backend.module and backend.cls
+        assert backend.extra is None or backend.extra == name, "the extra is named after the backend"
+    assert BACKENDS["pybullet"].extra is None, "the default needs no extra"
+
+
+def test_an_unknown_backend_is_refused_with_a_suggestion():
+    with pytest.raises(BackendError, match=r"unknown backend 'mujocco' \(did you mean 'mujoco'\?\)"):
+        check_backend("mujocco")
+
+
+def test_a_missing_engine_says_which_extra_to_install(monkeypatch):
+    import clasp_cli.sim.backends as backends
+
+    monkeypatch.setattr(backends.importlib.util, "find_spec", lambda name: None)
+    with pytest.raises(BackendError, match=r"pip install 'clasp\[mujoco\]'"):
+        check_backend("mujoco")
+
+
+@pytest.mark.parametrize("command", [["run", "--task", "fold-towel"], ["bench", "--trials", "1"],
+                                     ["sim", "render", "--garment", "towel"]])  # fmt: skip
+def test_the_commands_refuse_an_unknown_backend_as_a_usage_error(tmp_path, command):
+    result = runner.invoke(app, [*command, "--backend", "bullet", "-o", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    assert "unknown backend 'bullet'" in result.output and "Traceback" not in result.output
+
+
+def test_each_backend_has_its_own_time_step_and_the_scene_reports_it(make_scene, backend):
+    mesh = make_garment("towel", 0)
+    with make_scene(None, mesh, isolated=False) as scene:
+        assert scene.backend == backend
+        assert scene.dt == pytest.approx(BACKENDS[backend].dt(scene.params, mesh.area, mesh.num_nodes))
+        assert scene.limits == BACKENDS[backend].limits
+
+
+def test_a_held_patch_follows_its_gripper_within_millimetres(make_scene):
+    """Both engines hold the grasped nodes at their offsets while the cloth hangs from them."""
+    mesh = make_garment("towel", 0, resolution=0.04)
+    with make_scene(None, mesh) as scene:
+        corner = mesh.keypoint_positions(scene.node_positions())["top left"]
+        grasp = scene.grasp("left", corner, 0.03)
+        offsets = scene.node_positions()[grasp.nodes] - corner
+        up = corner + [0.0, 0.0, 0.3]
+        scene.follow({"left": np.linspace(corner, up, max(2, round(1.0 / scene.dt)))})
+        scene.settle(0.5)
+        assert scene.status.ok, scene.status.reason
+        held = scene.node_positions()[grasp.nodes]
+        assert np.abs(held - (up + offsets)).max() < 0.005
+        assert scene.node_positions()[:, 2].min() < 0.02, "the rest of the towel still lies on the table"
+
+
+def test_bench_records_which_backend_simulated_them():
+    from clasp_cli.bench.runner import TrialConfig
+
+    assert TrialConfig().identity()["backend"] == "pybullet"
+    assert TrialConfig(backend="mujoco").identity() != TrialConfig().identity(), "--resume tells them apart"
+
+
+def test_dataset_manifests_name_a_non_default_physics_backend_only():
+    from clasp_cli.perception.dataset.generate import GenerateConfig
+
+    assert "physics_backend" not in GenerateConfig().to_dict(), "older manifests still resume"
+    assert GenerateConfig(physics_backend="mujoco").to_dict()["physics_backend"] == "mujoco"
