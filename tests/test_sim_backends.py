@@ -45,8 +45,17 @@ def test_each_backend_has_its_own_time_step_and_the_scene_reports_it(make_scene,
     mesh = make_garment("towel", 0)
     with make_scene(None, mesh, isolated=False) as scene:
         assert scene.backend == backend
-        assert scene.dt == pytest.approx(BACKENDS[backend].dt(scene.params, mesh.area, mesh.num_nodes))
+        assert scene.dt == pytest.approx(BACKENDS[backend].dt(scene.params, mesh.area, mesh.num_nodes, None))
         assert scene.limits == BACKENDS[backend].limits
+
+
+def test_mujoco_takes_a_finer_step_in_a_scene_with_a_hanger():
+    from clasp_cli.dsl.scene import HangerSpec, SceneSpec
+    from clasp_cli.sim.params import ClothParams
+
+    rule = BACKENDS["mujoco"].dt
+    assert rule(ClothParams(), 0.1, 200, None) == pytest.approx(1 / 60)
+    assert rule(ClothParams(), 0.1, 200, SceneSpec(hanger=HangerSpec())) == pytest.approx(1 / 120)
 
 
 def test_a_held_patch_follows_its_gripper_within_millimetres(make_scene):

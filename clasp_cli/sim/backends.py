@@ -12,8 +12,12 @@ import importlib
 import importlib.util
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, choose_dt
+
+if TYPE_CHECKING:
+    from clasp_cli.dsl.scene import SceneSpec
 
 DEFAULT_BACKEND = "pybullet"
 
@@ -30,8 +34,14 @@ class Backend:
     package: str  # the engine's import name
     extra: str | None  # the pip extra that installs it (None: a core dependency)
     summary: str
-    dt: Callable[[ClothParams, float, int], float]  # (params, garment area, nodes) -> time step
+    dt: Callable[[ClothParams, float, int, SceneSpec | None], float]  # (params, area, nodes, scene) -> dt
     limits: GuardLimits  # the stability guard's default limits for this engine
+
+
+def _mujoco_dt(params: ClothParams, area: float, nodes: int, scene: SceneSpec | None) -> float:
+    """1/60 s, and 1/120 s in a scene with a hanger (see MujocoParams)."""
+    mj = MujocoParams()
+    return mj.hanger_dt if scene is not None and scene.hanger is not None else mj.dt
 
 
 BACKENDS: dict[str, Backend] = {
@@ -44,7 +54,7 @@ BACKENDS: dict[str, Backend] = {
             "pybullet",
             None,
             "mass-spring cloth (the default; stable at 1/240 s on 25 mm meshes)",
-            choose_dt,
+            lambda params, area, nodes, scene: choose_dt(params, area, nodes),
             GuardLimits(),
         ),
         Backend(
@@ -54,7 +64,7 @@ BACKENDS: dict[str, Backend] = {
             "mujoco",
             "mujoco",
             "MuJoCo elastic flex (optional extra; stable at 1/60 s)",
-            lambda params, area, nodes: MujocoParams().dt,
+            _mujoco_dt,
             GuardLimits(min_z=MujocoParams().min_z),
         ),
     )

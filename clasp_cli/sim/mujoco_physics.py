@@ -41,7 +41,7 @@ def parse_obj(text: str) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int64)
 
 
-def _geom(part: Part, friction: float, bar_margin: float) -> str:
+def _geom(part: Part, friction: float, bar_margin: float, bar_friction: float) -> str:
     if isinstance(part, BoxPart) and part.name == "table":
         # a plane is a half-space: nothing passes through it however fast, and it is cheaper to collide
         top = part.centre[2] + part.half[2]
@@ -66,8 +66,12 @@ def _geom(part: Part, friction: float, bar_margin: float) -> str:
     ends = " ".join(f"{c:.6f}" for c in (*a, *b))
     return (
         f'<geom name="{part.name}" type="cylinder" size="{part.radius:.6f}" fromto="{ends}" '
-        f'friction="{friction} 0.005 0.0001" margin="{bar_margin:g}"/>'
+        f'friction="{bar_friction} 0.005 0.0001" margin="{bar_margin:g}"/>'
     )
+
+
+def _or(value: float | None, default: float) -> float:
+    return default if value is None else value
 
 
 def model_xml(setup: PhysicsSetup) -> str:
@@ -76,7 +80,10 @@ def model_xml(setup: PhysicsSetup) -> str:
     mj, cloth = setup.mujoco, setup.params
     points = " ".join(f"{c:.9f}" for c in vertices.ravel())
     elements = " ".join(str(int(i)) for i in faces.ravel())
-    geoms = "\n    ".join(_geom(part, cloth.table_friction, mj.bar_margin) for part in setup.parts)
+    geoms = "\n    ".join(
+        _geom(part, cloth.table_friction, mj.bar_margin, _or(mj.bar_friction, cloth.table_friction))
+        for part in setup.parts
+    )
     grippers = "\n    ".join(
         f'<body name="grip_{arm}" mocap="true" pos="{" ".join(map(str, HOME[arm]))}"/>' for arm in ARMS
     )
@@ -94,7 +101,8 @@ def model_xml(setup: PhysicsSetup) -> str:
     {grippers}
     <flexcomp name="{FLEX}" type="direct" dim="2" point="{points}" element="{elements}"
               mass="{setup.mass:.9g}" radius="{cloth.margin:.6g}">
-      <contact condim="3" friction="{cloth.friction} 0.005 0.0001" selfcollide="{mj.self_collide}"/>
+      <contact condim="3" friction="{_or(mj.cloth_friction, cloth.friction)} 0.005 0.0001"
+               selfcollide="{mj.self_collide}"/>
       <elasticity young="{mj.young:g}" poisson="{mj.poisson:g}" thickness="{mj.thickness:g}"
                   elastic2d="both" damping="{mj.damping:g}"/>
       <edge equality="false"/>
@@ -152,6 +160,11 @@ class MujocoHands:
 
 
 class MujocoPhysics(ClothPhysics):
+    # A towel dropped 5 cm bounces off the table and is still for one 1/60 s step at the bottom of the
+    # bounce, 2.3 mm inside it; calm for 0.05 s on end it rests at its 2.6 mm. (PyBullet's heavily
+    # damped cloth does not bounce: it keeps the first calm step.)
+    calm_hold = 0.05
+
     def __init__(self, setup: PhysicsSetup):
         import mujoco  # here: the [mujoco] extra is optional and importing clasp_cli.sim must stay light
 
@@ -168,6 +181,7 @@ class MujocoPhysics(ClothPhysics):
         self._qadr = np.asarray(self._m.jnt_qposadr[joints], dtype=np.int64)[:, None] + np.arange(3)
         self._vadr = np.asarray(self._m.jnt_dofadr[joints], dtype=np.int64)[:, None] + np.arange(3)
         self._rest = np.asarray(self._m.body_pos[bodies], dtype=float).copy()
+        self._drag = setup.mujoco.drag * setup.mass / count  # N s/m a node
         w = mujoco.mjtWarning
         self._bad_warnings = (int(w.mjWARN_BADQPOS), int(w.mjWARN_BADQVEL), int(w.mjWARN_BADQACC))
         self._warned = 0
@@ -177,6 +191,8 @@ class MujocoPhysics(ClothPhysics):
         return self._rest + self._d.qpos[self._qadr]
 
     def _advance(self) -> None:
+        if self._drag:  # MuJoCo refuses joint damping on flex nodes: apply it as a force
+            self._d.qfrc_applied[self._vadr] = -self._drag * self._d.qvel[self._vadr]
         self._mj.mj_step(self._m, self._d)
 
     def _read_nodes(self) -> np.ndarray:

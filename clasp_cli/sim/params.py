@@ -89,6 +89,10 @@ class MujocoParams:
     poisson: float = 0.3
     thickness: float = 2e-3  # m; elastic2d's shell thickness (defaults to -1: must be set)
     damping: float = 0.005  # elasticity damping
+    # 1/s: every node feels -drag * its mass * its velocity, like air. Undamped, a garment carried and
+    # stopped swung on (0.15 m after 1 s, PyBullet 0.03-0.10) and landed in a pile when laid down
+    # (flattening 2 of 8 bench trials, PyBullet 4); 4/s: 0.006-0.018 m, 5 of 8 (2/s: 3, 8/s: 6)
+    drag: float = 4.0
     self_collide: str = "auto"  # "none" is 2x faster but lets half a folded layer fall through
     solver: str = "CG"  # Newton was 0.46-0.67x slower on folds
     cone: str = "elliptic"  # friction cone: 3 constraint rows a contact, not 4; a folded towel 13% faster
@@ -101,10 +105,18 @@ class MujocoParams:
     # (0.034 s), and a held node then trailed a 1.2 m/s lift by 6.4 cm; this way by 2.9 mm
     grasp_solref: str = "-1e5 -300"
     dt: float = 1.0 / 60.0  # the step at which every scene tried stayed stable
+    # With a hanger: a garment sliding off the bar falls 0.5 m, at 3 m/s a node passes 5.5 cm into the
+    # table in one 1/60 s step (the guard's floor is 4.5 cm); at 1/120 s 2.8 cm
+    hanger_dt: float = 1.0 / 120.0
     # MuJoCo collides a flex's node spheres with geoms: a 25 mm mesh dropped on a 2 cm bar slipped
     # between its nodes (at 1/60 and at 1/240). A contact margin on the bar of about half the node
     # spacing catches it; the cloth then rests this much above the drawn bar.
     bar_margin: float = 0.012
+    # Friction coefficients (MuJoCo takes the larger of the two surfaces'): None = ClothParams' values
+    # 0.5 for both: at 2 (PyBullet's) garments carried over the bar slid on with it and hung to the table
+    # (hanging 2 of 8 bench trials against PyBullet's 5; at 0.5, 6-7 of 8); cloth on the table keeps 2
+    cloth_friction: float | None = 0.5  # the cloth's own: cloth on cloth, and its floor on the others
+    bar_friction: float | None = 0.5  # the hanger bar's
     # A node falling at 2+ m/s moves 4 cm in a 1/60 s step and is up to 3.1 cm inside the (10 cm thick)
     # table for one step before the contact pushes it out (measured: a towel dropped from 28 cm); the
     # guard allows that dip, not more.

@@ -58,6 +58,9 @@ class ClothPhysics:
     """The engine-independent half of a physics backend; subclasses build the world in __init__ and then
     call `_ready(hands)`."""
 
+    # settle() stops once the cloth has been calm this long (at least one step)
+    calm_hold: float = 0.0
+
     def __init__(self, setup: PhysicsSetup):
         self.setup = setup
         self.dt = setup.dt
@@ -156,13 +159,15 @@ class ClothPhysics:
 
     def settle(self, max_seconds: float, calm_speed: float) -> tuple[float, Snapshot]:
         """Step until the mean node speed is under calm_speed, at most max_seconds; returns seconds spent."""
-        start = self.steps
+        start, calm_since = self.steps, None
+        hold = max(1, int(math.ceil(self.calm_hold / self.dt)))
         for _ in range(int(math.ceil(max_seconds / self.dt))):
             if not self.status.ok:
                 break
             self._step_once()
             speed = float(np.sqrt(np.einsum("ij,ij->i", self._velocities, self._velocities)).mean())
-            if self.steps - start >= 3 and speed < calm_speed:
+            calm_since = (calm_since or self.steps) if speed < calm_speed else None
+            if self.steps - start >= 3 and calm_since is not None and self.steps - calm_since + 1 >= hold:
                 break
         return (self.steps - start) * self.dt, self.snapshot()
 

@@ -66,7 +66,9 @@ class ClothScene:
         self.backend = check_backend(backend).name
         self.limits = limits or BACKENDS[self.backend].limits
         rule = BACKENDS[self.backend].dt
-        self.dt = float(dt) if dt is not None else rule(self.params, garment.area, garment.num_nodes)
+        self.dt = (
+            float(dt) if dt is not None else rule(self.params, garment.area, garment.num_nodes, self.spec)
+        )
         self.state_name = initial.check_state(state)
         self.isolated = (os.name == "posix") if isolated is None else bool(isolated)
         rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
