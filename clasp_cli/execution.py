@@ -13,6 +13,7 @@ import numpy as np
 
 from clasp_cli.motion import ArmPlan, MotionLimits, Trajectory, plan_step
 from clasp_cli.primitives import ARMS_ORDER, GripperOp, Motion, Phase, Settle
+from clasp_cli.sim.protocol import ExecutionBackend
 
 
 class ExecutionFailed(RuntimeError):
@@ -25,7 +26,7 @@ class GraspFailed(ExecutionFailed):
 
 @dataclass
 class Executor:
-    scene: object
+    scene: ExecutionBackend
     limits: MotionLimits = field(default_factory=MotionLimits.uniform)
     frame_every: int = 0  # record a frame every N simulation steps (0: none)
     on_frame: Callable[[], None] | None = None

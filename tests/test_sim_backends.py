@@ -86,3 +86,12 @@ def test_dataset_manifests_name_a_non_default_physics_backend_only():
 
     assert "physics_backend" not in GenerateConfig().to_dict(), "older manifests still resume"
     assert GenerateConfig(physics_backend="mujoco").to_dict()["physics_backend"] == "mujoco"
+
+
+def test_the_scene_on_either_engine_and_the_kinematic_stand_in_are_execution_backends(make_scene):
+    from clasp_cli.sim.protocol import ExecutionBackend
+    from tests.loop_scene import towel
+
+    with make_scene(None, make_garment("towel", 0, resolution=0.04), isolated=False) as scene:
+        assert isinstance(scene, ExecutionBackend)
+    assert isinstance(towel(), ExecutionBackend)

@@ -27,6 +27,7 @@ _EXPORTS = {
     "project_keypoints": "render",
     "render_depth": "render",
     "ClothScene": "scene",
+    "ExecutionBackend": "protocol",
 }
 
 __all__ = sorted(_EXPORTS)

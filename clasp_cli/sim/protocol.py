@@ -1,0 +1,66 @@
+"""ExecutionBackend: what the executor, the closed loop and the evaluation use of a scene.
+
+ClothScene implements it over either physics engine (clasp_cli/sim/backends.py), and so does the tests'
+kinematic stand-in (tests/loop_scene.py); a real robot's driver would implement the motion half
+(follow, grasp, release, gripper read-out) and observe through its camera. Positions are metres in the
+world frame (z up, table top at z = 0), one gripper sample per time step `dt`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+
+@runtime_checkable
+class ExecutionBackend(Protocol):
+    dt: float  # seconds per time step: follow() plays one sample per step
+    camera: Any  # clasp_cli.sim.camera.Camera: how observe() sees the table
+    garment: Any  # clasp_cli.garments.mesh.GarmentMesh: the cloth's mesh and keypoint binding
+
+    @property
+    def status(self) -> Any:
+        """`.ok` and `.reason`: whether the world is still trustworthy, and if not, why."""
+
+    @property
+    def rest_height(self) -> float:
+        """Height of a cloth lying flat on the table."""
+
+    @property
+    def box_floor_z(self) -> float:
+        """Height of the surface a garment rests on inside the box (0.0 without a box)."""
+
+    def follow(self, samples: dict[str, np.ndarray]) -> Any:
+        """Play (T, 3) gripper positions per arm, one per time step; returns the status."""
+
+    def grasp(self, arm: str, point: Any, radius: float = 0.02) -> Any:
+        """Close the arm at `point`; `.ok`, `.reason` and `.nodes` held."""
+
+    def release(self, arm: str) -> list[int]:
+        """Open the arm; returns what it let go."""
+
+    def settle(self, seconds: float | None = None, **kwargs: Any) -> float:
+        """Let the cloth come to rest (or wait `seconds`); returns the seconds spent."""
+
+    def step(self, n: int = 1) -> Any:
+        """Advance n time steps with the grippers still."""
+
+    def set_gripper_positions(self, positions: dict[str, np.ndarray]) -> Any:
+        """Move grippers at once (no time passes)."""
+
+    def gripper_positions(self) -> dict[str, np.ndarray]: ...
+
+    def gripper_state(self) -> dict[str, Any]:
+        """Per arm: `.position` and the `.nodes` it holds."""
+
+    def node_positions(self) -> np.ndarray:
+        """(N, 3) cloth node positions: the success criteria's input (simulators only)."""
+
+    def keypoints_3d(self) -> dict[str, np.ndarray]:
+        """Each descriptor's 3-D position (the oracle keypoint source)."""
+
+    def observe(self) -> np.ndarray:
+        """A depth image (H, W), metres, from `camera`."""
+
+    def close(self) -> None: ...
