@@ -1,10 +1,15 @@
 """The `clasp` command line: argument parsing, rich output and exit codes only.
 
-Every command lives in clasp_cli/commands/; this module just assembles them. Exit codes everywhere:
-0 ok, 1 bad input / failed validation, 2 usage error, 3 (run) executed but the task failed.
+Every command lives in clasp_cli/commands/; this module just assembles them and is the one error
+boundary. Exit codes everywhere: 0 ok, 1 bad input / failed validation, 2 usage error, 3 (run, bench)
+executed but the task failed, 70 an internal error (a bug: a short line, the traceback with --debug),
+130 interrupted.
 """
 
 from __future__ import annotations
+
+import os
+import sys
 
 import typer
 
@@ -27,13 +32,21 @@ def _version(value: bool) -> None:
         raise typer.Exit(0)
 
 
+EXIT_INTERNAL, EXIT_INTERRUPTED = 70, 130
+_debug = {"on": False}
+
+
 @app.callback()
 def _root(
     version: bool = typer.Option(
         False, "--version", callback=_version, is_eager=True, help="Print the version."
     ),
+    debug: bool = typer.Option(
+        False, "--debug", help="On an internal error, print the full traceback (also: CLASP_DEBUG=1)."
+    ),
 ) -> None:
     """CLASP command line."""
+    _debug["on"] = debug
 
 
 def _register() -> None:
@@ -47,4 +60,24 @@ _register()
 
 
 def main() -> None:
-    app()
+    """The console entry point: every exception that is not an expected, reported failure is a bug,
+    shown as one line (no traceback unless --debug) with its own exit code, so scripts can tell a crash
+    from an invalid input."""
+    try:
+        app()
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted\n")
+        sys.exit(EXIT_INTERRUPTED)
+    except Exception as exc:  # noqa: BLE001 - the boundary: whatever escaped a command
+        if _debug["on"] or os.environ.get("CLASP_DEBUG", "") not in ("", "0"):
+            import traceback
+
+            traceback.print_exc()
+        from clasp_cli.commands._common import err_console, printable
+
+        err_console.print(
+            f"[red]internal error:[/] {printable(f'{type(exc).__name__}: {exc}', limit=300)}\n"
+            "  hint: this is a bug in clasp; run the same command with --debug for the traceback and "
+            "report it"
+        )
+        sys.exit(EXIT_INTERNAL)

@@ -132,3 +132,12 @@ def check_backend_option(name: str) -> str:
         return check_backend(name).name
     except BackendError as exc:
         raise fail(str(exc), code=EXIT_USAGE if name not in BACKENDS else EXIT_INVALID) from None
+
+
+def printable(text: str, limit: int = 2000) -> str:
+    """Text from a file, a server or an exception, safe to print: control characters (ESC and OSC
+    sequences, carriage returns) escaped, rich markup escaped, cut at `limit` characters."""
+    out = "".join(ch if ch.isprintable() or ch == " " else ascii(ch)[1:-1] for ch in text)
+    if len(out) > limit:
+        out = out[:limit] + f"... ({len(out) - limit} more characters)"
+    return _escape(out)

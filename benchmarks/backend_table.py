@@ -1,0 +1,75 @@
+"""Two benches of the same tasks and seeds on two physics backends, side by side.
+
+    python benchmarks/backend_table.py PYBULLET.jsonl MUJOCO.jsonl [--names pybullet,mujoco]
+
+Per family and per task: successes of each, the difference in points (second minus first), mean episode
+wall time of each and their ratio (first over second: how many times faster the second ran), and how many
+episodes each lost to a failed stability guard. Only (task, trial) pairs present in both files count, so
+a half-finished bench compares on what it has.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections import defaultdict
+
+
+def load(path: str) -> dict[tuple[str, int], dict]:
+    with open(path, encoding="utf-8") as handle:
+        return {(r["task"], r["trial"]): r for r in map(json.loads, filter(str.strip, handle))}
+
+
+def unstable(record: dict) -> bool:
+    reason = record.get("reason", "")
+    return any(
+        word in reason for word in ("exploded", "went through the table", "simulation failed", "unstable")
+    )
+
+
+def rows(a: dict, b: dict, key) -> list[tuple]:
+    groups: dict[str, list] = defaultdict(list)
+    for k in sorted(set(a) & set(b)):
+        groups[key(k[0])].append(k)
+    out = []
+    for name, keys in sorted(groups.items()):
+        n = len(keys)
+        sa, sb = sum(a[k]["success"] for k in keys), sum(b[k]["success"] for k in keys)
+        wa, wb = sum(a[k]["wall_time"] for k in keys) / n, sum(b[k]["wall_time"] for k in keys) / n
+        ua, ub = sum(unstable(a[k]) for k in keys), sum(unstable(b[k]) for k in keys)
+        out.append((name, n, sa, sb, 100.0 * (sb - sa) / n, wa, wb, wa / wb if wb else float("nan"), ua, ub))
+    return out
+
+
+def table(title: str, data: list[tuple], first: str, second: str) -> str:
+    head = (
+        f"| {title} | trials | {first} | {second} | difference (points) | {first} wall s | {second} wall s "
+        f"| {second} faster | guard failures {first} / {second} |"
+    )
+    lines = [head, "|" + "---|" * 9]
+    for name, n, sa, sb, diff, wa, wb, ratio, ua, ub in data:
+        lines.append(
+            f"| {name} | {n} | {sa} ({100 * sa / n:.0f}%) | {sb} ({100 * sb / n:.0f}%) | {diff:+.0f} "
+            f"| {wa:.1f} | {wb:.1f} | {ratio:.2f}x | {ua} / {ub} |"
+        )
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("first")
+    parser.add_argument("second")
+    parser.add_argument(
+        "--names", default="pybullet,mujoco", help="what to call the two (default: %(default)s)"
+    )
+    args = parser.parse_args()
+    a, b = load(args.first), load(args.second)
+    first, second = args.names.split(",")
+    everything = rows(a, b, lambda task: "all")
+    print(table("family", rows(a, b, lambda task: task.split("-")[0]) + everything, first, second))
+    print()
+    print(table("task", rows(a, b, lambda task: task), first, second))
+
+
+if __name__ == "__main__":
+    main()

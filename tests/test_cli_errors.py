@@ -1,0 +1,51 @@
+"""The command line's error boundary: an unexpected exception is a one-line internal error, exit 70."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from clasp_cli import cli
+
+
+def _boom(*args, **kwargs):
+    raise RuntimeError("boom \x1b]0;title\x07 in the validator")
+
+
+def _main(monkeypatch, *argv: str) -> int:
+    monkeypatch.setattr(sys, "argv", ["clasp", *argv])
+    with pytest.raises(SystemExit) as exited:
+        cli.main()
+    return exited.value.code
+
+
+def test_an_unexpected_exception_is_an_internal_error_without_a_traceback(monkeypatch, tmp_path, capsys):
+    import clasp_cli.dsl.files
+
+    monkeypatch.setattr(clasp_cli.dsl.files, "validate_path", _boom)
+    monkeypatch.delenv("CLASP_DEBUG", raising=False)
+    plan = tmp_path / "plan.clasp"
+    plan.write_text("grasp(center)\n")
+    assert _main(monkeypatch, "validate", str(plan)) == cli.EXIT_INTERNAL
+    err = capsys.readouterr().err
+    assert "internal error: RuntimeError: boom" in err and "--debug" in err
+    assert "Traceback" not in err
+    assert "\x1b" not in err and "\x07" not in err, "control characters from the message are escaped"
+
+
+def test_debug_prints_the_traceback(monkeypatch, tmp_path, capsys):
+    import clasp_cli.dsl.files
+
+    monkeypatch.setattr(clasp_cli.dsl.files, "validate_path", _boom)
+    plan = tmp_path / "plan.clasp"
+    plan.write_text("grasp(center)\n")
+    assert _main(monkeypatch, "--debug", "validate", str(plan)) == cli.EXIT_INTERNAL
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_expected_failures_keep_their_own_exit_codes(monkeypatch, tmp_path):
+    assert _main(monkeypatch, "validate", str(tmp_path / "missing.clasp")) == 2
+    bad = tmp_path / "bad.clasp"
+    bad.write_text("grasp(\n")
+    assert _main(monkeypatch, "validate", str(bad)) == 1
