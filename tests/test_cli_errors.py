@@ -49,3 +49,21 @@ def test_expected_failures_keep_their_own_exit_codes(monkeypatch, tmp_path):
     bad = tmp_path / "bad.clasp"
     bad.write_text("grasp(\n")
     assert _main(monkeypatch, "validate", str(bad)) == 1
+
+
+def test_fmt_refuses_a_descriptor_the_plan_language_cannot_quote(tmp_path):
+    from typer.testing import CliRunner
+
+    plan = tmp_path / "plan.yaml"
+    plan.write_text('garment: towel\nsteps:\n  - grasp: ["it\'s a \\"corner\\""]\n')
+    result = CliRunner().invoke(cli.app, ["fmt", str(plan), "--to", "clasp"])
+    assert result.exit_code == 1 and "cannot be written in the plan language" in result.output
+
+
+def test_a_task_id_ending_in_a_newline_is_refused(tmp_path):
+    from typer.testing import CliRunner
+
+    args = ["--family", "fold", "--garment", "towel", "--dir", str(tmp_path)]
+    result = CliRunner().invoke(cli.app, ["tasks", "new", "fold-towel-x\n", *args])
+    assert result.exit_code == 2 and "must be fold-towel[-suffix]" in result.output
+    assert list(tmp_path.iterdir()) == []

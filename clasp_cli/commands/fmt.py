@@ -45,7 +45,12 @@ def fmt(
             to = "clasp" if file.suffix in (".yaml", ".yml") else "yaml"
     if to not in ("clasp", "yaml"):
         raise fail(f"--to must be clasp or yaml, not {to!r}", code=2)
-    text = plan_to_text(plan) if to == "clasp" else plan_to_yaml(plan)
+    from clasp_cli.dsl.plan_text import UnwritableName
+
+    try:
+        text = plan_to_text(plan) if to == "clasp" else plan_to_yaml(plan)
+    except UnwritableName as exc:
+        raise fail(f"{file}: {exc}") from None
     if output is None:
         typer.echo(text, nl=False)
     else:

@@ -161,7 +161,7 @@ def new_task(
     canonical = canonical_garment(garment)
     if canonical is None:
         raise fail(f"unknown garment {garment!r}", "choose towel, tshirt, trousers or skirt", code=EXIT_USAGE)
-    if not TASK_ID.match(task_id) or task_id.split("-")[:2] != [family, canonical]:
+    if not TASK_ID.fullmatch(task_id) or task_id.split("-")[:2] != [family, canonical]:
         raise fail(
             f"task id {task_id!r} must be {family}-{canonical}[-suffix]",
             f"e.g. {family}-{canonical}-mine",

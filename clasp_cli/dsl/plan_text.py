@@ -226,7 +226,16 @@ def _number_text(value: float) -> str:
     return str(int(value)) if value.is_integer() and abs(value) < 1e15 else repr(value)
 
 
+class UnwritableName(ValueError):
+    """A descriptor the plan language cannot quote (it has no escapes): both quote marks, or a line break."""
+
+
 def _quote(name: str) -> str:
+    if ('"' in name and "'" in name) or "\n" in name or "\r" in name:
+        raise UnwritableName(
+            f"the descriptor {name!r} cannot be written in the plan language (it holds both quote marks or "
+            "a line break); keep the plan in YAML"
+        )
     return f"'{name}'" if '"' in name else f'"{name}"'
 
 

@@ -110,7 +110,7 @@ class TaskSpec(_Strict):
 
     @model_validator(mode="after")
     def _consistent(self) -> TaskSpec:
-        if not TASK_ID.match(self.id):
+        if not TASK_ID.fullmatch(self.id):
             raise ValueError(
                 f"id {self.id!r} must look like <family>-<garment>[-suffix], e.g. fold-towel-diagonal"
             )
