@@ -27,3 +27,31 @@ def write_bytes_atomic(path: str | Path, data: bytes) -> None:
 
 def write_text_atomic(path: str | Path, text: str) -> None:
     write_bytes_atomic(path, text.encode("utf-8"))
+
+
+class UnreadableInput(OSError):
+    """An input that is not a regular file, or larger than its cap: the message says which."""
+
+
+def read_bounded(path: str | Path, limit: int) -> bytes:
+    """The bytes of a regular file of at most `limit` bytes, reading no more than limit + 1 of them.
+
+    A FIFO would block the open (a named pipe `*.yaml` on the task path hung every command), a device
+    such as /dev/zero would read until memory ran out, and a huge file would be read whole before its
+    size was checked: all three are refused (symbolic links are followed, then judged).
+    """
+    import stat
+
+    path = Path(path)
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as exc:
+        raise UnreadableInput(exc.errno, f"cannot read {path}: {exc.strerror}") from None
+    if not stat.S_ISREG(mode):
+        kind = "a folder" if stat.S_ISDIR(mode) else "a pipe" if stat.S_ISFIFO(mode) else "a device or socket"
+        raise UnreadableInput(f"{path} is {kind}, not a regular file")
+    with open(path, "rb") as handle:
+        data = handle.read(limit + 1)
+    if len(data) > limit:
+        raise UnreadableInput(f"{path} is larger than {limit} bytes")
+    return data

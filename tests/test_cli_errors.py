@@ -67,3 +67,37 @@ def test_a_task_id_ending_in_a_newline_is_refused(tmp_path):
     result = CliRunner().invoke(cli.app, ["tasks", "new", "fold-towel-x\n", *args])
     assert result.exit_code == 2 and "must be fold-towel[-suffix]" in result.output
     assert list(tmp_path.iterdir()) == []
+
+
+def test_pipes_devices_and_oversized_files_are_refused_without_reading_them(tmp_path):
+    import os
+
+    from typer.testing import CliRunner
+
+    fifo = tmp_path / "plan.yaml"
+    os.mkfifo(fifo)
+    runner = CliRunner()
+    result = runner.invoke(cli.app, ["validate", str(fifo)])  # opening a FIFO would block forever
+    assert result.exit_code == 1 and "is a pipe, not a regular file" in result.output
+    zero = tmp_path / "zero.clasp"
+    zero.symlink_to("/dev/zero")
+    result = runner.invoke(cli.app, ["validate", str(zero)])
+    assert result.exit_code == 1 and "not a regular file" in result.output
+    result = runner.invoke(cli.app, ["plan", "fold the towel", "--keypoints", str(zero)])
+    assert result.exit_code == 1 and "not a regular file" in result.output
+    big = tmp_path / "big.clasp"
+    big.write_bytes(b"#" * 2_000_001)
+    result = runner.invoke(cli.app, ["validate", str(big)])
+    assert result.exit_code == 1 and "larger than 2000000 bytes" in result.output
+
+
+def test_read_bounded_reads_at_most_one_byte_past_its_cap(tmp_path):
+    from clasp_cli.io_utils import UnreadableInput, read_bounded
+
+    f = tmp_path / "f.txt"
+    f.write_bytes(b"abcdef")
+    assert read_bounded(f, 6) == b"abcdef"
+    with pytest.raises(UnreadableInput, match="larger than 5 bytes"):
+        read_bounded(f, 5)
+    with pytest.raises(UnreadableInput, match="is a folder"):
+        read_bounded(tmp_path, 5)

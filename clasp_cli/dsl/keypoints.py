@@ -15,6 +15,8 @@ from pydantic import BaseModel, ConfigDict, Field, PositiveInt, model_validator
 from clasp_cli.dsl.types import GarmentName
 from clasp_cli.garments.ontology import DESCRIPTORS, canonical_descriptor
 
+MAX_KEYPOINTS_BYTES = 1_000_000  # a keypoints file lists a few dozen descriptors; far below this
+
 
 class Keypoint(BaseModel):
     model_config = ConfigDict(extra="forbid")
@@ -56,4 +58,6 @@ class KeypointSet(BaseModel):
 
     @classmethod
     def load(cls, path: str | Path) -> KeypointSet:
-        return cls.model_validate_json(Path(path).read_text())
+        from clasp_cli.io_utils import read_bounded
+
+        return cls.model_validate_json(read_bounded(path, MAX_KEYPOINTS_BYTES))

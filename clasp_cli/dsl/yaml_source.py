@@ -191,14 +191,16 @@ def read_source(path: str | Path) -> Source:
     """Read a file as UTF-8 text; unreadable or binary files become diagnostics, not tracebacks."""
     path = Path(path)
     name = str(path)
+    from clasp_cli.io_utils import UnreadableInput, read_bounded
+
     try:
-        raw = path.read_bytes()
+        raw = read_bounded(path, MAX_BYTES)
+    except UnreadableInput as exc:
+        code = "too-large" if "larger than" in str(exc) else "io"
+        message = f"file is larger than {MAX_BYTES} bytes" if code == "too-large" else str(exc)
+        raise DslError([Diagnostic("error", code, message, file=name)]) from None
     except OSError as exc:
         raise DslError([Diagnostic("error", "io", f"cannot read file: {exc.strerror}", file=name)]) from None
-    if len(raw) > MAX_BYTES:
-        raise DslError(
-            [Diagnostic("error", "too-large", f"file is larger than {MAX_BYTES} bytes", file=name)]
-        )
     if b"\x00" in raw:
         raise DslError(
             [
