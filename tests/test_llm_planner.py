@@ -266,3 +266,22 @@ def test_replanning_tells_the_model_what_was_done_and_what_it_sees_now():
     assert "Cycles done so far: 1" in user and "estimated coverage 0.71, change +0.12" in user
     assert '"top left" at (40, 40)' in user and '"center" at' not in user  # hidden ones are not offered
     assert "Plan only the remaining steps" in user
+
+
+def test_a_flood_reply_is_refused_unparsed_and_the_repair_asks_for_the_plan_only():
+    flood = "garment towel\n" + 'grasp("top left")\nrelease()\n' * 20_000
+    with FakeLLM([flood, GOOD]) as fake:
+        result = planner(fake).plan("fold the towel")
+    assert len(fake.requests) == 2
+    assert "a plan is at most 32000" in fake.requests[1]["body"]["messages"][-1]["content"]
+    assert result.plan.steps[0].primitive == "grasp"
+
+
+def test_a_plan_of_too_many_steps_is_an_error_at_the_first_step_past_the_limit():
+    from clasp_cli.dsl.checker import MAX_PLAN_STEPS, check_plan
+    from clasp_cli.dsl.plan_text import parse_plan_text
+
+    text = "garment towel\n" + 'grasp("top left")\nrelease()\n' * (MAX_PLAN_STEPS // 2 + 1)
+    diags = check_plan(parse_plan_text(text, "long.clasp"))
+    [error] = [d for d in diags if d.code == "too-many-steps"]
+    assert error.is_error and error.span.line == MAX_PLAN_STEPS + 2, "the first step past the limit"

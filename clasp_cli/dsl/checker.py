@@ -39,6 +39,11 @@ _TYPE_WORDS = {
 }
 
 
+# A cloth task takes a few dozen steps (the longest shipped example: 23); a planner reply of 180,000 steps
+# was accepted before this limit and took 102 s and 1.26 GB to check.
+MAX_PLAN_STEPS = 200
+
+
 @dataclass
 class CheckContext:
     """What the plan is checked against; everything but the library is optional."""
@@ -267,6 +272,17 @@ class _Walker:
         library = self.ctx.library
         if not self.plan.steps:
             self.report("warning", "empty-plan", "the plan has no steps", None, "steps")
+        if len(self.plan.steps) > MAX_PLAN_STEPS:
+            extra = self.plan.steps[MAX_PLAN_STEPS]
+            self.report(
+                "error",
+                "too-many-steps",
+                f"the plan has {len(self.plan.steps)} steps; at most {MAX_PLAN_STEPS} are accepted",
+                extra._span,
+                extra._path,
+                "a cloth task takes a few dozen steps; split the work into several plans",
+            )
+            return self.out
         for step in self.plan.steps:
             if step.primitive not in library:
                 guess = difflib.get_close_matches(step.primitive, library.names(), n=1)

@@ -43,6 +43,8 @@ DEFAULT_URL = "http://localhost:11434/v1"  # Ollama's OpenAI-compatible endpoint
 KEY_VARIABLES = ("CLASP_LLM_API_KEY", "OPENAI_API_KEY")
 Constrain = Literal["none", "grammar", "json"]
 CANNOT = "CANNOT"  # the model's way to refuse (see the system prompt)
+# A plan is a few hundred characters; a 5 MB reply of 180,000 steps was parsed whole before this cap
+MAX_REPLY_CHARS = 32_000
 _RETRY_STATUS = {408, 409, 429}
 
 
@@ -311,6 +313,16 @@ class LLMPlanner:
         )
 
     def _read(self, reply: str, garment: str, form: str, check: CheckContext, primitives: PrimitiveLibrary):
+        if len(reply) > MAX_REPLY_CHARS:  # never parse a flood: a plan is a few hundred characters
+            return None, [
+                Diagnostic(
+                    "error",
+                    "reply-too-long",
+                    f"the reply is {len(reply)} characters; a plan is at most {MAX_REPLY_CHARS}",
+                    file="<reply>",
+                    hint="answer with the plan only",
+                )
+            ]
         try:
             plan, source = parse_reply(reply, garment, primitives, form)
         except DslError as exc:
