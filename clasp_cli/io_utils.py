@@ -26,7 +26,9 @@ def write_bytes_atomic(path: str | Path, data: bytes) -> None:
 
 
 def write_text_atomic(path: str | Path, text: str) -> None:
-    write_bytes_atomic(path, text.encode("utf-8"))
+    from clasp_cli.secrets import scrub
+
+    write_bytes_atomic(path, scrub(text).encode("utf-8"))
 
 
 class UnreadableInput(OSError):

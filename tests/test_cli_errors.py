@@ -101,3 +101,25 @@ def test_read_bounded_reads_at_most_one_byte_past_its_cap(tmp_path):
         read_bounded(f, 5)
     with pytest.raises(UnreadableInput, match="is a folder"):
         read_bounded(tmp_path, 5)
+
+
+def test_a_registered_secret_is_scrubbed_from_printed_json_written_files_and_records(tmp_path, capsys):
+    import json
+
+    from clasp_cli import secrets
+    from clasp_cli.bench.store import ResultStore
+    from clasp_cli.commands._common import print_json, printable
+    from clasp_cli.io_utils import write_text_atomic
+
+    token = "sk-echoed-9876543210"
+    secrets.register(token)
+    try:
+        print_json({"reply": f"the server said Bearer {token}"})
+        assert token not in capsys.readouterr().out
+        write_text_atomic(tmp_path / "result.json", json.dumps({"error": token}))
+        assert token not in (tmp_path / "result.json").read_text()
+        ResultStore(tmp_path / "results.jsonl").append({"reason": f"HTTP 401: {token}"})
+        assert token not in (tmp_path / "results.jsonl").read_text()
+        assert token not in printable(f"auth {token}") and "***" in printable(f"auth {token}")
+    finally:
+        secrets._known.discard(token)

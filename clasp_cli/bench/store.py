@@ -49,7 +49,9 @@ class ResultStore:
         """Write one record durably: the line is on disk when this returns."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._cut_torn_tail()
-        line = json.dumps(record, separators=(",", ":"), default=_jsonable) + "\n"
+        from clasp_cli.secrets import scrub
+
+        line = scrub(json.dumps(record, separators=(",", ":"), default=_jsonable)) + "\n"
         with open(self.path, "ab") as handle:
             handle.write(line.encode("utf-8"))
             handle.flush()

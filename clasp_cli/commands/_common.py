@@ -20,9 +20,9 @@ err_console = Console(stderr=True, highlight=False, soft_wrap=True)
 def print_diagnostics(diagnostics: list[Diagnostic]) -> None:
     for diag in diagnostics:
         style = "red" if diag.is_error else "yellow"
-        text = diag.render()
-        head, _, rest = text.partition("\n")
-        err_console.print(f"[{style}]{_escape(head)}[/]" + ("\n" + _escape(rest) if rest else ""))
+        # each line made printable: a descriptor or a reply may carry terminal control sequences
+        head, *rest = [printable(line, limit=500) for line in diag.render().split("\n")]
+        err_console.print(f"[{style}]{head}[/]" + "".join("\n" + line for line in rest))
 
 
 def _escape(text: str) -> str:
@@ -33,9 +33,9 @@ def _escape(text: str) -> str:
 
 def fail(message: str, hint: str | None = None, code: int = EXIT_INVALID) -> typer.Exit:
     """Print an error (and hint) and return the Exit to raise: `raise fail(...)`."""
-    err_console.print(f"[red]error:[/] {_escape(message)}")
+    err_console.print(f"[red]error:[/] {printable(message)}")
     if hint:
-        err_console.print(f"  hint: {_escape(hint)}")
+        err_console.print(f"  hint: {printable(hint)}")
     return typer.Exit(code)
 
 
@@ -68,7 +68,9 @@ def require_writable_dir(path: Path, option: str = "-o") -> None:
 
 
 def print_json(data) -> None:
-    sys.stdout.write(json.dumps(data, indent=2) + "\n")
+    from clasp_cli.secrets import scrub
+
+    sys.stdout.write(scrub(json.dumps(data, indent=2)) + "\n")
 
 
 def task_library():
@@ -137,7 +139,9 @@ def check_backend_option(name: str) -> str:
 def printable(text: str, limit: int = 2000) -> str:
     """Text from a file, a server or an exception, safe to print: control characters (ESC and OSC
     sequences, carriage returns) escaped, rich markup escaped, cut at `limit` characters."""
-    out = "".join(ch if ch.isprintable() or ch == " " else ascii(ch)[1:-1] for ch in text)
+    from clasp_cli.secrets import scrub
+
+    out = "".join(ch if ch.isprintable() or ch == " " else ascii(ch)[1:-1] for ch in scrub(text))
     if len(out) > limit:
         out = out[:limit] + f"... ({len(out) - limit} more characters)"
     return _escape(out)

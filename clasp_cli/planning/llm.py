@@ -18,6 +18,7 @@ import time
 from collections.abc import Callable
 from typing import Any, Literal
 
+from clasp_cli import secrets
 from clasp_cli.dsl.checker import CheckContext, check_plan
 from clasp_cli.dsl.diagnostics import Diagnostic, DslError, has_errors
 from clasp_cli.dsl.keypoints import KeypointSet
@@ -118,6 +119,7 @@ class LLMPlanner:
         self.seed = seed
         self._sleep = sleep
         self._api_key = api_key_from_env()  # private: never in repr, records or messages
+        secrets.register(self._api_key)  # and scrubbed from whatever else echoes it (clasp_cli/secrets.py)
         self._client = None
 
     def __repr__(self) -> str:
