@@ -73,7 +73,7 @@ def test_clasp_run_writes_its_files_and_exit_codes(tmp_path):
     assert CliRunner().invoke(app, ["run", "iron the shirt"]).exit_code == 1
 
 
-def test_episode_files_include_a_gif(tmp_path):
+def test_episode_files_include_a_gif_and_a_folder_holds_one_episodes_files(tmp_path):
     from clasp_cli.dsl.plan_text import parse_plan_text
     from clasp_cli.episode_files import write_episode
 
@@ -85,6 +85,11 @@ def test_episode_files_include_a_gif(tmp_path):
     assert len(result.frames) > 10
     files = write_episode(result, tmp_path)
     assert files["gif"].read_bytes()[:6] == b"GIF89a"
+    # a second episode without frames into the same folder: its files only, nothing left from the first
+    result.frames = []
+    again = write_episode(result, tmp_path)
+    assert "gif" not in again and not (tmp_path / "episode.gif").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in again.values())
 
 
 @pytest.mark.parametrize("task_id", ["fold-towel-twice", "hang-towel"])
