@@ -123,3 +123,17 @@ def test_a_registered_secret_is_scrubbed_from_printed_json_written_files_and_rec
         assert token not in printable(f"auth {token}") and "***" in printable(f"auth {token}")
     finally:
         secrets._known.discard(token)
+
+
+def test_a_task_that_shadows_a_shipped_one_and_a_missing_task_folder_are_warned_about(tmp_path):
+    from clasp_cli.dsl.task_library import TaskLibrary
+    from clasp_cli.paths import task_dirs
+
+    shipped = task_dirs()[0]
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "fold-towel.yaml").write_text((shipped / "fold-towel.yaml").read_text())
+    library = TaskLibrary.from_dirs([shipped, mine, tmp_path / "nowhere"])
+    assert any("'fold-towel'" in w and str(mine / "fold-towel.yaml") in w for w in library.warnings)
+    assert any("nowhere is not a folder" in w for w in library.warnings)
+    assert library["fold-towel"].path == mine / "fold-towel.yaml", "the later folder still wins"

@@ -78,9 +78,17 @@ def task_library():
     from clasp_cli.dsl.task_library import default_tasks
 
     try:
-        return default_tasks()
+        library = default_tasks()
     except DslError as exc:
         raise fail_dsl(exc) from None
+    if not _warned["tasks"]:
+        _warned["tasks"] = True
+        for warning in library.warnings:
+            err_console.print(f"[yellow]warning:[/] {printable(warning)}")
+    return library
+
+
+_warned = {"tasks": False}  # the task library's warnings are printed once a process
 
 
 def lookup_task(task_id: str):

@@ -15,6 +15,7 @@ from clasp_cli.commands._common import (
     fail_dsl,
     print_json,
     require_writable_dir,
+    task_library,
 )
 
 
@@ -87,10 +88,9 @@ def bench(
     from clasp_cli.bench.report import markdown_table
     from clasp_cli.bench.runner import TrialConfig
     from clasp_cli.dsl.diagnostics import DslError
-    from clasp_cli.dsl.task_library import default_tasks
 
     try:
-        selected = default_tasks().select(tasks)
+        selected = task_library().select(tasks)
     except DslError as exc:
         raise fail_dsl(exc) from None
     if not selected:

@@ -13,8 +13,9 @@ from clasp_cli.paths import task_dirs
 
 
 class TaskLibrary:
-    def __init__(self, tasks: dict[str, LoadedTask]):
+    def __init__(self, tasks: dict[str, LoadedTask], warnings: list[str] | None = None):
         self.tasks = tasks
+        self.warnings = warnings or []  # what was applied or ignored that the user may not have meant
 
     def __contains__(self, task_id: str) -> bool:
         return task_id in self.tasks
@@ -46,18 +47,25 @@ class TaskLibrary:
     def from_dirs(cls, dirs: list[Path], library: PrimitiveLibrary | None = None) -> TaskLibrary:
         library = library or default_primitives()
         tasks: dict[str, LoadedTask] = {}
-        problems = []
-        for folder in dirs:
+        problems, warnings = [], []
+        for index, folder in enumerate(dirs):
+            if not Path(folder).is_dir():
+                where = "the shipped task folder" if index == 0 else "the CLASP_TASK_PATH entry"
+                warnings.append(f"{where} {folder} is not a folder: no tasks read from it")
+                continue
             for path in sorted(Path(folder).glob("*.yaml")):
                 try:
                     loaded = load_task(path, library)
                 except DslError as exc:
                     problems += exc.diagnostics
                     continue
-                tasks[loaded.task.id] = loaded  # later folders override the shipped library
+                earlier = tasks.get(loaded.task.id)
+                if earlier is not None:  # later folders override the shipped library: say so
+                    warnings.append(f"task {loaded.task.id!r} in {path} replaces the one in {earlier.path}")
+                tasks[loaded.task.id] = loaded
         if problems:
             raise DslError(problems)
-        return cls(dict(sorted(tasks.items())))
+        return cls(dict(sorted(tasks.items())), warnings)
 
 
 @lru_cache(maxsize=1)
