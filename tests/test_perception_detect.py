@@ -156,7 +156,22 @@ def test_cli_detect_bad_inputs_exit_1(checkpoint, tmp_path) -> None:
         tmp_path / "table.npy": "no garment",
         tmp_path / "bool.npy": "float",
         tmp_path / "depth.txt": "expected a .npy",
+        tmp_path / "huge.npy": "more than a depth frame",
+        tmp_path / "huge.png": "more than a depth frame",
+        tmp_path / "cube.npy": "2-D array",
     }
+    # headers claiming huge images: refused from the header, nothing allocated
+    with open(tmp_path / "huge.npy", "wb") as f:
+        np.lib.format.write_array_header_1_0(
+            f, {"descr": "<f4", "fortran_order": False, "shape": (200000, 200000)}
+        )
+    import struct
+    import zlib
+
+    ihdr = struct.pack(">IIBBBBB", 25000, 25000, 16, 0, 0, 0, 0)
+    chunk = struct.pack(">I", len(ihdr)) + b"IHDR" + ihdr + struct.pack(">I", zlib.crc32(b"IHDR" + ihdr))
+    (tmp_path / "huge.png").write_bytes(b"\x89PNG\r\n\x1a\n" + chunk)
+    np.save(tmp_path / "cube.npy", np.ones((4, 4, 4), np.float32))
     np.save(tmp_path / "zeros.npy", np.zeros((64, 64), np.float32))
     np.save(tmp_path / "nan.npy", np.full((64, 64), np.nan, np.float32))
     np.save(tmp_path / "table.npy", np.full((64, 64), 1.2, np.float32))

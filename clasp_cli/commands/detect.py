@@ -13,12 +13,54 @@ if TYPE_CHECKING:  # numpy is imported inside the functions: `clasp --help` must
     import numpy as np
 
 
+MAX_DEPTH_PIXELS = 4096 * 4096  # a depth camera's frame is at most a few megapixels
+
+
+def _depth_header(path: Path) -> tuple[tuple[int, ...], str]:
+    """Shape and kind of a depth file from its header alone, before anything is decoded: a 200-byte .npy
+    claiming 200000 x 200000 (or a 25000 x 25000 PNG) tried to allocate gigabytes."""
+    import stat
+    import struct
+
+    import numpy as np
+
+    if not stat.S_ISREG(path.stat().st_mode):
+        raise ValueError(f"{path}: not a regular file")
+    with open(path, "rb") as handle:
+        if path.suffix.lower() == ".npy":
+            try:
+                version = np.lib.format.read_magic(handle)
+                reader = (
+                    np.lib.format.read_array_header_1_0
+                    if version == (1, 0)
+                    else np.lib.format.read_array_header_2_0
+                )
+                shape, _, dtype = reader(handle)
+            except (ValueError, OSError, EOFError) as exc:
+                raise ValueError(f"{path}: not a readable .npy array ({exc})") from None
+            return tuple(int(n) for n in shape), dtype.kind
+        head = handle.read(24)
+        if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+            raise ValueError(f"{path}: not a readable PNG image")
+        width, height = struct.unpack(">II", head[16:24])
+        return (int(height), int(width)), "png"
+
+
 def read_depth(path: Path, depth_scale: float) -> np.ndarray:
     """.npy in metres (float) or millimetres (integer, times depth_scale); a 16-bit PNG times
     depth_scale (metres per unit, 0.001 for millimetres). Raises ValueError with a clear message."""
     import numpy as np
 
     suffix = path.suffix.lower()
+    if suffix not in (".npy", ".png"):
+        raise ValueError(f"{path}: expected a .npy (metres) or 16-bit .png (millimetres) depth image")
+    shape, _ = _depth_header(path)
+    if len(shape) != 2 or min(shape, default=0) < 1:
+        raise ValueError(f"{path}: a depth image is a 2-D array with pixels, this one has shape {shape}")
+    if shape[0] * shape[1] > MAX_DEPTH_PIXELS:
+        raise ValueError(
+            f"{path}: {shape[1]} x {shape[0]} pixels is more than a depth frame ({MAX_DEPTH_PIXELS} at most)"
+        )
     if suffix == ".npy":
         try:
             depth = np.load(path, allow_pickle=False)
@@ -29,19 +71,17 @@ def read_depth(path: Path, depth_scale: float) -> np.ndarray:
         if not np.issubdtype(depth.dtype, np.floating):
             raise ValueError(f"{path}: depth must be a float (metres) or integer array, got {depth.dtype}")
         return depth
-    if suffix == ".png":
-        import cv2
+    import cv2
 
-        image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-        if image is None:
-            raise ValueError(f"{path}: not a readable PNG image")
-        if image.dtype != np.uint16 or image.ndim != 2:
-            raise ValueError(
-                f"{path}: a depth PNG is single-channel 16-bit (millimetres); this one is "
-                f"{image.dtype} with shape {image.shape}"
-            )
-        return image.astype(np.float64) * depth_scale
-    raise ValueError(f"{path}: expected a .npy (metres) or 16-bit .png (millimetres) depth image")
+    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if image is None:
+        raise ValueError(f"{path}: not a readable PNG image")
+    if image.dtype != np.uint16 or image.ndim != 2:
+        raise ValueError(
+            f"{path}: a depth PNG is single-channel 16-bit (millimetres); this one is "
+            f"{image.dtype} with shape {image.shape}"
+        )
+    return image.astype(np.float64) * depth_scale
 
 
 def register(app: typer.Typer) -> None:
