@@ -6,7 +6,7 @@ import json
 import re
 
 import pytest
-from test_llm_server import FakeLLM, Slow, Status, last_user
+from test_llm_server import FakeLLM, Slow, Status, Trickle, last_user
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.dsl.plan_text import plan_to_text
@@ -130,6 +130,17 @@ def test_slow_server_times_out_with_a_clear_error():
     assert "timed out" in info.value.message and "2 tries" in info.value.message
     http = info.value.record.attempts[0].http
     assert [h["status"] for h in http] == [None, None]
+
+
+def test_a_trickling_server_is_cut_off_at_the_timeout_not_at_the_first_byte():
+    import time
+
+    with FakeLLM([Trickle(0.2, GOOD)]) as fake:  # every read is quick; the whole body takes a minute
+        started = time.perf_counter()
+        with pytest.raises(PlanningError) as info:
+            planner(fake, timeout_s=0.5, retries=0).plan("fold the towel")
+    assert time.perf_counter() - started < 3.0
+    assert "timed out after 0.5 s" in info.value.message
 
 
 def test_server_error_is_retried_with_backoff():

@@ -33,6 +33,14 @@ class Slow:
     text: str
 
 
+@dataclass
+class Trickle:
+    """A reply whose body is sent one byte every `interval` seconds (each read is quick, the whole slow)."""
+
+    interval: float
+    text: str
+
+
 class FakeLLM:
     def __init__(self, replies):
         self.replies = list(replies)
@@ -65,6 +73,9 @@ class FakeLLM:
                 if isinstance(reply, Slow):
                     time.sleep(reply.seconds)
                     reply = reply.text
+                if isinstance(reply, Trickle):
+                    self._trickle(reply)
+                    return
                 if isinstance(reply, Status):
                     payload = {"error": {"message": reply.message, "type": "error", "code": reply.code}}
                     self._send(reply.code, payload)
@@ -86,6 +97,21 @@ class FakeLLM:
                         "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2},
                     },
                 )
+
+            def _trickle(self, reply: Trickle) -> None:
+                message = {"role": "assistant", "content": reply.text}
+                data = json.dumps({"choices": [{"index": 0, "message": message}]}).encode()
+                try:
+                    self.send_response(200)
+                    self.send_header("content-type", "application/json")
+                    self.send_header("content-length", str(len(data)))
+                    self.end_headers()
+                    for i in range(len(data)):
+                        self.wfile.write(data[i : i + 1])
+                        self.wfile.flush()
+                        time.sleep(reply.interval)
+                except (BrokenPipeError, ConnectionResetError):
+                    pass
 
             def _send(self, code: int, payload: dict) -> None:
                 data = json.dumps(payload).encode()

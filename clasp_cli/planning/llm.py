@@ -166,8 +166,8 @@ class LLMPlanner:
         for index in range(self.retries + 1):
             started = time.perf_counter()
             try:
-                response = self._openai().chat.completions.create(**kwargs)
-            except openai.APITimeoutError:
+                response = _within(self.timeout_s, lambda: self._openai().chat.completions.create(**kwargs))
+            except (openai.APITimeoutError, TimeoutError):
                 last_error = f"timed out after {self.timeout_s:g} s"
                 attempt.http.append({"status": None, "error": last_error, "latency_s": _since(started)})
             except openai.APIConnectionError as exc:
@@ -344,6 +344,33 @@ class LLMPlanner:
 
 def _receptacles(ctx: PromptContext) -> tuple[str, ...]:
     return ctx.receptacles or RECEPTACLES
+
+
+def _within(seconds: float, call: Callable[[], Any]) -> Any:
+    """call() if it returns within `seconds` of wall time, else TimeoutError.
+
+    The HTTP client's timeout bounds each read, not the request: a server trickling one byte a second held
+    a 3 s timeout for 60 s. The call runs in a daemon thread, abandoned (never joined) when late, so a
+    stalled server can delay neither the answer nor the process's exit.
+    """
+    import threading
+
+    box: dict[str, Any] = {}
+
+    def run() -> None:
+        try:
+            box["value"] = call()
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the caller's thread
+            box["error"] = exc
+
+    worker = threading.Thread(target=run, name="clasp-llm-request", daemon=True)
+    worker.start()
+    worker.join(seconds)
+    if worker.is_alive():
+        raise TimeoutError(f"no complete answer within {seconds:g} s")
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
 
 
 def _since(started: float) -> float:
