@@ -137,3 +137,16 @@ def test_a_task_that_shadows_a_shipped_one_and_a_missing_task_folder_are_warned_
     assert any("'fold-towel'" in w and str(mine / "fold-towel.yaml") in w for w in library.warnings)
     assert any("nowhere is not a folder" in w for w in library.warnings)
     assert library["fold-towel"].path == mine / "fold-towel.yaml", "the later folder still wins"
+
+
+def test_a_huge_yaml_document_is_stopped_while_composing_within_seconds():
+    import time
+
+    from clasp_cli.dsl.diagnostics import DslError
+    from clasp_cli.dsl.yaml_source import parse_yaml
+
+    text = "steps:\n" + "- {g: [a]}\n" * 180_000  # just under the size cap, far over the node budget
+    started = time.perf_counter()
+    with pytest.raises(DslError, match="more than 50000 nodes"):
+        parse_yaml(text, "big.yaml")
+    assert time.perf_counter() - started < 5.0

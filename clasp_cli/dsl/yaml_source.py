@@ -15,7 +15,7 @@ from pydantic import BaseModel, ValidationError
 from clasp_cli.dsl.diagnostics import Diagnostic, DslError, Source, Span
 
 MAX_BYTES = 2_000_000  # plans and task files are hand-written; anything bigger is not one
-MAX_NODES = 200_000  # after alias expansion: stops "billion laughs" documents
+MAX_NODES = 50_000  # after alias expansion: stops "billion laughs" documents; a task file has a few hundred
 
 KeyPath = tuple[str | int, ...]
 M = TypeVar("M", bound=BaseModel)
@@ -86,6 +86,21 @@ class _TooLarge(Exception):
     pass
 
 
+class _CountingLoader(yaml.SafeLoader):
+    """SafeLoader that stops composing past MAX_NODES nodes: a 1.99 MB file took 57.6 s and 641 MB when
+    the budget was checked only after two full parses."""
+
+    def __init__(self, stream: str):
+        super().__init__(stream)
+        self._nodes = 0
+
+    def compose_node(self, parent, index):  # type: ignore[no-untyped-def]
+        self._nodes += 1
+        if self._nodes > MAX_NODES:
+            raise _TooLarge()
+        return super().compose_node(parent, index)
+
+
 class _DuplicateKey(Exception):
     def __init__(self, name: str, path: KeyPath, span: Span):
         self.name, self.path, self.span = name, path, span
@@ -106,9 +121,14 @@ def parse_yaml(text: str, name: str = "<input>") -> YamlDocument:
             ]
         )
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.load(text, Loader=yaml.SafeLoader)
-        spans = _record_spans(root) if root is not None else {}
+        # one parse: compose (counting nodes), check the expanded tree's size, then construct from it
+        loader = _CountingLoader(text)
+        try:
+            root = loader.get_single_node()
+            spans = _record_spans(root) if root is not None else {}
+            data = loader.construct_document(root) if root is not None else None
+        finally:
+            loader.dispose()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         span = Span(mark.line + 1, mark.column + 1) if mark else None
