@@ -72,6 +72,30 @@ def test_interrupted_generation_resumes_to_the_same_dataset(tmp_path, dataset) -
         assert np.array_equal(a["depth"], b["depth"]) and np.array_equal(a["uv"], b["uv"])
 
 
+def test_a_shard_with_a_corrupt_member_does_not_count_as_complete(tmp_path, dataset) -> None:
+    import zipfile
+
+    from clasp_cli.perception.dataset.shards import shard_is_complete
+
+    spec = plan_shards(SMALL)[0]
+    assert shard_is_complete(dataset, spec)
+    root = tmp_path / "kp"
+    root.mkdir()
+    data = bytearray((dataset / spec.file).read_bytes())
+    with zipfile.ZipFile(dataset / spec.file) as src:
+        uv = src.getinfo("uv.npy")
+    start = uv.header_offset + 30 + len(uv.filename) + len(uv.extra)  # past the local file header
+    for i in range(start + uv.compress_size // 2, start + uv.compress_size // 2 + 8):
+        data[i] ^= 0xFF  # uv's stored bytes damaged: the other members still read
+    (root / spec.file).write_bytes(bytes(data))
+    assert not shard_is_complete(root, spec)
+    with zipfile.ZipFile(dataset / spec.file) as src, zipfile.ZipFile(root / spec.file, "w") as dst:
+        for item in src.infolist():  # a member missing
+            if item.filename != "visible.npy":
+                dst.writestr(item, src.read(item))
+    assert not shard_is_complete(root, spec)
+
+
 def test_towel_labels_follow_image_position() -> None:
     names = DESCRIPTORS["towel"]
     canonical = {

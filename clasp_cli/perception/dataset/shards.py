@@ -60,16 +60,25 @@ def read_shard(path: Path) -> dict[str, np.ndarray]:
         raise DatasetError(f"{path}: unreadable shard ({type(exc).__name__}: {exc})") from exc
 
 
+# Members every shard holds, with the sequence axis first where there is one
+PER_SEQUENCE = ("depth", "uv", "visible", "program")
+SHARD_MEMBERS = (*PER_SEQUENCE, "table_depth", "garment", "variant")
+
+
 def shard_is_complete(root: Path, spec: ShardSpec) -> bool:
-    """A shard counts as done when its file opens and holds the expected number of sequences."""
+    """A shard counts as done when every member decodes (a corrupt `uv` once passed as complete) and the
+    per-sequence members all hold the expected number of sequences."""
     path = root / spec.file
     if not path.is_file():
         return False
     try:
         with np.load(path, allow_pickle=False) as data:
-            return "depth" in data.files and data["depth"].shape[0] == spec.sequences
+            if not set(SHARD_MEMBERS) <= set(data.files):
+                return False
+            members = {key: data[key] for key in data.files}  # decodes each: a bad CRC raises here
     except Exception:
         return False
+    return all(members[key].shape[:1] == (spec.sequences,) for key in PER_SEQUENCE)
 
 
 def write_manifest(root: Path, config: dict[str, Any], done: list[ShardSpec], stats: dict[str, Any]) -> None:
