@@ -76,7 +76,9 @@ class Source:
     def __init__(self, text: str, name: str = "<input>"):
         self.text = text
         self.name = name
-        self._lines = text.splitlines()
+        # "\n" only, as the parsers count lines: splitlines() also breaks at form feeds and U+2028, and a
+        # caret then quoted the wrong line
+        self._lines = [line.removesuffix("\r") for line in text.split("\n")]
 
     def line(self, number: int) -> str | None:
         return self._lines[number - 1] if 1 <= number <= len(self._lines) else None

@@ -43,8 +43,17 @@ class KeypointSet(BaseModel):
         renamed: dict[str, Keypoint] = {}
         for name, point in self.keypoints.items():
             canonical = canonical_descriptor(self.garment, name)
-            if canonical is None:
-                raise ValueError(f"{name!r} is not a keypoint of {self.garment}")
+            if canonical is None:  # located at its key, as a field error would be
+                from pydantic_core import InitErrorDetails, PydanticCustomError, ValidationError
+
+                error = PydanticCustomError(
+                    "unknown_keypoint",
+                    "'{name}' is not a keypoint of {garment}",
+                    {"name": name, "garment": self.garment},
+                )
+                raise ValidationError.from_exception_data(
+                    type(self).__name__, [InitErrorDetails(type=error, loc=("keypoints", name), input=name)]
+                )
             renamed[canonical] = point
         self.keypoints = renamed
         return self

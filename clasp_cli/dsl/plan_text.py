@@ -60,7 +60,7 @@ class _ToModel(Transformer):
 
     def descriptor(self, children):
         (token,) = children
-        arg = KeypointArg(name=_unquote(token))
+        arg = _build(KeypointArg, token, name=_unquote(token))
         arg._span = _span(token)
         return arg
 
@@ -91,7 +91,7 @@ class _ToModel(Transformer):
                 f"between fraction {fraction} is outside [0, 1]",
                 "the fraction is how far from the first keypoint to the second: 0 to 1",
             )
-        arg = BetweenArg(start=_unquote(start), end=_unquote(end), fraction=value)
+        arg = _build(BetweenArg, meta, start=_unquote(start), end=_unquote(end), fraction=value)
         arg._span = _span(meta)
         return arg
 
@@ -115,6 +115,20 @@ class _ToModel(Transformer):
 class _Located(Exception):
     def __init__(self, span: Span, code: str, message: str, hint: str):
         self.span, self.code, self.message, self.hint = span, code, message, hint
+
+
+def _build(model, where, **fields):
+    """model(**fields), its validation error located at `where` (a token or a tree's meta): an empty
+    descriptor "" or one with characters no text holds had no line or column."""
+    try:
+        return model(**fields)
+    except ValidationError as exc:
+        error = exc.errors()[0]
+        field = ".".join(str(p) for p in error["loc"])
+        raise _Located(
+            _span(where), "schema", f"{field}: {error['msg']}" if field else error["msg"],
+            'descriptors are keypoint names such as "top left"',
+        ) from None  # fmt: skip
 
 
 def _leading_instruction(text: str) -> str | None:

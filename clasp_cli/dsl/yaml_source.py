@@ -100,6 +100,21 @@ class _CountingLoader(yaml.SafeLoader):
             raise _TooLarge()
         return super().compose_node(parent, index)
 
+    def construct_object(self, node, deep=False):  # type: ignore[no-untyped-def]
+        # A core tag with a value it cannot hold (`!!bool maybe`, `!!int x`) made SafeConstructor raise
+        # KeyError or ValueError from inside, with no place; give it the node's.
+        try:
+            return super().construct_object(node, deep)
+        except yaml.YAMLError:
+            raise
+        except (KeyError, ValueError, TypeError, OverflowError, IndexError, AttributeError):
+            raise yaml.constructor.ConstructorError(
+                None,
+                None,
+                f"{node.tag.rsplit(':', 1)[-1]} value {str(node.value)[:40]!r} is not valid",
+                node.start_mark,
+            ) from None
+
 
 class _DuplicateKey(Exception):
     def __init__(self, name: str, path: KeyPath, span: Span):
@@ -140,6 +155,20 @@ def parse_yaml(text: str, name: str = "<input>") -> YamlDocument:
         )
         raise DslError(
             [source.diagnostic("error", "yaml-syntax", f"YAML syntax error: {problem}", span, hint=hint)]
+        ) from None
+    except yaml.reader.ReaderError as exc:  # a character YAML forbids (NUL, form feed, ESC, ...)
+        before = text[: exc.position]
+        span = Span(before.count("\n") + 1, exc.position - (before.rfind("\n") + 1) + 1)
+        raise DslError(
+            [
+                source.diagnostic(
+                    "error",
+                    "yaml-syntax",
+                    f"YAML does not allow the character {ascii(chr(exc.character))} here",
+                    span,
+                    hint="remove it; YAML files are printable text",
+                )
+            ]
         ) from None
     except yaml.YAMLError as exc:
         raise DslError([source.diagnostic("error", "yaml-syntax", f"YAML error: {exc}")]) from None
