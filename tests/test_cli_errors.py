@@ -150,3 +150,14 @@ def test_a_huge_yaml_document_is_stopped_while_composing_within_seconds():
     with pytest.raises(DslError, match="more than 50000 nodes"):
         parse_yaml(text, "big.yaml")
     assert time.perf_counter() - started < 5.0
+
+
+def test_a_file_with_thousands_of_problems_reports_the_first_hundred_and_a_count(tmp_path):
+    from clasp_cli.dsl.diagnostics import MAX_DIAGNOSTICS
+    from clasp_cli.dsl.files import validate_path
+
+    plan = tmp_path / "plan.yaml"
+    plan.write_text("garment: towel\nsteps:\n" + "  - wiggle: [top left]\n" * 150)
+    diags = validate_path(plan)
+    assert len(diags) == MAX_DIAGNOSTICS + 1
+    assert diags[-1].code == "more-problems" and "50 more problems" in diags[-1].message

@@ -104,12 +104,32 @@ class Source:
         )
 
 
+MAX_DIAGNOSTICS = 100  # a 1.99 MB plan once produced 17 MB of diagnostics; the first hundred say enough
+
+
+def capped(diagnostics: list[Diagnostic], limit: int = MAX_DIAGNOSTICS) -> list[Diagnostic]:
+    """The first `limit` diagnostics, and a note of how many more there were."""
+    if len(diagnostics) <= limit:
+        return diagnostics
+    rest = diagnostics[limit:]
+    errors = sum(d.is_error for d in rest)
+    first = diagnostics[0]
+    note = Diagnostic(
+        "error" if errors else "warning",
+        "more-problems",
+        f"{len(rest)} more problems not shown ({errors} errors)",
+        file=first.file,
+        hint="fix the first ones and validate again",
+    )
+    return [*diagnostics[:limit], note]
+
+
 class DslError(Exception):
     """Raised with one or more diagnostics when an input cannot be turned into a model."""
 
     def __init__(self, diagnostics: list[Diagnostic]):
-        self.diagnostics = diagnostics
-        super().__init__("\n".join(d.render() for d in diagnostics))
+        self.diagnostics = capped(diagnostics)
+        super().__init__("\n".join(d.render() for d in self.diagnostics))
 
 
 def has_errors(diagnostics: list[Diagnostic]) -> bool:

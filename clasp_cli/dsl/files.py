@@ -8,7 +8,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from clasp_cli.dsl.checker import CheckContext, check_plan
-from clasp_cli.dsl.diagnostics import Diagnostic, DslError, Source
+from clasp_cli.dsl.diagnostics import Diagnostic, DslError, Source, capped
 from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan
 from clasp_cli.dsl.plan_text import parse_plan_text
@@ -139,7 +139,16 @@ def validate_path(
     keypoints: KeypointSet | None = None,
     library: PrimitiveLibrary | None = None,
 ) -> list[Diagnostic]:
-    """Every diagnostic for one plan or task file; never raises for bad content."""
+    """Every diagnostic for one plan or task file (the first hundred); never raises for bad content."""
+    return capped(_validate_path(path, task, keypoints, library))
+
+
+def _validate_path(
+    path: str | Path,
+    task: TaskSpec | None = None,
+    keypoints: KeypointSet | None = None,
+    library: PrimitiveLibrary | None = None,
+) -> list[Diagnostic]:
     library = library or default_primitives()
     path = Path(path)
     try:
