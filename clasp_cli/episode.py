@@ -74,7 +74,7 @@ class EpisodeResult:
 
     def record(self) -> dict[str, Any]:
         """The JSON-able result record (result.json, one bench line)."""
-        from clasp_cli import __version__
+        from clasp_cli.provenance import provenance
 
         return {
             "task": self.task,
@@ -93,20 +93,8 @@ class EpisodeResult:
             "loop": self.loop,
             "cycles": self.cycles,
             "diagnostics": [d.to_dict() for d in self.diagnostics],
-            "versions": _versions(__version__),
+            "versions": provenance(),
         }
-
-
-def _versions(clasp_version: str) -> dict[str, str]:
-    import importlib.metadata as md
-
-    out = {"clasp": clasp_version}
-    for name in ("pybullet", "toppra", "numpy"):
-        try:
-            out[name] = md.version(name)
-        except md.PackageNotFoundError:
-            out[name] = "missing"
-    return out
 
 
 class _Clock:

@@ -147,6 +147,9 @@ def test_every_record_and_the_summary_carry_the_bench_configuration(tmp_path):
         assert record["config"]["open_loop"] is True and record["config"]["base_seed"] == 3
     assert summ["config"] == record["config"]
     assert json.loads((tmp_path / "summary.json").read_text())["config"]["keypoints"] == "oracle"
+    # and what produced them: the commit of this checkout and the engines' versions
+    assert set(record["provenance"]) >= {"clasp", "commit", "python", "pybullet", "mujoco", "toppra"}
+    assert summ["commits"] == [str(record["provenance"]["commit"])]
 
 
 def test_finished_trials_are_not_overwritten_without_force(tmp_path):

@@ -77,8 +77,11 @@ def run_bench(
         stream = run_local(todo, config, workers, fn)
     else:
         raise ValueError(f"unknown executor {executor!r}: use local or ray")
+    from clasp_cli.provenance import provenance
+
     for record in stream:
         record["config"] = identity
+        record["provenance"] = provenance()  # what ran this trial (a resumed bench may span commits)
         store.append(record)
         if on_record is not None:
             on_record(record)
@@ -96,6 +99,8 @@ def write_reports(
     summ = summary(records, requirements)
     if identity is not None:
         summ["config"] = identity
+    commits = sorted({str((r.get("provenance") or {}).get("commit")) for r in records})
+    summ["commits"] = commits  # every commit the records came from: one, unless resumed across them
     write_text_atomic(out_dir / "summary.json", json.dumps(summ, indent=2) + "\n")
     write_text_atomic(out_dir / "table.md", markdown_table(summ) + "\n")
     plot(summ, out_dir / "table_ii.png")
