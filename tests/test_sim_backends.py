@@ -95,3 +95,17 @@ def test_the_scene_on_either_engine_and_the_kinematic_stand_in_are_execution_bac
     with make_scene(None, make_garment("towel", 0, resolution=0.04), isolated=False) as scene:
         assert isinstance(scene, ExecutionBackend)
     assert isinstance(towel(), ExecutionBackend)
+
+
+def test_a_grasp_holds_no_more_nodes_than_its_engine_can(make_scene, backend):
+    """MuJoCo holds at most its pool of connect equalities per arm; the grasp reports what it holds."""
+    from clasp_cli.sim.params import MujocoParams
+
+    mesh = make_garment("towel", 0)
+    with make_scene(None, mesh, isolated=False) as scene:
+        result = scene.grasp("left", mesh.keypoint_positions(scene.node_positions())["center"], 0.09)
+        assert result.ok and scene.gripper_state()["left"].nodes == tuple(result.nodes)
+        if backend == "mujoco":
+            assert len(result.nodes) == MujocoParams().grasp_pool
+        scene.follow({"left": np.linspace(scene.gripper_positions()["left"], [0.0, 0.0, 0.3], 30)})
+        assert scene.status.ok, scene.status.reason

@@ -50,8 +50,9 @@ class Hands(Protocol):
     def place(self, arm: str, point: np.ndarray) -> None:
         """Put the arm's gripper at `point` (tracked exactly from the next step on)."""
 
-    def attach(self, arm: str, nodes: list[int]) -> None:
-        """Hold `nodes` at their current offsets from the gripper."""
+    def attach(self, arm: str, nodes: list[int]) -> list[int]:
+        """Hold `nodes` (nearest first) at their current offsets from the gripper; returns those held
+        (an engine may hold fewer)."""
 
     def detach(self, arm: str) -> None:
         """Let go of everything the arm holds."""
@@ -118,7 +119,7 @@ class Grippers:
         if not within:
             return GraspResult(False, f"all cloth within reach is already held by the {_other(arm)} gripper")
         self.move(arm, point)
-        self._hands.attach(arm, within)
+        within = self._hands.attach(arm, within)
         self.held[arm] = within
         self.offsets[arm] = nodes[within] - point
         return GraspResult(True, f"{arm} gripper holds {len(within)} nodes", list(within))

@@ -142,7 +142,7 @@ class MujocoHands:
     def place(self, arm: str, point: np.ndarray) -> None:
         self._d.mocap_pos[self._mocap[arm]] = point
 
-    def attach(self, arm: str, nodes: list[int]) -> None:
+    def attach(self, arm: str, nodes: list[int]) -> list[int]:
         grip = self._d.mocap_pos[self._mocap[arm]]
         positions = self._nodes_now()
         # the pool bounds how many nodes one gripper holds: the nearest (nodes come nearest first)
@@ -152,6 +152,7 @@ class MujocoHands:
             self._m.eq_data[eq, 3:6] = 0.0  # ... held at the node body's origin, which is the node
             self._d.eq_active[eq] = 1
             self._used[arm].append(eq)
+        return list(nodes[: len(self._used[arm])])
 
     def detach(self, arm: str) -> None:
         for eq in self._used[arm]:

@@ -37,12 +37,13 @@ class PyBulletHands:
             physicsClientId=self._client,
         )  # fmt: skip
 
-    def attach(self, arm: str, nodes: list[int]) -> None:
+    def attach(self, arm: str, nodes: list[int]) -> list[int]:
         for node in nodes:  # an anchor keeps the node at its current offset from the gripper body
             anchor = self._p.createSoftBodyAnchor(
                 self._cloth, node, self._bodies[arm], -1, physicsClientId=self._client
             )
             self._anchors[arm].append(anchor)
+        return list(nodes)
 
     def detach(self, arm: str) -> None:
         for anchor in self._anchors[arm]:
