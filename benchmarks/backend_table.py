@@ -1,6 +1,7 @@
 """Two benches of the same tasks and seeds on two physics backends, side by side.
 
     python benchmarks/backend_table.py PYBULLET.jsonl MUJOCO.jsonl [--names pybullet,mujoco]
+    python benchmarks/backend_table.py --table-ii PYBULLET-summary.json MUJOCO-summary.json
 
 Per family and per task: successes of each, the difference in points (second minus first), mean episode
 wall time of each and their ratio (first over second: how many times faster the second ran), and how many
@@ -55,6 +56,32 @@ def table(title: str, data: list[tuple], first: str, second: str) -> str:
     return "\n".join(lines)
 
 
+def table_ii(first_summary: str, second_summary: str, first: str, second: str) -> str:
+    """Table II with both backends' columns, from two bench folders' summary.json files."""
+    from clasp_cli.bench.report import label
+
+    a, b = (json.load(open(path, encoding="utf-8"))["table_ii"] for path in (first_summary, second_summary))
+    titles = {"unseen_object": "unseen object", "seen_object": "seen object",
+              "unseen_requirement": "unseen requirement (folding)"}  # fmt: skip
+    lines = [
+        f"| group | task | {first} (%) | 95% CI | {second} (%) | 95% CI | trials | paper CLASP (%) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for group, cells in a.items():
+        other = {c["name"]: c for c in b[group]}
+        for cell in cells:
+            twin = other[cell["name"]]
+            cols = []
+            for c in (cell, twin):
+                low, high = c["ci95"]
+                cols += [f"{100 * c['rate']:.0f}", f"{100 * low:.0f}-{100 * high:.0f}"]
+            lines.append(
+                f"| {titles[group]} | {label(cell['name'])} | {' | '.join(cols)} | {cell['trials']} "
+                f"| {cell['paper']:.1f} |"
+            )
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("first")
@@ -62,7 +89,14 @@ def main() -> None:
     parser.add_argument(
         "--names", default="pybullet,mujoco", help="what to call the two (default: %(default)s)"
     )
+    parser.add_argument(
+        "--table-ii", action="store_true",
+        help="instead: Table II with both columns; FIRST and SECOND are the benches' summary.json",
+    )  # fmt: skip
     args = parser.parse_args()
+    if args.table_ii:
+        print(table_ii(args.first, args.second, *args.names.split(",")))
+        return
     a, b = load(args.first), load(args.second)
     first, second = args.names.split(",")
     everything = rows(a, b, lambda task: "all")
