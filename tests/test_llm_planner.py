@@ -296,3 +296,37 @@ def test_a_plan_of_too_many_steps_is_an_error_at_the_first_step_past_the_limit()
     diags = check_plan(parse_plan_text(text, "long.clasp"))
     [error] = [d for d in diags if d.code == "too-many-steps"]
     assert error.is_error and error.span.line == MAX_PLAN_STEPS + 2, "the first step past the limit"
+
+
+MALFORMED = [
+    (b'{"choices": "x"}', "not an OpenAI chat completion"),
+    (b'{"choices": [{"message": {"content": "gar', "not JSON"),  # truncated
+]
+
+
+@pytest.mark.parametrize("body, says", MALFORMED)
+def test_a_malformed_server_reply_is_a_planning_error_not_a_crash(body, says):
+    import threading
+    from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+    class Handler(BaseHTTPRequestHandler):
+        def do_POST(self):  # noqa: N802
+            self.rfile.read(int(self.headers.get("content-length", 0)))
+            self.send_response(200)
+            self.send_header("content-type", "application/json")
+            self.send_header("content-length", str(len(body)))
+            self.end_headers()
+            self.wfile.write(body)
+
+        def log_message(self, *args):
+            pass
+
+    server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        llm = make_planner("llm", url=f"http://127.0.0.1:{server.server_port}/v1", model="m", retries=0)
+        with pytest.raises(PlanningError) as info:
+            llm.plan("fold the towel")
+        assert says in info.value.message
+    finally:
+        server.shutdown()

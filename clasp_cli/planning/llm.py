@@ -182,11 +182,16 @@ class LLMPlanner:
                         f"the LLM server at {self.url} refused the request: {last_error}",
                         _status_hint(status, self.model),
                     ) from None
+            except ValueError as exc:  # the body is not JSON (a truncated or non-JSON reply)
+                last_error = f"the reply is not JSON ({self._scrub(str(exc))[:200]})"
+                attempt.http.append({"status": 200, "error": last_error, "latency_s": _since(started)})
             else:
-                attempt.http.append({"status": 200, "error": None, "latency_s": _since(started)})
-                choices = getattr(response, "choices", None) or []
-                content = choices[0].message.content if choices else None
-                return content or ""
+                content = _content(response)
+                if content is not None:
+                    attempt.http.append({"status": 200, "error": None, "latency_s": _since(started)})
+                    return content
+                last_error = "the reply is not an OpenAI chat completion (no choices[0].message.content)"
+                attempt.http.append({"status": 200, "error": last_error, "latency_s": _since(started)})
             if index < self.retries:
                 self._sleep(self.backoff_s * (2**index))  # exponential backoff
         raise PlanningError(
@@ -344,6 +349,21 @@ class LLMPlanner:
 
 def _receptacles(ctx: PromptContext) -> tuple[str, ...]:
     return ctx.receptacles or RECEPTACLES
+
+
+def _content(response: Any) -> str | None:
+    """choices[0].message.content of a chat completion ('' for an empty or null content), or None when
+    the reply does not have that shape (a server answered `"choices": "x"`)."""
+    choices = getattr(response, "choices", None)
+    if choices is None or choices == []:
+        return ""
+    if not isinstance(choices, list):
+        return None
+    message = getattr(choices[0], "message", None)
+    content = getattr(message, "content", None) if message is not None else None
+    if content is None:
+        return "" if message is not None else None
+    return content if isinstance(content, str) else None
 
 
 def _within(seconds: float, call: Callable[[], Any]) -> Any:
