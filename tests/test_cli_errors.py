@@ -161,3 +161,24 @@ def test_a_file_with_thousands_of_problems_reports_the_first_hundred_and_a_count
     diags = validate_path(plan)
     assert len(diags) == MAX_DIAGNOSTICS + 1
     assert diags[-1].code == "more-problems" and "50 more problems" in diags[-1].message
+
+
+def test_an_empty_primitive_key_is_a_located_error(tmp_path):
+    from clasp_cli.dsl.files import validate_path
+
+    plan = tmp_path / "plan.yaml"
+    plan.write_text('garment: towel\nsteps:\n  - "": [top left]\n')
+    [error] = validate_path(plan)
+    assert error.code == "schema" and error.span.line == 3 and error.path == "steps[0]"
+
+
+def test_a_line_separator_before_a_yaml_error_does_not_shift_the_caret(tmp_path):
+    from clasp_cli.dsl.files import validate_path
+
+    spans = []
+    for text in ("ab", "a\u2028b"):
+        plan = tmp_path / "plan.yaml"
+        plan.write_text(f'garment: towel\ninstruction: "{text}"\nsteps:\n  - grasp: [top left\n  - release\n')
+        [error] = validate_path(plan)
+        spans.append(error.span)
+    assert spans[0] == spans[1], "PyYAML counts U+2028 as a line break; the file's lines do not"

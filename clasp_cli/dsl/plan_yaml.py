@@ -151,6 +151,13 @@ def steps_from_yaml(
             )
             continue
         ((primitive, raw),) = item.items()
+        if not primitive.strip():  # an empty key `"": [...]` made Step() raise from inside
+            problems.append(
+                doc.diagnostic(
+                    "schema", "a step names no primitive", here, hint="write `- grasp: [top left]`"
+                )
+            )
+            continue
         raw = [] if raw is None else raw if isinstance(raw, list) else [raw]
         arg_type = library[primitive].arguments.type if primitive in library else None
         args = [_arg_from_yaml(v, arg_type, doc, here + (primitive, i), problems) for i, v in enumerate(raw)]

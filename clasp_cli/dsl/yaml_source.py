@@ -52,8 +52,19 @@ class YamlDocument:
 
 def _span_of(node: yaml.Node) -> Span:
     start, end = node.start_mark, node.end_mark
-    end_col = end.column + 1 if end.line == start.line else None
-    return Span(start.line + 1, start.column + 1, end_col)
+    line, column = _line_column(start)
+    end_line, end_column = _line_column(end)
+    return Span(line, column, end_column if end_line == line else None)
+
+
+def _line_column(mark) -> tuple[int, int]:  # type: ignore[no-untyped-def]
+    """1-based line and column of a mark, counting lines at "\n" only, as Source and the plan parser do
+    (PyYAML also breaks lines at U+2028, U+2029 and NEL, and a caret then quoted the wrong line)."""
+    text = mark.buffer
+    if not isinstance(text, str) or mark.index > len(text):
+        return mark.line + 1, mark.column + 1
+    before = text[: mark.index]
+    return before.count("\n") + 1, mark.index - (before.rfind("\n") + 1) + 1
 
 
 def _record_spans(root: yaml.Node) -> dict[KeyPath, Span]:
@@ -146,7 +157,7 @@ def parse_yaml(text: str, name: str = "<input>") -> YamlDocument:
             loader.dispose()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        span = Span(mark.line + 1, mark.column + 1) if mark else None
+        span = Span(*_line_column(mark)) if mark else None
         problem = exc.problem or exc.context or "invalid YAML"
         hint = (
             "YAML tags such as !!python/... are not allowed; write plain values"

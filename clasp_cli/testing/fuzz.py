@@ -29,6 +29,7 @@ TOKENS = (
     "0.5", "between(", "grasp(", "release()", "garment ", "steps:", "- ", "!!python/object:os.system",
     "!!int x", "!!timestamp x", "!!bool maybe", "&a ", "*a", "<<: *a", "---", "...", "null", "~", "true",
     "top left", "center", "towel", "tshirt", "keypoints", "visible", "image_size", "```", "```clasp\n",
+    '"": ', "\u2028", "\x85", "- ''\n",
 )  # fmt: skip
 
 
