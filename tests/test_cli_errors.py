@@ -182,3 +182,27 @@ def test_a_line_separator_before_a_yaml_error_does_not_shift_the_caret(tmp_path)
         [error] = validate_path(plan)
         spans.append(error.span)
     assert spans[0] == spans[1], "PyYAML counts U+2028 as a line break; the file's lines do not"
+
+
+def test_task_text_reaches_the_terminal_without_escape_sequences_or_markup(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from clasp_cli.commands import _common
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.paths import task_dirs
+
+    text = (task_dirs()[0] / "fold-towel.yaml").read_text()
+    evil = text.replace("id: fold-towel\n", "id: fold-towel-evil\n").replace(
+        "  - fold the towel in half from left to right\n", '  - "fold \\e]0;pwned\\a the [red]towel"\n', 1
+    )
+    (tmp_path / "fold-towel-evil.yaml").write_text(evil)
+    monkeypatch.setenv("CLASP_TASK_PATH", str(tmp_path))
+    monkeypatch.setenv("COLUMNS", "200")
+    monkeypatch.setitem(_common._warned, "tasks", True)
+    default_tasks.cache_clear()
+    try:
+        result = CliRunner().invoke(cli.app, ["tasks", "list", "fold-towel-evil"])
+    finally:
+        default_tasks.cache_clear()
+    assert result.exit_code == 0 and "\x1b" not in result.output and "\x07" not in result.output
+    assert "[red]towel" in result.output, "markup shown as text, not applied"

@@ -6,7 +6,15 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import EXIT_USAGE, console, fail, lookup_task, print_json, task_library
+from clasp_cli.commands._common import (
+    EXIT_USAGE,
+    console,
+    fail,
+    lookup_task,
+    print_json,
+    printable,
+    task_library,
+)
 
 tasks_app = typer.Typer(help="List, show and create task files (tasks/*.yaml).", no_args_is_help=True)
 
@@ -49,9 +57,15 @@ def list_tasks(
         table.add_column(column)
     for t in tasks:
         split = t.task.split + (f" ({t.task.requirement})" if t.task.requirement else "")
-        table.add_row(
-            t.task.id, t.task.family, t.task.garment, split, t.task.success.criterion, t.task.instructions[0]
+        cells = (
+            t.task.id,
+            t.task.family,
+            t.task.garment,
+            split,
+            t.task.success.criterion,
+            t.task.instructions[0],
         )
+        table.add_row(*(printable(str(cell), limit=200) for cell in cells))  # file text: no escapes or markup
     console.print(table)
 
 
