@@ -49,11 +49,13 @@ class LoopPolicy(BaseModel):
 # Fold, hang and place follow their plans and measure; corrections stay off there until measured not to
 # lower those families' rates (docs/bench.md). Flattening replans every cycle from what it sees.
 FAMILY_DEFAULTS: dict[str, dict] = {
-    # patience 1: a lay-out that does not gain is not repeated; every extra cycle risks the cloth (in 54
-    # cycles run after one that had reached 0.93 true coverage, 28 lowered it; docs/bench.md). No
-    # corrections by default: 1 of 5 unfold() corrections gained coverage (docs/bench.md); a task file
-    # may turn them on with `loop: {max_corrections: 2}`.
-    "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 1, "max_corrections": 0},
+    # patience 2: one lay-out that does not gain gets one more try. Measured on 10 trials per garment
+    # (docs/bench.md, "Flattening: patience"): MuJoCo 32 -> 34 of 40 (bench seed 0) and 28 -> 32 (seed 1),
+    # PyBullet 18 -> 17 (seed 0, its misses are mostly the stability guard). Patience 1 had been chosen on
+    # PyBullet, where every extra cycle risked the cloth (in 54 cycles run after one that had reached 0.93
+    # true coverage, 28 lowered it). No corrections by default: 1 of 5 unfold() corrections gained
+    # coverage (docs/bench.md); a task file may turn them on with `loop: {max_corrections: 2}`.
+    "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 2, "max_corrections": 0},
     "fold": {"mode": "follow"},
     "hang": {"mode": "follow"},
     "place": {"mode": "follow"},
