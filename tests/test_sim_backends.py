@@ -89,8 +89,9 @@ def test_dataset_manifests_name_a_non_default_physics_backend_only():
 
 
 def test_the_scene_on_either_engine_and_the_kinematic_stand_in_are_execution_backends(make_scene):
+    from loop_scene import towel
+
     from clasp_cli.sim.protocol import ExecutionBackend
-    from tests.loop_scene import towel
 
     with make_scene(None, make_garment("towel", 0, resolution=0.04), isolated=False) as scene:
         assert isinstance(scene, ExecutionBackend)
