@@ -143,6 +143,17 @@ def test_a_trickling_server_is_cut_off_at_the_timeout_not_at_the_first_byte():
     assert "timed out after 0.5 s" in info.value.message
 
 
+def test_the_whole_planning_stops_at_its_time_budget_whatever_the_retries():
+    import time
+
+    with FakeLLM([Slow(2.0, GOOD)]) as fake:
+        started = time.perf_counter()
+        with pytest.raises(PlanningError) as info:
+            planner(fake, timeout_s=1.0, retries=10, budget_s=2.5).plan("fold the towel")
+    assert time.perf_counter() - started < 4.0, "10 retries of 1 s would take 11 s"
+    assert "time budget of 2.5 s is spent" in info.value.message
+
+
 def test_server_error_is_retried_with_backoff():
     waits: list[float] = []
     with FakeLLM([Status(500, "overloaded"), Status(503), GOOD]) as fake:

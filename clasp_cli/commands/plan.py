@@ -62,6 +62,13 @@ def plan(
     reasoning: bool = typer.Option(False, "--reasoning", help="llm: a chain-of-thought turn first."),
     timeout: float = typer.Option(60.0, "--timeout", min=0.1, max=3600.0, help="llm: seconds per request."),
     retries: int = typer.Option(2, "--retries", help="llm: retries of a failed request, with backoff."),
+    budget: float = typer.Option(
+        300.0,
+        "--llm-budget",
+        min=1.0,
+        max=86400.0,
+        help="llm: seconds for the whole planning, repairs included.",
+    ),
 ) -> None:
     """Plan an instruction: print a plan that passes `clasp validate`, or fail with exit code 1.
 
@@ -127,6 +134,7 @@ def plan(
             "reasoning": reasoning,
             "timeout_s": timeout,
             "retries": retries,
+            "budget_s": budget,
         }
     )
     try:

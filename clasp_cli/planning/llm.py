@@ -96,6 +96,7 @@ class LLMPlanner:
         reasoning: bool = False,
         timeout_s: float = 60.0,
         retries: int = 2,
+        budget_s: float = 300.0,
         backoff_s: float = 0.5,
         temperature: float = 0.0,
         examples: int | None = None,
@@ -104,8 +105,8 @@ class LLMPlanner:
     ):
         if constrain not in ("none", "grammar", "json"):
             raise ValueError(f"constrain must be none, grammar or json, not {constrain!r}")
-        if max_repairs < 0 or retries < 0 or timeout_s <= 0:
-            raise ValueError("max_repairs and retries must be >= 0 and timeout_s > 0")
+        if max_repairs < 0 or retries < 0 or timeout_s <= 0 or not budget_s > 0:
+            raise ValueError("max_repairs and retries must be >= 0, timeout_s and budget_s > 0")
         self.url = url or os.environ.get("CLASP_LLM_URL") or DEFAULT_URL
         self.model = model or os.environ.get("CLASP_LLM_MODEL")
         self.constrain: Constrain = constrain
@@ -113,6 +114,8 @@ class LLMPlanner:
         self.reasoning = reasoning
         self.timeout_s = timeout_s
         self.retries = retries
+        self.budget_s = budget_s  # wall time of one plan() call, every request, retry and repair included
+        self._deadline = float("inf")
         self.backoff_s = backoff_s
         self.temperature = temperature
         self.examples = examples
@@ -165,10 +168,17 @@ class LLMPlanner:
         last_error = "no attempt made"
         for index in range(self.retries + 1):
             started = time.perf_counter()
+            left = self._deadline - started
+            if left <= 0:
+                raise PlanningError(
+                    f"the LLM planner's time budget of {self.budget_s:g} s is spent ({last_error})",
+                    "raise --llm-budget, or lower --max-repairs / --retries",
+                )
+            wait = min(self.timeout_s, left)
             try:
-                response = _within(self.timeout_s, lambda: self._openai().chat.completions.create(**kwargs))
+                response = _within(wait, lambda: self._openai().chat.completions.create(**kwargs))
             except (openai.APITimeoutError, TimeoutError):
-                last_error = f"timed out after {self.timeout_s:g} s"
+                last_error = f"timed out after {wait:g} s"
                 attempt.http.append({"status": None, "error": last_error, "latency_s": _since(started)})
             except openai.APIConnectionError as exc:
                 last_error = f"cannot connect ({self._scrub(str(exc))})"
@@ -210,6 +220,7 @@ class LLMPlanner:
         progress: str | None = None,
     ) -> PlanResult:
         started = time.perf_counter()
+        self._deadline = started + self.budget_s
         record = PlanRecord(planner=self.name, instruction=instruction)
         record.settings = {
             "url": self.url,
@@ -219,6 +230,7 @@ class LLMPlanner:
             "reasoning": self.reasoning,
             "timeout_s": self.timeout_s,
             "retries": self.retries,
+            "budget_s": self.budget_s,
             "authenticated": bool(self._api_key),
         }
         try:
