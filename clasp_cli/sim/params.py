@@ -104,9 +104,13 @@ class MujocoParams:
     # stiffness and damping given directly: as a time constant MuJoCo allows no less than two steps
     # (0.034 s), and a held node then trailed a 1.2 m/s lift by 6.4 cm; this way by 2.9 mm
     grasp_solref: str = "-1e5 -300"
-    dt: float = 1.0 / 60.0  # the step at which every scene tried stayed stable
+    # 1/60 s. 1/30 s kept the bench's successes (235 of 310 against 239) at 1.74x the speed, but folded
+    # layers pass through each other there: a T-shirt fold's layers 1.5 mm apart (5.9 at 1/60), a towel's
+    # folded corner under the layer it was laid on (docs/bench.md, "Backends")
+    dt: float = 1.0 / 60.0
     # With a hanger: a garment sliding off the bar falls 0.5 m, at 3 m/s a node passes 5.5 cm into the
-    # table in one 1/60 s step (the guard's floor is 4.5 cm); at 1/120 s 2.8 cm
+    # table in one 1/60 s step (the guard's floor is 4.5 cm); at 1/120 s 2.8 cm. 1/60 s with the floor at
+    # 10 cm hung 19 of 40 bench trials against 25 at 1/120 s.
     hanger_dt: float = 1.0 / 120.0
     # MuJoCo collides a flex's node spheres with geoms: a 25 mm mesh dropped on a 2 cm bar slipped
     # between its nodes (at 1/60 and at 1/240). A contact margin on the bar of about half the node
