@@ -178,12 +178,18 @@ def test_user_task_folder_via_env(tmp_path, monkeypatch):
     assert "fold-towel-mine" in TaskLibrary.from_dirs(task_dirs())
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["validate", "tasks/fold-towel.yaml"], ["tasks", "list"]])
+@pytest.mark.parametrize(
+    "argv",
+    [["--help"], ["validate", "tasks/fold-towel.yaml"], ["validate", "examples/fold_towel.clasp"],
+     ["tasks", "list"], ["fmt", "examples/fold_towel.clasp"]],
+)  # fmt: skip
 def test_startup_does_not_import_heavy_modules(repo, argv):
+    """Not even numpy: the plan language, task files and the garment ontology are plain data."""
     code = (
         "import sys\nfrom clasp_cli.cli import app\n"
         f"try:\n    app({argv!r})\nexcept SystemExit:\n    pass\n"
-        "heavy = [m for m in ('torch', 'pybullet', 'cv2', 'toppra', 'matplotlib') if m in sys.modules]\n"
+        "heavy = [m for m in ('torch', 'pybullet', 'cv2', 'toppra', 'matplotlib', 'numpy', 'mujoco')\n"
+        "         if m in sys.modules]\n"
         "print('HEAVY', heavy)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], cwd=repo, capture_output=True, text=True, timeout=60)

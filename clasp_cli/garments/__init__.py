@@ -1,33 +1,32 @@
-"""Garment categories, their semantic keypoint descriptors, and the procedural meshes (garments.mesh)."""
+"""Garment categories, their semantic keypoint descriptors, and the procedural meshes (garments.mesh).
 
-from clasp_cli.garments.mesh import (
-    DEFAULT_SPACING,
-    NUM_VARIANTS,
-    GarmentError,
-    GarmentMesh,
-    garment_split,
-    make_garment,
-    variants,
-)
-from clasp_cli.garments.ontology import (
-    CATEGORIES,
-    DESCRIPTORS,
-    canonical_descriptor,
-    canonical_garment,
-    closest_descriptor,
-)
+Names are loaded on first use (PEP 562): the ontology is plain data, and `clasp validate` reaching it must
+not import numpy with the meshes (it made validate 3-4x slower to start than its light libraries).
+"""
 
-__all__ = [
-    "CATEGORIES",
-    "DEFAULT_SPACING",
-    "DESCRIPTORS",
-    "NUM_VARIANTS",
-    "GarmentError",
-    "GarmentMesh",
-    "canonical_descriptor",
-    "canonical_garment",
-    "closest_descriptor",
-    "garment_split",
-    "make_garment",
-    "variants",
-]
+from __future__ import annotations
+
+import importlib
+
+_EXPORTS = {
+    "DEFAULT_SPACING": "mesh",
+    "NUM_VARIANTS": "mesh",
+    "GarmentError": "mesh",
+    "GarmentMesh": "mesh",
+    "garment_split": "mesh",
+    "make_garment": "mesh",
+    "variants": "mesh",
+    "CATEGORIES": "ontology",
+    "DESCRIPTORS": "ontology",
+    "canonical_descriptor": "ontology",
+    "canonical_garment": "ontology",
+    "closest_descriptor": "ontology",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(f"clasp_cli.garments.{_EXPORTS[name]}"), name)
+    raise AttributeError(f"module 'clasp_cli.garments' has no attribute {name!r}")
