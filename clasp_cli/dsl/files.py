@@ -139,16 +139,8 @@ def validate_path(
     keypoints: KeypointSet | None = None,
     library: PrimitiveLibrary | None = None,
 ) -> list[Diagnostic]:
-    """Every diagnostic for one plan or task file (the first hundred); never raises for bad content."""
-    return capped(_validate_path(path, task, keypoints, library))
-
-
-def _validate_path(
-    path: str | Path,
-    task: TaskSpec | None = None,
-    keypoints: KeypointSet | None = None,
-    library: PrimitiveLibrary | None = None,
-) -> list[Diagnostic]:
+    """Every diagnostic for one plan or task file (the first hundred: DslError caps its own); never raises
+    for bad content."""
     library = library or default_primitives()
     path = Path(path)
     try:
@@ -156,7 +148,7 @@ def _validate_path(
         if path.suffix in YAML_SUFFIXES:
             doc = parse_yaml(source.text, source.name)
             if is_task_document(doc):
-                return check_task(task_from_doc(doc, path, library), library)
+                return capped(check_task(task_from_doc(doc, path, library), library))
             plan = plan_from_yaml_doc(doc, library)
         else:
             plan = parse_plan_text(source.text, source.name)
@@ -175,4 +167,4 @@ def _validate_path(
                 f"the plan is for a {plan.garment}, the task {task.id} for a {task.garment}",
             ),
         )
-    return out
+    return capped(out)

@@ -6,7 +6,7 @@ not import numpy with the meshes (it made validate 3-4x slower to start than its
 
 from __future__ import annotations
 
-import importlib
+from clasp_cli.lazy import lazy_getattr
 
 _EXPORTS = {
     "DEFAULT_SPACING": "mesh",
@@ -26,7 +26,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f"clasp_cli.garments.{_EXPORTS[name]}"), name)
-    raise AttributeError(f"module 'clasp_cli.garments' has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _EXPORTS)

@@ -8,7 +8,7 @@ ClothScene is built or a picture is drawn.
 
 from __future__ import annotations
 
-import importlib
+from clasp_cli.lazy import lazy_getattr
 
 _EXPORTS = {
     "ARMS": "grippers",
@@ -33,7 +33,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f"clasp_cli.sim.{_EXPORTS[name]}"), name)
-    raise AttributeError(f"module 'clasp_cli.sim' has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _EXPORTS)
