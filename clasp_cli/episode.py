@@ -20,6 +20,7 @@ from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.task_spec import HangCriterion, PlaceCriterion
+from clasp_cli.sim import DEFAULT_BACKEND
 
 KeypointSource = Literal["oracle", "model"]
 
@@ -44,7 +45,7 @@ class EpisodeSpec:
     frame_every: int = 12  # simulation steps per recorded frame
     initial_state: str | None = None  # override the task's
     resolution: float | None = None  # garment node spacing in metres (None: the garments' default)
-    backend: str = "pybullet"  # cloth physics engine (clasp_cli/sim/backends.py)
+    backend: str = DEFAULT_BACKEND  # cloth physics engine (clasp_cli/sim/backends.py)
 
 
 @dataclass

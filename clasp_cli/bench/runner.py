@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from clasp_cli.bench.trials import Trial
+from clasp_cli.sim import DEFAULT_BACKEND
 
 
 @dataclass(frozen=True)
@@ -22,7 +23,7 @@ class TrialConfig:
     open_loop: bool = False  # the paper's execution instead of the closed loop
     max_cycles: int | None = None  # closed loop: override the families' cycle budgets
     audit_coverage: bool = False  # record the true coverage after each cycle (analysing the estimate)
-    backend: str = "pybullet"  # cloth physics engine
+    backend: str = DEFAULT_BACKEND  # cloth physics engine
 
     def identity(self) -> dict[str, Any]:
         """What makes two runs' records comparable: stored in every record, checked on --resume. The

@@ -17,6 +17,7 @@ from clasp_cli.commands._common import (
     require_writable_dir,
     task_library,
 )
+from clasp_cli.sim import DEFAULT_BACKEND
 
 
 def bench(
@@ -57,7 +58,7 @@ def bench(
         help="Also record the simulator's true coverage after every cycle, to compare with the loop's "
         "estimate (analysis only: the loop never decides on it).",
     ),
-    backend: str = typer.Option("pybullet", "--backend", help=BACKEND_HELP),
+    backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Run each task for N trials with distinct seeds and garment instances (test instances for

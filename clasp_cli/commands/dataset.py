@@ -15,6 +15,7 @@ from clasp_cli.commands._common import (
     fail,
     print_json,
 )
+from clasp_cli.sim import DEFAULT_BACKEND
 
 dataset_app = typer.Typer(
     help="Synthetic depth sequences with semantic keypoint labels.", no_args_is_help=True
@@ -43,7 +44,7 @@ def generate(
         0.0, help="Share of sequences rendered from a cloth-simulator rollout (one per shard; seconds each)."
     ),
     backend: str = typer.Option(
-        "pybullet", "--backend", help="Physics rollouts' " + BACKEND_HELP[0].lower() + BACKEND_HELP[1:]
+        DEFAULT_BACKEND, "--backend", help="Physics rollouts' " + BACKEND_HELP[0].lower() + BACKEND_HELP[1:]
     ),
     workers: int = typer.Option(1, help="Worker processes."),
     resume: bool = typer.Option(False, "--resume", help="Complete an interrupted dataset in OUT."),

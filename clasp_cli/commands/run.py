@@ -24,6 +24,7 @@ from clasp_cli.commands._common import (
     require_writable_dir,
     task_library,
 )
+from clasp_cli.sim import DEFAULT_BACKEND
 
 
 def _resolve_task(instruction: str, task_id: str | None, garment: str | None, plan_garment: str | None):
@@ -92,7 +93,7 @@ def run(
     max_cycles: int | None = typer.Option(
         None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles (default: the task's)."
     ),
-    backend: str = typer.Option("pybullet", "--backend", help=BACKEND_HELP),
+    backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
 ) -> None:
     """Run one episode: observe, detect keypoints, plan, validate, execute in the cloth simulation, and

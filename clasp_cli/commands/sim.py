@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from clasp_cli.commands._common import BACKEND_HELP, check_backend_option, console, fail
+from clasp_cli.sim import DEFAULT_BACKEND
 
 sim_app = typer.Typer(
     help="The cloth world (PyBullet, or MuJoCo): procedural garments, scenes, depth camera.",
@@ -43,7 +44,7 @@ def render(
         None, "--resolution", help="Mesh node spacing in cm (default 2.5; smaller is finer and slower)."
     ),
     size: int = typer.Option(224, "--size", help="Image width and height in pixels."),
-    backend: str = typer.Option("pybullet", "--backend", help=BACKEND_HELP),
+    backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
 ) -> None:
     """Build a garment in its initial state, render its depth image and keypoints, write the files."""
     import io

@@ -32,5 +32,9 @@ _EXPORTS = {
 
 __all__ = sorted(_EXPORTS)
 
+# The physics backend everything uses unless told otherwise (clasp_cli/sim/backends.py lists them); here,
+# in the light package module, so command-line defaults can name it without importing an engine.
+DEFAULT_BACKEND = "pybullet"
+
 
 __getattr__ = lazy_getattr(__name__, _EXPORTS)

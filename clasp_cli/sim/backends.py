@@ -19,8 +19,6 @@ from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, choose_
 if TYPE_CHECKING:
     from clasp_cli.dsl.scene import SceneSpec
 
-DEFAULT_BACKEND = "pybullet"
-
 
 class BackendError(ValueError):
     """An unknown backend, or one whose optional package is not installed; the message says what to do."""

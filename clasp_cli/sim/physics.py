@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from clasp_cli.sim import DEFAULT_BACKEND
 from clasp_cli.sim.grippers import ARMS, GraspResult, Grippers, Hands, MoveResult
 from clasp_cli.sim.guard import OK, SimStatus, check_state
 from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, Workspace
@@ -36,7 +37,7 @@ class PhysicsSetup:
     parts: list[Part]  # rigid parts, the table included
     params: ClothParams = field(default_factory=ClothParams)
     dt: float = 1.0 / 240.0
-    backend: str = "pybullet"  # a name in clasp_cli/sim/backends.py
+    backend: str = DEFAULT_BACKEND  # a name in clasp_cli/sim/backends.py
     mujoco: MujocoParams = field(default_factory=MujocoParams)  # used by the mujoco backend only
     workspace: Workspace = field(default_factory=Workspace)
     limits: GuardLimits = field(default_factory=GuardLimits)

@@ -19,7 +19,7 @@ from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.garments.mesh import GarmentMesh
 from clasp_cli.garments.naming import named_by_position
 from clasp_cli.garments.topology import edge_list
-from clasp_cli.sim import initial
+from clasp_cli.sim import DEFAULT_BACKEND, initial
 from clasp_cli.sim.backends import BACKENDS, check_backend
 from clasp_cli.sim.camera import Camera
 from clasp_cli.sim.grippers import ARMS, HOME, GraspResult, GripperState, MoveResult
@@ -55,7 +55,7 @@ class ClothScene:
         workspace: Workspace | None = None,
         limits: GuardLimits | None = None,
         isolated: bool | None = None,
-        backend: str = "pybullet",
+        backend: str = DEFAULT_BACKEND,
         mujoco_params: MujocoParams | None = None,
     ):
         self.spec = scene if scene is not None else SceneSpec()

@@ -33,6 +33,7 @@ from clasp_cli.perception.dataset.shards import (
     write_manifest,
     write_shard,
 )
+from clasp_cli.sim import DEFAULT_BACKEND
 
 SPLITS: tuple[str, ...] = ("train", "val", "test")
 REST_HEIGHT = 0.003  # a lying cloth's nodes rest this high (the simulator's collision margin)
@@ -58,7 +59,7 @@ class GenerateConfig:
     # Share of sequences rendered from a physics rollout (dataset/physics.py: one per shard, re-rendered
     # under each sequence's own pose); 0 = geometric programs only (the first datasets).
     physics_share: float = 0.0
-    physics_backend: str = "pybullet"  # the cloth engine of those rollouts
+    physics_backend: str = DEFAULT_BACKEND  # the cloth engine of those rollouts
 
     @property
     def metres_per_pixel(self) -> float:
@@ -68,7 +69,7 @@ class GenerateConfig:
 
     def to_dict(self) -> dict[str, Any]:
         out = asdict(self) | {"categories": list(self.categories), "metres_per_pixel": self.metres_per_pixel}
-        if out["physics_backend"] == "pybullet":  # the default is left out: older manifests still resume
+        if out["physics_backend"] == DEFAULT_BACKEND:  # the default is left out: older manifests still resume
             del out["physics_backend"]
         return out
 

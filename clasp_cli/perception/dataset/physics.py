@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from clasp_cli.sim import DEFAULT_BACKEND
+
 PICK_RADIUS = 0.03  # metres: the gripper anchors the nodes this close to the picked point
 LIFT = (0.08, 0.18)  # metres above the table
 CARRY = 0.12  # metres: standard deviation of the horizontal carry
 
 
 def physics_rollout(
-    mesh, rng: np.random.Generator, frames: int, backend: str = "pybullet"
+    mesh, rng: np.random.Generator, frames: int, backend: str = DEFAULT_BACKEND
 ) -> list[np.ndarray] | None:
     """``frames`` node-position states (N, 3) in the garment's own frame (xy centred on the first
     state, z above the table minus the cloth's rest height), or None if the simulation failed."""
