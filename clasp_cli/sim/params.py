@@ -25,7 +25,8 @@ class ClothParams:
     damping: float = 0.1  # springDampingStiffness, all directions; 0.01 was unstable
     bending: float = 2.0  # springBendingStiffness
     friction: float = 2.0  # cloth frictionCoeff; 0.5 let a grasp drag a towel 24 cm
-    table_friction: float = 2.0  # lateralFriction of the table and the other rigid parts
+    table_friction: float = 2.0  # lateralFriction of the table and the box
+    bar_friction: float | None = None  # lateralFriction of the hanger bar (None: table_friction)
     margin: float = 0.003  # collisionMargin; the cloth rests this high; 0.006 explodes after 4.5 s
     self_collision: bool = True
     face_contact: bool = True
@@ -72,7 +73,14 @@ class Workspace:
 class GuardLimits:
     """When the stability guard ends an episode."""
 
-    max_speed: float = 25.0  # m/s; cloth moved by grippers stays under 3 m/s, explosions exceed 100
+    # m/s. Cloth moved by grippers stays under 3 m/s; an exploding cloth passes 100 within a step or two
+    # (docs/sim.md), and fails at once. Between the two, a stretched edge let go on the hanger bar snaps
+    # back at 20-31 m/s on one or two nodes for one or two steps and then calms: harmless. So a speed over
+    # max_speed fails only when it lasts sustain_steps steps in a row or takes fast_share of the nodes.
+    explosion_speed: float = 100.0
+    max_speed: float = 25.0
+    sustain_steps: int = 3
+    fast_share: float = 0.05
     min_z: float = -0.02  # below the table top: a node tunnelled through the table
     max_distance: float = 2.5  # from the origin: far outside any workspace
     # A held node this far from where its gripper holds it has slipped out of the grasp (PyBullet's

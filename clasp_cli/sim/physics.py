@@ -22,7 +22,7 @@ import numpy as np
 
 from clasp_cli.sim import DEFAULT_BACKEND
 from clasp_cli.sim.grippers import ARMS, GraspResult, Grippers, Hands, MoveResult
-from clasp_cli.sim.guard import OK, SimStatus, check_state
+from clasp_cli.sim.guard import OK, SimStatus, SpeedWatch, check_state
 from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, Workspace
 from clasp_cli.sim.rigid import Part
 
@@ -67,6 +67,7 @@ class ClothPhysics:
         self.dt = setup.dt
         self.steps = 0
         self.status = OK
+        self._speed_watch = SpeedWatch(setup.limits)
 
     def _ready(self, hands: Hands) -> None:
         self._grippers = Grippers(hands, self.setup.workspace, self.setup.edges)
@@ -118,7 +119,7 @@ class ClothPhysics:
         nodes = self._read_nodes()
         self._velocities = (nodes - self._nodes) / self.dt
         self._nodes = nodes
-        self.status = check_state(nodes, self._velocities, self.setup.limits, self.steps)
+        self.status = check_state(nodes, self._velocities, self.setup.limits, self.steps, self._speed_watch)
         if self.status.ok:
             arm, lag = self._grippers.worst_lag(nodes)
             if lag > self.setup.limits.max_grasp_lag:
@@ -201,6 +202,7 @@ class ClothPhysics:
         self._write_nodes(positions)
         self._nodes = self._read_nodes()
         self._velocities = np.zeros_like(self._nodes)
+        self._speed_watch.reset()
         return None, self.snapshot()
 
 
