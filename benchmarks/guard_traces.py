@@ -79,8 +79,10 @@ def main() -> None:
     result = run_episode(spec, make_scene=make_scene)
     speeds = np.stack(kept["before"] + tail)
     first = kept["step"] - len(kept["before"])
-    source = {"task": args.task, "trial": args.trial, "seed": seed, "backend": args.backend,
-              "outcome": result.reason, "peak_m_s": round(kept["peak"], 2), "peak_step": kept["step"]}  # fmt: skip
+    source = {
+        "task": args.task, "trial": args.trial, "seed": seed, "backend": args.backend,
+        "outcome": result.reason, "peak_m_s": round(kept["peak"], 2), "peak_step": kept["step"],
+    }  # fmt: skip
     args.out.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(args.out, speeds=speeds, dt=holder["dt"], first_step=first,
                         source=json.dumps(source))  # fmt: skip
