@@ -13,13 +13,14 @@ import numpy as np
 
 from clasp_cli.dsl.checker import CheckContext, check_plan
 from clasp_cli.dsl.loop_policy import LoopPolicy
-from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, Step
+from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, ReceptacleArg, Step
 from clasp_cli.dsl.plan_text import step_text
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.loop.cycles import split_cycles
 from clasp_cli.loop.decide import Decision, LoopState, decide, note_progress
 from clasp_cli.loop.flat_estimate import FlatEstimate
 from clasp_cli.loop.measures import CycleMeasure, measure_cycle
+from clasp_cli.loop.plan_frame import targets_now
 from clasp_cli.observation import Observation
 
 
@@ -36,20 +37,23 @@ class ClosedLoop:
         self.stop_reason = ""
         self.planner = planner  # asked for the rest of the task (until_done); None: follow the plan only
         self._target_grounding = None  # a correction's target, grounded before the cycle that missed it
+        self._still_held: dict[str, str] = {}  # arm -> label, held on from a snagged cycle
+        self._drapes_seen = 0  # executor drape readings already in a cycle record
 
     # ----- the loop -------------------------------------------------------------------------------
     def run(self, plan: Plan, observation: Observation) -> str:
         """Execute until the policy stops; returns why execution failed ('' when it did not)."""
-        from clasp_cli.execution import ExecutionFailed, GraspFailed
+        from clasp_cli.execution import ExecutionFailed, GraspFailed, Snagged
         from clasp_cli.primitives import PrimitiveError
 
-        queue = [(c, "plan") for c in split_cycles(plan.steps, self.library)]
+        # each queued cycle: its steps, what kind of cycle, and the observation its plan was made on
+        queue = [(c, "plan", observation) for c in split_cycles(plan.steps, self.library)]
         self.state.best_area = observation.covered_area()
         while queue:
-            steps, kind = queue.pop(0)
+            steps, kind, planned_on = queue.pop(0)
             started, sim_before = time.perf_counter(), self.executor.sim_steps
             try:
-                targets = self._play(steps, observation)
+                targets = self._play(steps, observation, planned_on)
             except GraspFailed as exc:
                 self._let_go()
                 observation = self._observe()
@@ -57,9 +61,21 @@ class ClosedLoop:
                 self._record(kind, steps, None, decision, started, sim_before, error=str(exc))
                 if decision.action == "retry":
                     self.state.retries += 1
-                    queue.insert(0, (steps, "retry"))
+                    queue.insert(0, (steps, "retry", planned_on))
                     continue
                 return f"cycle {self.state.cycles}: {exc}"
+            except Snagged as exc:
+                observation = self._observe()
+                decision = decide(self.policy, self.state, None, len(queue), snagged=str(exc))
+                self._record(kind, steps, None, decision, started, sim_before, observation=observation,
+                             error=str(exc))  # fmt: skip
+                if decision.action == "retry":
+                    self.state.retries += 1
+                    redrape = [Step(primitive="moveto", args=[ReceptacleArg(name="hanger")]),
+                               Step(primitive="release", args=[])]  # fmt: skip
+                    queue.insert(0, (redrape, "redrape", planned_on))
+                    continue
+                return f"cycle {self.state.cycles} ({kind}): {decision.why}"
             except (PrimitiveError, ExecutionFailed) as exc:
                 self._record(kind, steps, None, Decision("stop", "execution failed"), started, sim_before,
                              error=str(exc))  # fmt: skip
@@ -81,23 +97,28 @@ class ClosedLoop:
                 if not correction:
                     self.stop_reason = f"{decision.why.split(':')[0]}; {self.stop_reason}"
                     break
-                queue.insert(0, (correction, "correction"))
+                queue.insert(0, (correction, "correction", observation))
             elif decision.action == "correct":
                 self.state.corrections += 1
-                queue.insert(0, (self._correction(decision, targets, observation), "correction"))
+                queue.insert(0, (self._correction(decision, targets, observation), "correction", observation))
             elif not queue and self.policy.mode == "until_done":
                 next_steps = self._replan(observation)
                 if not next_steps:
                     break
-                queue.append((next_steps, "replan"))
+                queue.append((next_steps, "replan", observation))
         else:
             self.stop_reason = self.stop_reason or "the plan is done"
         return ""
 
     # ----- one cycle ------------------------------------------------------------------------------
-    def _play(self, steps: list[Step], observation: Observation) -> dict[str, np.ndarray]:
-        """Play a cycle grounded on `observation`; returns, for measuring, the keypoint targets its moveto
-        steps aimed at and where each gripper opened (held label -> (target, opened at))."""
+    def _play(
+        self, steps: list[Step], observation: Observation, planned_on: Observation
+    ) -> dict[str, np.ndarray]:
+        """Play a cycle: contact points grounded on `observation`, targets on where the plan made on
+        `planned_on` meant them now (clasp_cli/loop/plan_frame.py). Returns, for measuring, the keypoint
+        targets its moveto steps aimed at and where each gripper opened (held label -> (target, opened
+        at))."""
+        from clasp_cli.execution import Snagged
         from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
 
         self.state.cycles += 1
@@ -107,10 +128,17 @@ class ClosedLoop:
             flat=self.estimate.layout(),
             trusted=set(observation.visible()),
         )
+        if planned_on is not observation:  # the plan is older than this look (plan_frame.py)
+            planned = targets_now(planned_on, observation)
+            grounding.between_points = planned
+            if self._target_grounding is None:
+                self._target_grounding = Grounding(planned, self.task.scene, flat=self.estimate.layout())
         target_grounding, self._target_grounding = self._target_grounding or grounding, None
         arm_state = ArmState(
-            positions={a: np.array(p, dtype=float) for a, p in self.scene.gripper_positions().items()}
+            positions={a: np.array(p, dtype=float) for a, p in self.scene.gripper_positions().items()},
+            held=self._still_held,  # a snagged cycle's grippers did not let go
         )
+        self._still_held = {}
         targets: dict[str, np.ndarray] = {}
         opened: dict[str, np.ndarray] = {}  # held label -> where its gripper opened
         for index, step in enumerate(steps):
@@ -127,7 +155,11 @@ class ClosedLoop:
             for arm, label in held_before.items():
                 if arm not in arm_state.held:
                     opened[label] = arm_state.positions[arm].copy()
-            self.executor.play(phases)
+            try:
+                self.executor.play(phases)
+            except Snagged:
+                self._still_held = held_before
+                raise
         return {label: (target, opened[label]) for label, target in targets.items() if label in opened}
 
     def _observe(self) -> Observation:
@@ -213,6 +245,10 @@ class ClosedLoop:
             }
         if error:
             record["error"] = error
+        drapes = self.executor.drapes[self._drapes_seen :]
+        self._drapes_seen = len(self.executor.drapes)
+        if drapes:
+            record["drape"] = drapes[-1]
         if self.spec.audit_coverage:
             record["true_coverage"] = _true_coverage(self.scene)  # analysis only: never decided on
         self.records.append(record)

@@ -21,23 +21,29 @@ class Grounding:
     flat: dict[str, np.ndarray] | None = None
     # Descriptors seen (not covered) in the observation the points come from; None: trust every point.
     trusted: set[str] | None = None
+    # Where `between(...)` points are taken from, when not from `points`: the keypoints as the plan saw
+    # them (clasp_cli/loop/plan_frame.py). A fold since may have moved one end of the segment, and the
+    # same formula over today's keypoints names another place on the garment.
+    between_points: dict[str, np.ndarray] | None = None
 
     def point(self, arg) -> np.ndarray:
         if isinstance(arg, KeypointArg):
             return self._named(arg.name)
         if isinstance(arg, BetweenArg):
-            a, b = self._named(arg.start), self._named(arg.end)
+            source = self.between_points if self.between_points is not None else self.points
+            a, b = self._named(arg.start, source), self._named(arg.end, source)
             return a + (b - a) * arg.fraction
         if isinstance(arg, ReceptacleArg):
             return self.receptacle_centre(arg.name)
         raise TypeError(f"cannot ground {arg!r} to a point")
 
-    def _named(self, name: str) -> np.ndarray:
-        if name not in self.points:
+    def _named(self, name: str, source: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        source = self.points if source is None else source
+        if name not in source:
             from clasp_cli.primitives.base import PrimitiveError
 
             raise PrimitiveError(f'keypoint "{name}" is not available (not detected)')
-        return np.asarray(self.points[name], dtype=float)
+        return np.asarray(source[name], dtype=float)
 
     def receptacle_centre(self, name: str) -> np.ndarray:
         if name == "hanger" and self.scene.hanger is not None:

@@ -1,0 +1,100 @@
+"""Where a plan's targets are now: what re-observation re-grounds and what it keeps.
+
+A plan is written against one observation (the plan-time one). Before each later cycle the episode looks
+again, and the two kinds of argument are treated differently (docs/loop.md, "Re-grounding"):
+
+- **contact points** (what `grasp` picks up) named by a keypoint are grounded on the current observation:
+  the gripper must close where that cloth is now. A contact `between(a, b, f)` is a place on the garment
+  as planned; once a fold has moved `a` onto `b`, the same formula over today's keypoints collapses onto
+  `b` (a T-shirt's hem middle after its left half is folded over), so it is located like a target;
+- **targets** (where `moveto` carries it) keep their plan-time meaning: "between the shoulders at 0.642"
+  is the place the planner meant on the garment as it lay then, not the same formula over keypoints that
+  an earlier fold has moved. If the garment as a whole moved (slid, turned), the targets move with it:
+  the rigid motion is fitted to the keypoints that kept their shape, which a fold's unmoved half does.
+
+Target heights come from the current depth image (the top of whatever lies there now), so a fold onto a
+stack is laid on the stack, not into it.
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+
+import numpy as np
+
+# A keypoint that moved less than this (m) after the rigid motion is removed moved with the garment
+INLIER_TOLERANCE = 0.02
+MIN_INLIERS = 3
+
+
+def _rigid_2d(src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Least-squares rotation and shift (no reflection, no scale) taking src (K, 2) onto dst."""
+    cs, cd = src.mean(axis=0), dst.mean(axis=0)
+    h = (src - cs).T @ (dst - cd)
+    u, _, vt = np.linalg.svd(h)
+    d = np.sign(np.linalg.det(vt.T @ u.T)) or 1.0
+    rotation = vt.T @ np.diag([1.0, d]) @ u.T
+    return rotation, cd - rotation @ cs
+
+
+def garment_motion(
+    before: dict[str, np.ndarray], after: dict[str, np.ndarray], tolerance: float = INLIER_TOLERANCE
+) -> tuple[np.ndarray, np.ndarray]:
+    """The garment's rigid motion on the table (2x2 rotation, 2-vector shift) from `before` to `after`
+    keypoints (name -> world point), fitted to the keypoints that moved together; identity when too few
+    agree. A fold moves part of the keypoints: they are outliers, and among equally good fits the one
+    closest to no motion wins (a fold's moved half can look like a motion of its own)."""
+    names = [n for n in before if n in after]
+    identity = (np.eye(2), np.zeros(2))
+    if len(names) < MIN_INLIERS:
+        return identity
+    src = np.array([before[n][:2] for n in names], dtype=float)
+    dst = np.array([after[n][:2] for n in names], dtype=float)
+
+    def inliers(rotation: np.ndarray, shift: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(src @ rotation.T + shift - dst, axis=1) < tolerance
+
+    def size(motion: tuple[np.ndarray, np.ndarray]) -> float:  # metres moved, plus radians turned
+        rotation, shift = motion
+        return float(np.linalg.norm(shift)) + abs(float(np.arctan2(rotation[1, 0], rotation[0, 0])))
+
+    best, best_count = identity, int(inliers(*identity).sum())
+    for i, j in combinations(range(len(names)), 2):
+        if abs(np.linalg.norm(src[i] - src[j]) - np.linalg.norm(dst[i] - dst[j])) > tolerance:
+            continue  # no rigid motion takes this pair onto itself
+        candidate = _rigid_2d(src[[i, j]], dst[[i, j]])
+        count = int(inliers(*candidate).sum())
+        if count > best_count or (count == best_count and size(candidate) < size(best)):
+            best, best_count = candidate, count
+    if best_count < MIN_INLIERS:
+        return identity
+    keep = inliers(*best)
+    return _rigid_2d(src[keep], dst[keep])
+
+
+def surface_height(observation, xy: np.ndarray) -> float | None:
+    """Height (m above the table) of the highest surface the current depth image shows within 1 cm of
+    the table point `xy`; None outside the image."""
+    camera = observation.camera
+    table = float(camera.camera_height)
+    uv = np.asarray(camera.project(np.array([[xy[0], xy[1], 0.0]])), dtype=float)[0]
+    depth = np.asarray(observation.depth)
+    h, w = depth.shape
+    radius = max(1, int(round(0.01 * float(camera.fx) / table)))
+    u, v = int(round(uv[0])), int(round(uv[1]))
+    if not (0 <= u < w and 0 <= v < h):
+        return None
+    patch = depth[max(0, v - radius) : v + radius + 1, max(0, u - radius) : u + radius + 1]
+    return max(0.0, table - float(patch.min()))
+
+
+def targets_now(plan_observation, observation) -> dict[str, np.ndarray]:
+    """The plan-time keypoint positions moved by the garment's rigid motion since, at the height of what
+    lies under each now: what `moveto` targets are grounded on."""
+    rotation, shift = garment_motion(plan_observation.points, observation.points)
+    out: dict[str, np.ndarray] = {}
+    for name, point in plan_observation.points.items():
+        xy = rotation @ np.asarray(point[:2], dtype=float) + shift
+        z = surface_height(observation, xy)
+        out[name] = np.array([xy[0], xy[1], float(point[2]) if z is None else z])
+    return out
