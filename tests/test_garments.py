@@ -14,7 +14,7 @@ from clasp_cli.garments import (
     make_garment,
     variants,
 )
-from clasp_cli.garments.naming import named_by_position
+from clasp_cli.garments.naming import corners_stacked, named_by_position, towel_renaming
 from clasp_cli.garments.topology import check_mesh, edge_list
 
 
@@ -173,6 +173,22 @@ def test_towel_names_follow_the_image_whatever_the_pose():
         assert named["bottom left"][1] < centre[1] < named["top left"][1]
         assert np.allclose(named["top middle"], (named["top left"] + named["top right"]) / 2)
         assert np.allclose(named["left middle"], (named["top left"] + named["bottom left"]) / 2)
+
+
+def test_a_folded_towel_keeps_its_names():
+    """Folded twice (left onto right, then bottom onto top) every corner lies on the top right one: their
+    image directions say nothing, so the names of the flat towel are kept; once spread again, the image
+    decides."""
+    mesh = make_garment("towel", 8)
+    flat = mesh.keypoint_positions(mesh.vertices)
+    first = towel_renaming(flat)
+    folded = {name: np.array(p, dtype=float) for name, p in flat.items()}
+    for name in ("top left", "bottom left", "bottom right"):
+        folded[name] = folded["top right"] + [0.002, -0.003, 0.006]
+    assert corners_stacked(folded) and not corners_stacked(flat)
+    assert towel_renaming(folded, first) == first
+    turned = _turned(flat, np.pi)
+    assert towel_renaming(turned, first)["top left"] == "bottom right"
 
 
 def test_other_garments_keep_their_canonical_names_when_turned():

@@ -5,6 +5,12 @@ while every other garment names them in its canonical pose (opening toward the i
 turned by 90 degrees must be renamed: its mesh vertex bound to "top left" may now lie at the top right.
 The renaming picks, of the 8 symmetries of the corner square, the one that best matches each corner to
 its image direction (image top = world +y, image left = world -x), and carries the edge middles along.
+
+Once the towel is folded its corners are stacked, and their image directions no longer say which corner
+is which: after two folds the best-scoring symmetry was a different one, and a third fold grasped the
+wrong edge (issue 12). So names are kept: given the renaming used before, a towel whose corners are not
+spread out (the closest two nearer than STACKED_RATIO of the farthest two) keeps it. Folding does not
+rename a corner; turning the flat towel does.
 """
 
 from __future__ import annotations
@@ -28,8 +34,23 @@ _MIDDLE = {
 }
 
 
-def towel_renaming(points: dict[str, np.ndarray]) -> dict[str, str]:
-    """Mesh-bound towel descriptor -> the descriptor its current (x, y) position calls it."""
+# A flat towel's closest corners (a short side) are 0.45 of its diagonal at aspect 0.5, 0.71 when square;
+# folded in half they lie on each other (about 0)
+STACKED_RATIO = 0.3
+
+
+def corners_stacked(points: dict[str, np.ndarray]) -> bool:
+    """Whether some corners lie (nearly) on others: the towel is folded, its pose ambiguous."""
+    xy = np.array([np.asarray(points[name], dtype=float)[:2] for name in CORNERS])
+    gaps = [float(np.linalg.norm(xy[i] - xy[j])) for i in range(4) for j in range(i + 1, 4)]
+    return min(gaps) < STACKED_RATIO * max(max(gaps), 1e-9)
+
+
+def towel_renaming(points: dict[str, np.ndarray], previous: dict[str, str] | None = None) -> dict[str, str]:
+    """Mesh-bound towel descriptor -> the descriptor its current (x, y) position calls it; `previous`
+    (the renaming used before) is kept while the corners are stacked."""
+    if previous is not None and corners_stacked(points):
+        return dict(previous)
     xy = {name: np.asarray(points[name], dtype=float)[:2] for name in CORNERS}
     centre = np.mean(list(xy.values()), axis=0)
     best: dict[str, str] = {}
@@ -48,13 +69,16 @@ def towel_renaming(points: dict[str, np.ndarray]) -> dict[str, str]:
     return renaming
 
 
-def named_by_position(category: str, points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The keypoints under the names the ontology gives them in this pose, in ontology order.
+def named_by_position(
+    category: str, points: dict[str, np.ndarray], renaming: dict[str, str] | None = None
+) -> dict[str, np.ndarray]:
+    """The keypoints under the names the ontology gives them in this pose, in ontology order; a given
+    `renaming` (towel_renaming's) is used as it is.
 
     Only the towel's names depend on the pose; other categories come back unchanged.
     """
     if category != "towel" or not all(c in points for c in CORNERS):
         return dict(points)
-    renaming = towel_renaming(points)
+    renaming = renaming if renaming is not None else towel_renaming(points)
     renamed = {renaming.get(name, name): value for name, value in points.items()}
     return {name: renamed[name] for name in DESCRIPTORS["towel"] if name in renamed}

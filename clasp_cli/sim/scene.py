@@ -17,11 +17,12 @@ import numpy as np
 
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.garments.mesh import GarmentMesh
-from clasp_cli.garments.naming import named_by_position
+from clasp_cli.garments.naming import CORNERS, named_by_position, towel_renaming
 from clasp_cli.garments.topology import edge_list
 from clasp_cli.sim import DEFAULT_BACKEND, initial
 from clasp_cli.sim.backends import BACKENDS, check_backend
 from clasp_cli.sim.camera import Camera
+from clasp_cli.sim.drape import DrapeState, drape_state
 from clasp_cli.sim.grippers import ARMS, HOME, GraspResult, GripperState, MoveResult
 from clasp_cli.sim.guard import SimStatus
 from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, Workspace
@@ -85,6 +86,7 @@ class ClothScene:
             backend=self.backend,
             mujoco=mujoco_params or MujocoParams(),
         )
+        self._towel_names: dict[str, str] | None = None  # the towel's current renaming (keypoints_3d)
         self._engine = None
         if self.isolated:
             from clasp_cli.sim.worker import RemoteEngine
@@ -237,6 +239,12 @@ class ClothScene:
         }
 
     # ----- state read-out -------------------------------------------------------------------------
+    def drape_state(self, bar_centre: np.ndarray, far: np.ndarray, bar_radius: float) -> DrapeState:
+        """How the held garment lies over a bar now (clasp_cli/sim/drape.py): the drape sensor."""
+        held = sorted({int(i) for nodes in self._snap.held.values() for i in nodes})
+        edges = edge_list(self.garment.faces)
+        return drape_state(self._snap.nodes, self.garment.vertices, edges, held, bar_centre, far, bar_radius)
+
     def node_positions(self) -> np.ndarray:
         """(N, 3) node positions, metres (a copy)."""
         return self._snap.nodes.copy()
@@ -256,7 +264,12 @@ class ClothScene:
         "top left" where the canonical "top right" vertex now lies. The fixed mesh binding is
         `garment.keypoint_positions(scene.node_positions())`.
         """
-        return named_by_position(self.garment.category, self.garment.keypoint_positions(self._snap.nodes))
+        points = self.garment.keypoint_positions(self._snap.nodes)
+        if self.garment.category == "towel" and all(c in points for c in CORNERS):
+            # names stay as they were while the towel is folded (garments/naming.py)
+            self._towel_names = towel_renaming(points, self._towel_names)
+            return named_by_position("towel", points, self._towel_names)
+        return named_by_position(self.garment.category, points)
 
     def observe(self) -> np.ndarray:
         """Depth image (H, W) float32, metres, from the scene's camera."""
