@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from clasp_cli.motion import ArmPlan, MotionLimits, Trajectory, plan_step
-from clasp_cli.primitives import ARMS_ORDER, GripperOp, Motion, Phase, Settle
+from clasp_cli.primitives import ARMS_ORDER, DrapeCheck, GripperOp, Motion, Phase, Settle
 from clasp_cli.sim.protocol import ExecutionBackend
 
 
@@ -24,6 +24,15 @@ class GraspFailed(ExecutionFailed):
     """A gripper closed on no cloth: the scene is intact, so a closed loop may look again and retry."""
 
 
+class Snagged(ExecutionFailed):
+    """Over the hanger bar the garment is not draped (snagged on the bar, or too little of it past the
+    bar): the grippers did not let go, so a closed loop may carry it over again."""
+
+    def __init__(self, message: str, drape: dict):
+        super().__init__(message)
+        self.drape = drape
+
+
 @dataclass
 class Executor:
     scene: ExecutionBackend
@@ -33,6 +42,7 @@ class Executor:
     skip_free_travel: bool = True  # do not simulate empty-handed travel (see motion())
     record: list[ArmPlan] = field(default_factory=list)  # what was played, for trajectory export
     sim_steps: int = 0
+    drapes: list[dict] = field(default_factory=list)  # every drape check's reading, in order
 
     def positions(self) -> dict[str, np.ndarray]:
         return {arm: np.asarray(p, dtype=float) for arm, p in self.scene.gripper_positions().items()}
@@ -103,12 +113,36 @@ class Executor:
         self.record.append(ArmPlan(self.scene.dt, hold))
         self._follow({arm: np.repeat(current[arm][None, :], steps, axis=0) for arm in ARMS_ORDER}, "settling")
 
+    def drape_check(self, check: DrapeCheck) -> None:
+        """Read the drape sensor (a backend without one skips the check) and refuse to let go of a
+        garment that is not draped over the bar."""
+        sensor = getattr(self.scene, "drape_state", None)
+        if sensor is None:
+            return
+        state = sensor(check.bar_centre, check.far, check.bar_radius)
+        reading = state.to_dict()
+        self.drapes.append(reading)
+        if state.stretch > check.max_stretch:
+            raise Snagged(
+                f"snagged on the bar: the held edge is stretched {state.stretch:.1f}x (at most "
+                f"{check.max_stretch:g}x before letting go)",
+                reading,
+            )
+        if state.past_share < check.min_past_share:
+            raise Snagged(
+                f"not draped: {state.past_share:.0%} of the garment is past the bar (at least "
+                f"{check.min_past_share:.0%} before letting go)",
+                reading,
+            )
+
     def play(self, phases: list[Phase]) -> None:
         for phase in phases:
             if isinstance(phase, Motion):
                 self.motion(phase)
             elif isinstance(phase, GripperOp):
                 self.gripper(phase)
+            elif isinstance(phase, DrapeCheck):
+                self.drape_check(phase)
             else:
                 self.settle(phase)
 

@@ -15,6 +15,7 @@ parameters:
   arc_height: {default: 0.10, unit: m, description: Peak height of the carrying arc above the higher end.}
   arc_height_ratio: {default: 0.5, unit: "1", description: "Arc height as a fraction of the travel, when larger than arc_height (long folds need a higher arc)."}
   place_height: {default: 0.012, unit: m, description: Height above the target at which a fold lays the held edge (cloth thickness plus margin).}
+  hang_cross_margin: {default: 0.04, unit: m, description: "How far above the bar the middle of the hanging garment passes when it is carried across (measured: crossing 8 cm above the bar stretched the held edge 6-7x; this hung towel v6, T-shirt v24 and skirt v29 with at most 2.9x)."}
   hang_clearance: {default: 0.06, unit: m, description: How far beyond the hanger bar the held points are carried.}
   box_drop_height: {default: 0.06, unit: m, description: Height above the box floor at which the garment is lowered.}
   hang_stretch: {default: 1.25, unit: "1", description: "How much longer a garment hangs from one held edge than it lies (measured in the simulator: 0.35 m towel hung 0.42 m)."}

@@ -19,6 +19,7 @@ from clasp_cli.garments import make_garment
 from clasp_cli.planning.layout import OUTLINE
 from clasp_cli.primitives import HOME
 from clasp_cli.sim.camera import Camera
+from clasp_cli.sim.drape import DrapeState
 
 REST = 0.003
 
@@ -35,6 +36,8 @@ class KinematicTowel:
     slip: np.ndarray = field(default_factory=lambda: np.zeros(3))  # added where released points land
     lay_out: float | None = None  # flattening: growth per cycle (None: released points stay where let go)
     failing_grasps: int = 0  # the first N grasps find no cloth
+    # what the drape sensor reads over the hanger bar, one reading per check (then a draped one)
+    drapes: list[DrapeState] = field(default_factory=list)
     dt: float = 1 / 60
     camera: Camera = field(default_factory=Camera)
     status: Status = field(default_factory=Status)
@@ -109,6 +112,10 @@ class KinematicTowel:
                 q = centre + (p - centre) * (1 + self.lay_out)
                 self.keypoints[name] = np.array([q[0], q[1], REST])
         return released
+
+    def drape_state(self, bar_centre, far, bar_radius) -> DrapeState:
+        self.log.append(("drape check",))
+        return self.drapes.pop(0) if self.drapes else DrapeState(1.2, 0.5, 2)
 
     def settle(self, seconds=None, **_):
         return 0.0

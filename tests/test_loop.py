@@ -17,6 +17,7 @@ from clasp_cli.episode import EpisodeSpec, run_episode
 from clasp_cli.loop.cycles import split_cycles
 from clasp_cli.loop.decide import LoopState, decide
 from clasp_cli.loop.measures import CycleMeasure
+from clasp_cli.sim.drape import DrapeState
 
 FOLD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
 
@@ -221,3 +222,26 @@ def test_an_initial_state_that_failed_to_simulate_is_reported_as_such():
     result = _run("flatten-towel", scene)
     assert result.stage == "setup" and not result.success and result.sim_steps == 0
     assert "initial state did not simulate stably: node 7" in result.reason
+
+
+SNAGGED = DrapeState(stretch=6.8, past_share=0.07, held=2)  # a towel caught on the bar (issue 12's numbers)
+
+
+def test_a_garment_snagged_on_the_hanger_bar_is_not_let_go():
+    scene = towel(drapes=[SNAGGED, SNAGGED])
+    result = _run("hang-towel", scene)
+    assert result.stage == "execute" and "snagged on the bar" in result.reason
+    assert "not let go" in result.reason
+    assert [c["kind"] for c in result.cycles] == ["plan", "redrape"]
+    assert result.cycles[0]["decision"]["action"] == "retry"
+    assert result.cycles[0]["drape"]["stretch"] == 6.8
+    assert not [e for e in scene.log if e[0] == "release"]  # the grippers never opened
+
+
+def test_a_snagged_garment_carried_over_again_is_let_go_once_draped():
+    scene = towel(drapes=[SNAGGED])
+    result = _run("hang-towel", scene)
+    assert [c["kind"] for c in result.cycles] == ["plan", "redrape"]
+    assert result.cycles[1]["drape"]["stretch"] < 4.0
+    checks_then_releases = [e[0] for e in scene.log if e[0] in ("drape check", "release")]
+    assert checks_then_releases == ["drape check", "drape check", "release", "release"]

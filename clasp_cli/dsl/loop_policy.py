@@ -43,7 +43,12 @@ class LoopPolicy(BaseModel):
         description="Corrections allowed in an episode (follow: of missed targets; until_done: cycles the "
         "planner is asked for once progress stalls, e.g. unfolding a folded-over sleeve).",
     )
-    max_retries: int = Field(1, ge=0, description="Repeats of a cycle whose grasp found no cloth.")
+    max_retries: int = Field(
+        1,
+        ge=0,
+        description="Repeats of a cycle whose grasp found no cloth, or of the carry over the hanger bar when "
+        "the garment was found snagged on it (not let go).",
+    )
 
 
 # Fold, hang and place follow their plans and measure; corrections stay off there until measured not to

@@ -39,8 +39,14 @@ def decide(
     measure: CycleMeasure | None,
     cycles_left: int,
     grasp_failed: bool = False,
+    snagged: str = "",
 ) -> Decision:
-    """The next action. `measure` is None when the cycle did not run to its end (`grasp_failed`)."""
+    """The next action. `measure` is None when the cycle did not run to its end (`grasp_failed`, or
+    `snagged`: why the garment held over the hanger bar was not let go)."""
+    if snagged:
+        if state.retries < policy.max_retries and state.cycles < policy.max_cycles:
+            return Decision("retry", f"{snagged}: still held; carry it over the bar again")
+        return Decision("stop", f"{snagged}; still held after {state.retries} retries, not let go")
     if state.cycles >= policy.max_cycles:
         return Decision("stop", f"cycle budget spent ({policy.max_cycles})")
     if grasp_failed:

@@ -42,7 +42,19 @@ class Settle:
     seconds: float
 
 
-Phase = Motion | GripperOp | Settle
+@dataclass
+class DrapeCheck:
+    """Before letting go over the hanger bar: is the garment draped, or snagged on the bar?
+    (clasp_cli/sim/drape.py). `far` points across the bar toward the side the grippers went down."""
+
+    bar_centre: np.ndarray
+    far: np.ndarray
+    bar_radius: float
+    max_stretch: float
+    min_past_share: float
+
+
+Phase = Motion | GripperOp | Settle | DrapeCheck
 
 
 @dataclass
@@ -51,6 +63,8 @@ class ArmState:
 
     positions: dict[str, np.ndarray] = field(default_factory=lambda: {a: HOME[a].copy() for a in ARMS})
     held: dict[str, str] = field(default_factory=dict)  # arm -> contact label, in grasp order
+    # where the held garment was carried over the hanger bar: (bar centre, far direction, bar radius)
+    over_bar: tuple[np.ndarray, np.ndarray, float] | None = None
 
     def free_arms(self) -> list[str]:
         return [a for a in ARMS if a not in self.held]

@@ -49,9 +49,15 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     points = np.array(list(ctx.grounding.points.values()), dtype=float)
     length = float(np.max(np.abs((points - mid) @ across))) if len(points) else 0.3
     drop = min(length / 2 * ctx.param("hang_stretch"), bar_top - 0.05)
-    # Lift until the whole garment hangs free before crossing the bar: cloth still lying on the table
-    # would be dragged along by friction and end up hanging on the near side only.
-    above = min(max(bar_top + 0.08, length * ctx.param("hang_stretch") + 0.05), 0.95)
+    # Cross so high that the bar meets the hanging garment below its middle: the grippers then go down
+    # the far side and the cloth drapes over the bar by itself. Crossing lower, the bar caught the cloth
+    # 8 cm under the grippers and 20-28 cm of it had to be dragged over the bar as they went down: the
+    # held edge stretched 6-7x and snapped off on release. Never so low that cloth still lies on the
+    # table (it would be dragged along and hang on the near side only).
+    hanging = length * ctx.param("hang_stretch")
+    above = min(
+        max(bar_top + hanging / 2 + ctx.param("hang_cross_margin"), hanging + 0.05, bar_top + 0.08), 0.95
+    )
     out: dict[str, np.ndarray] = {}
     for arm, start in zip(arms, starts, strict=True):
         offset = along * float(np.dot(start - mid, along))
@@ -60,6 +66,7 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
         down = lifted(over, bar_top - drop)
         out[arm] = np.array([start, lifted(start, above), near, over, down])
         ctx.state.positions[arm] = down
+    ctx.state.over_bar = (centre, across, float(hanger.radius))
     return out
 
 

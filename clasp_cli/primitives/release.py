@@ -5,13 +5,20 @@ from __future__ import annotations
 import numpy as np
 
 from clasp_cli.dsl.models import ArmArg, Step
-from clasp_cli.primitives.base import ExpandContext, GripperOp, Motion, Phase, Settle, lifted
+from clasp_cli.primitives.base import DrapeCheck, ExpandContext, GripperOp, Motion, Phase, Settle, lifted
 
 
 def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     named = [a.name for a in step.args if isinstance(a, ArmArg)]
     arms = [a for a in ctx.state.held_arms() if not named or a in named]
-    phases: list[Phase] = [GripperOp(arm, "open", ctx.state.positions[arm].copy()) for arm in arms]
+    phases: list[Phase] = []
+    if ctx.state.over_bar is not None and arms:  # over the hanger: let go only if it is draped
+        centre, far, radius = ctx.state.over_bar
+        phases.append(
+            DrapeCheck(centre, far, radius, ctx.param("drape_max_stretch"), ctx.param("drape_min_past_share"))
+        )
+        ctx.state.over_bar = None
+    phases += [GripperOp(arm, "open", ctx.state.positions[arm].copy()) for arm in arms]
     retreat = ctx.param("retreat_height")
     moves = {}
     for arm in arms:

@@ -25,8 +25,10 @@ class ClothParams:
     damping: float = 0.1  # springDampingStiffness, all directions; 0.01 was unstable
     bending: float = 2.0  # springBendingStiffness
     friction: float = 2.0  # cloth frictionCoeff; 0.5 let a grasp drag a towel 24 cm
-    table_friction: float = 2.0  # lateralFriction of the table and the box
-    bar_friction: float | None = None  # lateralFriction of the hanger bar (None: table_friction)
+    # lateralFriction of the table and the other rigid parts. PyBullet's soft-body contact does not read
+    # it: 20 hanging trials with the bar at 0.5 and at 2 were identical to the bit (docs/sim.md); the
+    # cloth's own frictionCoeff decides. The bar has a friction of its own on MuJoCo (MujocoParams).
+    table_friction: float = 2.0
     margin: float = 0.003  # collisionMargin; the cloth rests this high; 0.006 explodes after 4.5 s
     self_collision: bool = True
     face_contact: bool = True
