@@ -4,10 +4,11 @@ family: fold
 garment: towel
 split: unseen
 requirement: direction
-description: Fold the towel along its other diagonal, top right corner onto the bottom left corner.
+# Along the diagonal, not corner onto corner (see fold-towel-diagonal.yaml).
+description: Fold the towel along its other diagonal, through the top left and bottom right corners, the top right corner folded over toward the bottom left.
 instructions:
   - fold the towel diagonally from the top right corner to the bottom left corner
-  - fold the top right corner of the towel onto the bottom left corner
+  - fold the towel into a triangle from the top right corner
 initial_state: flat
 success:
   criterion: fold
@@ -17,5 +18,5 @@ success:
       moving: top right
 example_plan:
   - grasp: [top right]
-  - moveto: [bottom left]
+  - moveto: [{across: [top right, top left, bottom right]}]
   - release: []

@@ -54,9 +54,14 @@ def test_half_folds_move_the_edge_onto_its_mirror_image():
         'grasp("top left", "top right")\nmoveto("bottom left", "bottom right")\nrelease()\n'
     )
     diagonal = plan("fold the towel diagonally").plan.steps
-    assert [a.name for a in diagonal[0].args] == ["top left"] and [a.name for a in diagonal[1].args] == [
-        "bottom right"
-    ]
+    assert [a.name for a in diagonal[0].args] == ["top left"]
+    (landing,) = diagonal[1].args  # along the diagonal: bottom right only on a square towel
+    assert (landing.kind, landing.point, landing.start, landing.end) == (
+        "across",
+        "top left",
+        "top right",
+        "bottom left",
+    )
 
 
 def test_second_fold_grasps_the_crease_of_the_first():
@@ -127,9 +132,23 @@ def test_hidden_contact_point_is_replaced_by_a_visible_point_on_the_same_edge():
     assert not [d for d in check_plan(result.plan, ctx) if d.is_error]
 
 
+def test_a_hidden_target_is_named_as_the_mirror_image_across_the_fold_line():
+    result = plan("fold the towel", keypoints=towel_keypoints(150, hidden=("top right", "right middle")))
+    moveto = result.plan.steps[1]
+    assert moveto.primitive == "moveto"
+    top, bottom = moveto.args  # top left's landing is hidden, bottom left's is bottom right
+    assert (top.kind, top.point, {top.start, top.end}) == (
+        "across",
+        "top left",
+        {"top middle", "bottom middle"},
+    )
+    assert (bottom.kind, bottom.name) == ("keypoint", "bottom right")
+
+
 def test_hidden_target_without_an_equivalent_fails_clearly():
+    hidden = ("top right", "right middle", "top middle", "center")  # the fold line keeps one keypoint
     with pytest.raises(PlanningError) as info:
-        plan("fold the towel", keypoints=towel_keypoints(150, hidden=("top right", "right middle")))
+        plan("fold the towel", keypoints=towel_keypoints(150, hidden=hidden))
     assert "fold target" in info.value.message and "visible keypoints" in info.value.hint
 
 

@@ -12,7 +12,17 @@ from dataclasses import dataclass, field
 from clasp_cli.dsl.arms import assign_arms
 from clasp_cli.dsl.diagnostics import Diagnostic, Severity, Source, Span
 from clasp_cli.dsl.keypoints import KeypointSet
-from clasp_cli.dsl.models import ARMS, ArmArg, BetweenArg, KeypointArg, NumberArg, Plan, ReceptacleArg, Step
+from clasp_cli.dsl.models import (
+    ARMS,
+    AcrossArg,
+    ArmArg,
+    BetweenArg,
+    KeypointArg,
+    NumberArg,
+    Plan,
+    ReceptacleArg,
+    Step,
+)
 from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, PrimitiveSpec, default_primitives
 from clasp_cli.dsl.scene import RECEPTACLES, SceneSpec
 from clasp_cli.garments.ontology import DESCRIPTORS, closest_descriptor
@@ -20,20 +30,21 @@ from clasp_cli.garments.ontology import DESCRIPTORS, closest_descriptor
 # Which argument kinds each declared argument type accepts.
 ACCEPTS: dict[str, tuple[type, ...]] = {
     "keypoint": (KeypointArg, BetweenArg),
-    "target": (KeypointArg, BetweenArg, ReceptacleArg),
+    "target": (KeypointArg, BetweenArg, AcrossArg, ReceptacleArg),
     "number": (NumberArg,),
     "arm": (ArmArg,),
 }
 _KIND_WORDS = {
     KeypointArg: "a descriptor",
     BetweenArg: "between(...)",
+    AcrossArg: "across(...)",
     ReceptacleArg: "a receptacle",
     ArmArg: "an arm",
     NumberArg: "a number",
 }
 _TYPE_WORDS = {
     "keypoint": 'descriptors (e.g. "top left") or between(...)',
-    "target": "descriptors, between(...) or a receptacle (hanger, box)",
+    "target": "descriptors, between(...), across(...) or a receptacle (hanger, box)",
     "number": "a number",
     "arm": "an arm (left or right)",
 }
@@ -175,6 +186,19 @@ class _Walker:
                         span,
                         path,
                     )
+            elif isinstance(arg, AcrossArg):
+                for name in (arg.point, arg.start, arg.end):
+                    self.check_descriptor(name, span, path)
+                if arg.start == arg.end:
+                    self.report(
+                        "error",
+                        "across-line",
+                        "across needs two different keypoints to make a fold line",
+                        span,
+                        path,
+                        'e.g. across("top left", "top right", "bottom left")',
+                    )
+                    ok = False
             elif isinstance(arg, ReceptacleArg):
                 self.check_receptacle(arg.name, span, path)
             elif isinstance(arg, NumberArg) and a.range is not None:

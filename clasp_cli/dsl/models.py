@@ -60,6 +60,22 @@ class BetweenArg(_Arg):
         return f"{self.fraction:g} from {self.start} to {self.end}"
 
 
+class AcrossArg(_Arg):
+    """The mirror image of keypoint `point` across the line through keypoints `start` and `end` (on the
+    table): where `point` lands when the garment is folded along that line. "Fold the towel along its
+    diagonal" lays "top left" at across("top left", "top right", "bottom left"), which is "bottom right"
+    only on a square towel."""
+
+    kind: Literal["across"] = "across"
+    point: str = Field(min_length=1)
+    start: str = Field(min_length=1)
+    end: str = Field(min_length=1)
+
+    @property
+    def label(self) -> str:
+        return f"{self.point} across {self.start} to {self.end}"
+
+
 class ReceptacleArg(_Arg):
     """A receptacle of the scene (hanger, box)."""
 
@@ -85,7 +101,7 @@ class NumberArg(_Arg):
 
 
 Argument = Annotated[
-    KeypointArg | BetweenArg | ReceptacleArg | ArmArg | NumberArg, Field(discriminator="kind")
+    KeypointArg | BetweenArg | AcrossArg | ReceptacleArg | ArmArg | NumberArg, Field(discriminator="kind")
 ]
 
 
@@ -95,13 +111,15 @@ class Step(_Located):
     _path: str | None = PrivateAttr(default=None)
 
     def keypoint_names(self) -> list[str]:
-        """Every descriptor this step mentions, including those inside between(...)."""
+        """Every descriptor this step mentions, including those inside between(...) and across(...)."""
         names: list[str] = []
         for arg in self.args:
             if isinstance(arg, KeypointArg):
                 names.append(arg.name)
             elif isinstance(arg, BetweenArg):
                 names += [arg.start, arg.end]
+            elif isinstance(arg, AcrossArg):
+                names += [arg.point, arg.start, arg.end]
         return names
 
 
@@ -136,4 +154,6 @@ class Plan(BaseModel):
                     arg.name = fix(arg.name)
                 elif isinstance(arg, BetweenArg):
                     arg.start, arg.end = fix(arg.start), fix(arg.end)
+                elif isinstance(arg, AcrossArg):
+                    arg.point, arg.start, arg.end = fix(arg.point), fix(arg.start), fix(arg.end)
         return self

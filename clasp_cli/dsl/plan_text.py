@@ -22,6 +22,7 @@ from pydantic import ValidationError
 from clasp_cli.dsl.diagnostics import DslError, Source, Span
 from clasp_cli.dsl.models import (
     ARMS,
+    AcrossArg,
     ArmArg,
     BetweenArg,
     KeypointArg,
@@ -36,7 +37,7 @@ from clasp_cli.paths import grammar_path
 _TOKEN_NAMES = {
     "STRING": 'a quoted descriptor like "top left"', "NAME": "a name", "SIGNED_NUMBER": "a number",
     "LPAR": "'('", "RPAR": "')'", "COMMA": "','", "_NL": "a new line", "$END": "the end of the file",
-    "BETWEEN": "between(...)", "GARMENT": "garment",
+    "BETWEEN": "between(...)", "ACROSS": "across(...)", "GARMENT": "garment",
 }  # fmt: skip
 
 
@@ -92,6 +93,13 @@ class _ToModel(Transformer):
                 "the fraction is how far from the first keypoint to the second: 0 to 1",
             )
         arg = _build(BetweenArg, meta, start=_unquote(start), end=_unquote(end), fraction=value)
+        arg._span = _span(meta)
+        return arg
+
+    @v_args(meta=True)
+    def across(self, meta, children):
+        point, start, end = children
+        arg = _build(AcrossArg, meta, point=_unquote(point), start=_unquote(start), end=_unquote(end))
         arg._span = _span(meta)
         return arg
 
@@ -258,6 +266,8 @@ def arg_text(arg) -> str:
         return _quote(arg.name)
     if isinstance(arg, BetweenArg):
         return f"between({_quote(arg.start)}, {_quote(arg.end)}, {_number_text(arg.fraction)})"
+    if isinstance(arg, AcrossArg):
+        return f"across({_quote(arg.point)}, {_quote(arg.start)}, {_quote(arg.end)})"
     if isinstance(arg, NumberArg):
         return _number_text(arg.value)
     return arg.name  # arm or receptacle: a bare name

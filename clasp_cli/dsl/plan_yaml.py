@@ -20,7 +20,17 @@ from typing import Any
 import yaml
 
 from clasp_cli.dsl.diagnostics import Diagnostic, DslError
-from clasp_cli.dsl.models import ARMS, ArmArg, BetweenArg, KeypointArg, NumberArg, Plan, ReceptacleArg, Step
+from clasp_cli.dsl.models import (
+    ARMS,
+    AcrossArg,
+    ArmArg,
+    BetweenArg,
+    KeypointArg,
+    NumberArg,
+    Plan,
+    ReceptacleArg,
+    Step,
+)
 from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, default_primitives
 from clasp_cli.dsl.scene import RECEPTACLES
 from clasp_cli.dsl.yaml_source import KeyPath, YamlDocument, format_path, parse_yaml
@@ -69,14 +79,29 @@ def _arg_from_yaml(
                 )
                 return None
             arg = BetweenArg(start=start, end=end, fraction=float(fraction))
+        elif set(value) == {"across"}:
+            names = value["across"]
+            if not (
+                isinstance(names, list) and len(names) == 3 and all(isinstance(n, str) and n for n in names)
+            ):
+                problems.append(
+                    doc.diagnostic(
+                        "across-args",
+                        "across takes three descriptors: the point, then two points on the fold line",
+                        path,
+                        hint="write {across: [top left, top right, bottom left]}",
+                    )
+                )
+                return None
+            arg = AcrossArg(point=names[0], start=names[1], end=names[2])
         else:
             problems.append(
                 doc.diagnostic(
                     "bad-argument",
                     f"cannot read argument {_short(value)}",
                     path,
-                    hint="arguments are descriptors, numbers, arms, receptacles "
-                    "or {between: [a, b, fraction]}",
+                    hint="arguments are descriptors, numbers, arms, receptacles, "
+                    "{between: [a, b, fraction]} or {across: [point, a, b]}",
                 )
             )
             return None
@@ -236,6 +261,8 @@ def parse_plan_yaml(text: str, name: str = "<input>", library: PrimitiveLibrary 
 def arg_to_yaml(arg) -> Any:
     if isinstance(arg, BetweenArg):
         return {"between": [arg.start, arg.end, arg.fraction]}
+    if isinstance(arg, AcrossArg):
+        return {"across": [arg.point, arg.start, arg.end]}
     if isinstance(arg, NumberArg):
         return int(arg.value) if arg.value.is_integer() and abs(arg.value) < 1e15 else arg.value
     return arg.name

@@ -22,8 +22,8 @@ class ArgumentSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     type: ArgumentType = Field(
-        description="keypoint: a descriptor; target: a descriptor, between(...) or a receptacle; "
-        "number: a number (see unit); arm: left or right."
+        description="keypoint: a descriptor; target: a descriptor, between(...), across(...) or a "
+        "receptacle; number: a number (see unit); arm: left or right."
     )
     min: int = Field(0, ge=0, description="Fewest arguments.")
     max: int = Field(0, ge=0, description="Most arguments.")

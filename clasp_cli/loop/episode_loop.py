@@ -13,7 +13,7 @@ import numpy as np
 
 from clasp_cli.dsl.checker import CheckContext, check_plan
 from clasp_cli.dsl.loop_policy import LoopPolicy
-from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, ReceptacleArg, Step
+from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, ReceptacleArg, Step
 from clasp_cli.dsl.plan_text import step_text
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.loop.cycles import split_cycles
@@ -38,6 +38,7 @@ class ClosedLoop:
         self.planner = planner  # asked for the rest of the task (until_done); None: follow the plan only
         self._target_grounding = None  # a correction's target, grounded before the cycle that missed it
         self._still_held: dict[str, str] = {}  # arm -> label, held on from a snagged cycle
+        self._still_over_bar = None  # ArmState.over_bar of a snagged cycle
         self._drapes_seen = 0  # executor drape readings already in a cycle record
 
     # ----- the loop -------------------------------------------------------------------------------
@@ -137,8 +138,9 @@ class ClosedLoop:
         arm_state = ArmState(
             positions={a: np.array(p, dtype=float) for a, p in self.scene.gripper_positions().items()},
             held=self._still_held,  # a snagged cycle's grippers did not let go
+            over_bar=self._still_over_bar,  # ... and hold the garment over the bar, from that side
         )
-        self._still_held = {}
+        self._still_held, self._still_over_bar = {}, None
         targets: dict[str, np.ndarray] = {}
         opened: dict[str, np.ndarray] = {}  # held label -> where its gripper opened
         for index, step in enumerate(steps):
@@ -148,9 +150,9 @@ class ClosedLoop:
             if step.primitive == "moveto":
                 use = target_grounding
                 for label, arg in zip(list(arm_state.held.values()), step.args, strict=False):
-                    if isinstance(arg, KeypointArg | BetweenArg):
+                    if isinstance(arg, KeypointArg | BetweenArg | AcrossArg):
                         targets[label] = use.point(arg)
-            held_before = dict(arm_state.held)
+            held_before, over_bar_before = dict(arm_state.held), arm_state.over_bar
             phases = expand_step(step, ExpandContext(self.library[step.primitive], use, arm_state))
             for arm, label in held_before.items():
                 if arm not in arm_state.held:
@@ -158,7 +160,7 @@ class ClosedLoop:
             try:
                 self.executor.play(phases)
             except Snagged:
-                self._still_held = held_before
+                self._still_held, self._still_over_bar = held_before, over_bar_before
                 raise
         return {label: (target, opened[label]) for label, target in targets.items() if label in opened}
 

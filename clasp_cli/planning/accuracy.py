@@ -15,7 +15,7 @@ import yaml
 
 from clasp_cli.dsl.diagnostics import DslError
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
-from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, Step
+from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, Step
 from clasp_cli.dsl.plan_text import parse_plan_text
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.planning.base import Planner, PlanningError
@@ -75,6 +75,8 @@ def _arg_key(arg) -> tuple:
         if start > end:
             start, end, t = end, start, 1.0 - t
         return ("b", start, end, round(t, 2))
+    if isinstance(arg, AcrossArg):  # the fold line's two points either way round
+        return ("a", arg.point, *sorted((arg.start, arg.end)))
     return (arg.kind, getattr(arg, "name", getattr(arg, "value", None)))
 
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from clasp_cli.dsl.models import BetweenArg, KeypointArg, Plan, Step
+from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, Step
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.planning.folding import ClothState, FoldLine, Vertex, contact_points
 from clasp_cli.planning.grounding import Grounded, ground, location
@@ -143,13 +143,19 @@ class Composer:
     def _direction(self, motion: Motion) -> np.ndarray:
         u = self.layout.direction(motion)
         if motion[0] != 0 and motion[1] != 0:
-            # Diagonal: from the corner furthest against the motion to the one furthest along it.
+            # Diagonal: the fold runs along the diagonal through the two corners that lie furthest out at
+            # right angles to the motion, and the corner furthest against the motion crosses it. (Laying
+            # that corner onto the opposite one folds along another line unless the garment is square: a
+            # 0.75-aspect towel folded corner to corner scored 6.2-8.9% against its diagonal, issue 12.)
             verts = [v.point for v in self.state.vertices() if not v.appendage] or [
                 v.point for v in self.state.vertices()
             ]
-            values = [float(np.dot(p, u)) for p in verts]
-            start, end = verts[int(np.argmin(values))], verts[int(np.argmax(values))]
-            return _unit(end - start)
+            side = np.array([-u[1], u[0]])
+            values = [float(np.dot(p, side)) for p in verts]
+            a, b = verts[int(np.argmin(values))], verts[int(np.argmax(values))]
+            along = _unit(b - a)
+            normal = np.array([-along[1], along[0]])
+            return normal if float(np.dot(normal, u)) >= 0 else -normal
         return u
 
     def _groundable(self, vertex: Vertex) -> bool:
@@ -196,7 +202,7 @@ class Composer:
                 "no visible keypoint lies on the edge that this fold must move",
                 "visible keypoints: " + ", ".join(self.layout.usable),
             )
-        return self._fold_steps(line, contacts)
+        return self._fold_steps(line, contacts, mirror=op.motion[0] != 0 and op.motion[1] != 0)
 
     def _landing(self, target: Target, low: float, high: float, flat_low: float, flat_high: float) -> float:
         per_metre = 1.0 / self.layout.metres_per_unit
@@ -208,15 +214,34 @@ class Composer:
             return high - target.value * per_metre
         return low + 2.0 * target.value * per_metre  # depth: the fold line lies `value` in
 
-    def _fold_steps(self, line: FoldLine, contacts: list[Vertex]) -> list[Step]:
+    def _fold_steps(self, line: FoldLine, contacts: list[Vertex], mirror: bool = False) -> list[Step]:
+        """`mirror`: name each landing as the contact across the fold line where two keypoints mark that
+        line (diagonal folds: their landing is a corner only on a square garment)."""
         grasp = [self._name(v.point, line.direction, "contact point") for v in contacts]
-        targets = [self._name(line.reflect(v.point), line.direction, "fold target") for v in contacts]
+        targets = [self._target(g, v.point, line, mirror) for g, v in zip(grasp, contacts, strict=True)]
         self.state = self.state.fold(line)
         return [
             Step(primitive="grasp", args=[g.arg for g in grasp]),
             Step(primitive="moveto", args=[t.arg for t in targets]),
             Step(primitive="release", args=[]),
         ]
+
+    def _target(self, contact: Grounded, point: np.ndarray, line: FoldLine, mirror: bool) -> Grounded:
+        """Where a contact point lands: a keypoint or between(...) when one marks it, otherwise (or first,
+        with `mirror`), for a keypoint folded over a line through two keypoints, across(contact, a, b)."""
+        landing = line.reflect(point)
+        beyond = not self.flat.covers(landing, self.tolerance)
+        named = ground(landing, self.layout, line.direction, allow_approximate=False, beyond=beyond)
+        if named is not None and not mirror:
+            return named
+        on_line = [n for n in self.layout.usable if abs(line.signed(self.layout.points[n])) <= self.tolerance]
+        if isinstance(contact.arg, KeypointArg) and len(on_line) >= 2:
+            a, b = max(
+                ((a, b) for i, a in enumerate(on_line) for b in on_line[i + 1 :]),
+                key=lambda ab: float(np.linalg.norm(self.layout.points[ab[0]] - self.layout.points[ab[1]])),
+            )
+            return Grounded(AcrossArg(point=contact.arg.name, start=a, end=b), 0.0, False)
+        return named if named is not None else self._name(landing, line.direction, "fold target")
 
     def corner(self, source: str, target: str) -> list[Step]:
         """One keypoint laid onto another, with one arm."""

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from clasp_cli.dsl.models import BetweenArg, KeypointArg
+from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg
 from clasp_cli.planning.folding import segment_distance
 from clasp_cli.planning.layout import Layout
 
@@ -25,13 +25,13 @@ BEYOND = 0.25  # ... and this far for a location outside the garment (a wide hem
 
 @dataclass
 class Grounded:
-    arg: KeypointArg | BetweenArg
+    arg: KeypointArg | BetweenArg | AcrossArg
     error: float  # distance from the wanted location, in frame units
     approximate: bool
 
     @property
     def label(self) -> str:
-        return self.arg.label if isinstance(self.arg, BetweenArg) else self.arg.name
+        return self.arg.label
 
 
 def ground(
@@ -91,9 +91,14 @@ def _best_segment(point: np.ndarray, layout: Layout, along: np.ndarray | None) -
     return Grounded(BetweenArg(start=start, end=end, fraction=round(t, 3)), error, False)
 
 
-def location(arg: KeypointArg | BetweenArg, layout: Layout) -> np.ndarray:
+def location(arg: KeypointArg | BetweenArg | AcrossArg, layout: Layout) -> np.ndarray:
     """Where an argument points in a layout's frame (the inverse of ground)."""
     if isinstance(arg, KeypointArg):
         return layout.points[arg.name]
+    if isinstance(arg, AcrossArg):
+        from clasp_cli.primitives.grounding import reflect_across
+
+        p, a, b = (np.r_[layout.points[n], 0.0] for n in (arg.point, arg.start, arg.end))
+        return reflect_across(p, a, b)[:2]
     a, b = layout.points[arg.start], layout.points[arg.end]
     return a + arg.fraction * (b - a)

@@ -21,6 +21,9 @@ from clasp_cli.planning import lexicon as lx
 Motion = tuple[int, int]  # (x, y) in the garment frame: x toward its right, y toward its bottom
 
 
+_DIAGONAL = r"diagonal|diagonally|corner to corner|triangle|crosswise diagonal"
+
+
 @dataclass(frozen=True)
 class Target:
     """Where the moving edge lands.
@@ -276,9 +279,11 @@ def fold_spec(clause: str, garment: str | None, problems: list[str]) -> FoldSpec
     spec = FoldSpec()
     text = clause
 
-    # Corner folds: a keypoint onto another ("the top left corner to the center").
+    # Corner folds: a keypoint onto another ("the top left corner to the center"). Said with "diagonally"
+    # it is a fold along the diagonal instead ("diagonally from the top left corner to the bottom right
+    # corner"): on a towel that is not square the corner does not land on the opposite one.
     desc = _descriptor_alternation(garment)
-    if desc:
+    if desc and not _find(_DIAGONAL, text):
         m = _find(
             rf"(?P<a>{desc})(?: corner| point| tip)? {_TO} (?:the )?(?P<b>{desc})(?: corner| point)?", text
         )
@@ -318,7 +323,7 @@ def fold_spec(clause: str, garment: str | None, problems: list[str]) -> FoldSpec
         problems.append(f"cannot fold from the {source} to the {dest}: they are the same side")
         motion = None
 
-    diagonal = _find(r"diagonal|diagonally|corner to corner|triangle|crosswise diagonal", text)
+    diagonal = _find(_DIAGONAL, text)
     if diagonal:
         if motion is None:
             motion = (1, 1)

@@ -28,7 +28,8 @@ _REQUIRES = {
 _EFFECT = {"acquire": "the points become held", "release": "lets go", "keep": ""}
 _ARG_WORDS = {
     "keypoint": 'contact points ("descriptor" or between("a", "b", fraction))',
-    "target": 'targets ("descriptor", between("a", "b", fraction), or a receptacle: hanger, box)',
+    "target": 'targets ("descriptor", between("a", "b", fraction), across("p", "a", "b") = p mirrored across '
+    "the line through a and b, or a receptacle: hanger, box)",
     "number": "a number",
     "arm": "an arm (left or right)",
 }
@@ -87,7 +88,8 @@ def system_prompt(ctx: PromptContext) -> str:
 _REPLY_FORM = {
     "text": "Reply with the plan only, in this text form, no explanation.",
     "json": 'Reply with the plan only, as a JSON object {"garment": ..., "steps": [{"grasp": [...]}, ...]}: '
-    'each step maps one primitive to its argument list; between is {"between": ["a", "b", fraction]}.',
+    'each step maps one primitive to its argument list; between is {"between": ["a", "b", fraction]}, '
+    'across is {"across": ["p", "a", "b"]}.',
 }
 
 

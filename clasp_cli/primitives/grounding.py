@@ -6,8 +6,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from clasp_cli.dsl.models import BetweenArg, KeypointArg, ReceptacleArg
+from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, ReceptacleArg
 from clasp_cli.dsl.scene import SceneSpec
+
+
+def reflect_across(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """`point` mirrored across the line through a and b, in the table plane; its height is kept. A line
+    of two coincident points leaves it where it is."""
+    out = np.array(point, dtype=float)
+    line = (b - a)[:2]
+    length = float(np.linalg.norm(line))
+    if length < 1e-9:
+        return out
+    u = line / length
+    rel = out[:2] - a[:2]
+    out[:2] = a[:2] + 2.0 * float(np.dot(rel, u)) * u - rel
+    return out
 
 
 @dataclass
@@ -33,6 +47,11 @@ class Grounding:
             source = self.between_points if self.between_points is not None else self.points
             a, b = self._named(arg.start, source), self._named(arg.end, source)
             return a + (b - a) * arg.fraction
+        if isinstance(arg, AcrossArg):
+            source = self.between_points if self.between_points is not None else self.points
+            p = self._named(arg.point, source)
+            a, b = self._named(arg.start, source), self._named(arg.end, source)
+            return reflect_across(p, a, b)
         if isinstance(arg, ReceptacleArg):
             return self.receptacle_centre(arg.name)
         raise TypeError(f"cannot ground {arg!r} to a point")

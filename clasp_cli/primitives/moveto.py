@@ -40,14 +40,20 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     starts = np.array([ctx.state.positions[a] for a in arms])
     mid = starts.mean(axis=0)
     foot = centre + along * float(np.dot(mid - centre, along))
-    across = _unit((foot - mid) * np.array([1.0, 1.0, 0.0]))
-    across -= along * float(np.dot(across, along))
-    across = _unit(across) if np.linalg.norm(across) > 1e-9 else np.array([-along[1], along[0], 0.0])
+    if ctx.state.over_bar is not None:
+        # Already over the bar (the garment snagged and was not let go): back over to the near side and
+        # across again the same way, not down the far side's other face
+        across = np.asarray(ctx.state.over_bar[1], dtype=float)
+    else:
+        across = _unit((foot - mid) * np.array([1.0, 1.0, 0.0]))
+        across -= along * float(np.dot(across, along))
+        across = _unit(across) if np.linalg.norm(across) > 1e-9 else np.array([-along[1], along[0], 0.0])
     bar_top = centre[2] + hanger.radius
     # Lay half of the garment's length (measured across the bar, as it will hang) over the far side, so
     # that it balances; never lower than the table allows.
     points = np.array(list(ctx.grounding.points.values()), dtype=float)
-    length = float(np.max(np.abs((points - mid) @ across))) if len(points) else 0.3
+    # (its extent across the bar: the grasped edge is one end of it, wherever the grippers are now)
+    length = float(np.ptp(points @ across)) if len(points) else 0.3
     drop = min(length / 2 * ctx.param("hang_stretch"), bar_top - 0.05)
     # Cross so high that the bar meets the hanging garment below its middle: the grippers then go down
     # the far side and the cloth drapes over the bar by itself. Crossing lower, the bar caught the cloth

@@ -968,7 +968,12 @@ cases:
     instruction: fold the towel diagonally
     garment: towel
     hidden: [bottom right]
-    expected: null
+    # The fold runs along the diagonal through top right and bottom left; the corner's landing needs no
+    # keypoint of its own (it was refused while the plan named the hidden corner as the target).
+    expected: |
+      grasp("top left")
+      moveto(across("top left", "top right", "bottom left"))
+      release()
   - id: refuse-01
     category: refuse
     instruction: iron the T-shirt
