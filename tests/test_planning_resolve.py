@@ -26,6 +26,10 @@ LIBRARY = default_tasks()
         ("fold the towel in quarters", "fold-towel-quarters"),
         ("fold a third of the towel over from the left", "fold-towel-third"),
         ("fold the tee shirt", "fold-tshirt"),
+        ("fold the T-shirt for storage", "fold-tshirt"),  # its phrasing, not the storage fold's
+        ("fold the sleeves in, then fold the T-shirt in half from bottom to top", "fold-tshirt-storage"),
+        ("fold the trousers leg over leg, then in half from the bottom up", "fold-trousers-storage"),
+        ("fold the towel into a triangle from the top left corner", "fold-towel-diagonal"),
         ("smooth out the crumpled towel", "flatten-towel"),
         ("hang the pants on the rack", "hang-trousers"),
         ("put the skirt in the basket", "place-skirt"),
