@@ -301,18 +301,14 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
     """The paper's execution: every step in order; a fresh observation grounds each new grasp. Returns
     why it stopped early ('' when the plan ran to its end)."""
     from clasp_cli.execution import ExecutionFailed
-    from clasp_cli.loop.plan_frame import surface_height, targets_now
+    from clasp_cli.loop.plan_frame import targets_now
     from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
 
     library = default_primitives()
     task = spec.task.task
     state = ArmState(positions={a: np.array(p, dtype=float) for a, p in scene.gripper_positions().items()})
     planned_on = observation
-    grounding = Grounding(
-        observation.points, task.scene, flat=estimate.layout(),
-        surface=lambda xy, seen=observation: surface_height(seen, xy),
-    )  # fmt: skip
-    targets = Grounding(observation.points, task.scene, flat=estimate.layout())
+    grounding = targets = Grounding(observation.points, task.scene, flat=estimate.layout())
     for index, step in enumerate(plan.steps):
         if on_step is not None:
             on_step(index, len(plan.steps), step)
@@ -323,9 +319,8 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
             # contact points from this observation, targets as the plan meant them (loop/plan_frame.py)
             planned = targets_now(planned_on, observation)
             grounding = Grounding(
-                observation.points, task.scene, flat=estimate.layout(), between_points=planned,
-                surface=lambda xy, seen=observation: surface_height(seen, xy),
-            )  # fmt: skip
+                observation.points, task.scene, flat=estimate.layout(), between_points=planned
+            )
             targets = Grounding(planned, task.scene, flat=estimate.layout())
         try:
             use = targets if step.primitive == "moveto" else grounding

@@ -67,16 +67,3 @@ def test_a_second_fold_aims_where_the_plan_meant_not_where_the_formula_now_point
     assert [c["kind"] for c in result.cycles] == ["plan", "plan"]
     landed = scene.keypoints["bottom right"]
     assert np.allclose(landed[:2], [0.0, 0.2], atol=0.01), landed
-
-
-def test_a_gripper_closes_on_the_top_of_a_stack():
-    """A keypoint under a folded layer is grasped where the camera sees the top of the stack over it."""
-    from clasp_cli.dsl.models import KeypointArg
-    from clasp_cli.dsl.scene import SceneSpec
-    from clasp_cli.primitives import Grounding
-
-    under = {"bottom right": np.array([0.2, -0.2, 0.003])}
-    grounding = Grounding(under, SceneSpec(), surface=lambda xy: 0.009)  # two layers seen there
-    arg = KeypointArg(name="bottom right")
-    assert np.isclose(grounding.contact(arg)[2], 0.009) and np.isclose(grounding.point(arg)[2], 0.003)
-    assert np.isclose(Grounding(under, SceneSpec()).contact(arg)[2], 0.003)

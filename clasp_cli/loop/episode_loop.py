@@ -20,7 +20,7 @@ from clasp_cli.loop.cycles import split_cycles
 from clasp_cli.loop.decide import Decision, LoopState, decide, note_progress
 from clasp_cli.loop.flat_estimate import FlatEstimate
 from clasp_cli.loop.measures import CycleMeasure, measure_cycle
-from clasp_cli.loop.plan_frame import surface_height, targets_now
+from clasp_cli.loop.plan_frame import targets_now
 from clasp_cli.observation import Observation
 
 
@@ -128,7 +128,6 @@ class ClosedLoop:
             self.task.scene,
             flat=self.estimate.layout(),
             trusted=set(observation.visible()),
-            surface=lambda xy: surface_height(observation, xy),
         )
         if planned_on is not observation:  # the plan is older than this look (plan_frame.py)
             planned = targets_now(planned_on, observation)

@@ -13,7 +13,7 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     free = ctx.state.free_arms()
     if len(step.args) > len(free):
         raise PrimitiveError(f"grasp needs {len(step.args)} free arm(s); {len(free)} free")
-    points = [ctx.grounding.contact(a) for a in step.args]
+    points = [ctx.grounding.point(a) for a in step.args]
     arms = assign_arms([a.label for a in step.args], free, [float(p[0]) for p in points])
     approach, depth = ctx.param("approach_height"), ctx.param("grasp_depth")
     contacts = {arm: lifted(p, max(float(p[2]), 0.0) + depth) for arm, p in zip(arms, points, strict=True)}

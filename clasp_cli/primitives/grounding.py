@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,9 +39,6 @@ class Grounding:
     # them (clasp_cli/loop/plan_frame.py). A fold since may have moved one end of the segment, and the
     # same formula over today's keypoints names another place on the garment.
     between_points: dict[str, np.ndarray] | None = None
-    # Height of the top surface the camera sees at a table point (None: not seen): a gripper coming down
-    # from above closes on the top of a stack, not on a keypoint of the layer under it. None: no image.
-    surface: Callable[[np.ndarray], float | None] | None = None
 
     def point(self, arg) -> np.ndarray:
         if isinstance(arg, KeypointArg):
@@ -59,15 +55,6 @@ class Grounding:
         if isinstance(arg, ReceptacleArg):
             return self.receptacle_centre(arg.name)
         raise TypeError(f"cannot ground {arg!r} to a point")
-
-    def contact(self, arg) -> np.ndarray:
-        """Where a gripper closes for this argument: its point, raised to the top surface seen there."""
-        point = self.point(arg)
-        if self.surface is not None:
-            height = self.surface(point[:2])
-            if height is not None and height > point[2]:
-                point = np.array([point[0], point[1], height])
-        return point
 
     def _named(self, name: str, source: dict[str, np.ndarray] | None = None) -> np.ndarray:
         source = self.points if source is None else source
