@@ -12,8 +12,9 @@ again, and the two kinds of argument are treated differently (docs/loop.md, "Re-
   an earlier fold has moved. If the garment as a whole moved (slid, turned), the targets move with it:
   the rigid motion is fitted to the keypoints that kept their shape, which a fold's unmoved half does.
 
-Target heights come from the current depth image (the top of whatever lies there now), so a fold onto a
-stack is laid on the stack, not into it.
+Targets keep their plan-time height too. Taking it from the current depth image instead (the top of the
+stack a second fold lands on) sent a node through the table in 3 of 8 fold-towel-twice trials on
+PyBullet (bench seeds 0-7; with the plan-time height 7 of 8 folded, as before the change).
 """
 
 from __future__ import annotations
@@ -72,29 +73,12 @@ def garment_motion(
     return _rigid_2d(src[keep], dst[keep])
 
 
-def surface_height(observation, xy: np.ndarray) -> float | None:
-    """Height (m above the table) of the highest surface the current depth image shows within 1 cm of
-    the table point `xy`; None outside the image."""
-    camera = observation.camera
-    table = float(camera.camera_height)
-    uv = np.asarray(camera.project(np.array([[xy[0], xy[1], 0.0]])), dtype=float)[0]
-    depth = np.asarray(observation.depth)
-    h, w = depth.shape
-    radius = max(1, int(round(0.01 * float(camera.fx) / table)))
-    u, v = int(round(uv[0])), int(round(uv[1]))
-    if not (0 <= u < w and 0 <= v < h):
-        return None
-    patch = depth[max(0, v - radius) : v + radius + 1, max(0, u - radius) : u + radius + 1]
-    return max(0.0, table - float(patch.min()))
-
-
 def targets_now(plan_observation, observation) -> dict[str, np.ndarray]:
-    """The plan-time keypoint positions moved by the garment's rigid motion since, at the height of what
-    lies under each now: what `moveto` targets are grounded on."""
+    """The plan-time keypoint positions moved by the garment's rigid motion since (heights as they were):
+    what `moveto` targets are grounded on."""
     rotation, shift = garment_motion(plan_observation.points, observation.points)
     out: dict[str, np.ndarray] = {}
     for name, point in plan_observation.points.items():
         xy = rotation @ np.asarray(point[:2], dtype=float) + shift
-        z = surface_height(observation, xy)
-        out[name] = np.array([xy[0], xy[1], float(point[2]) if z is None else z])
+        out[name] = np.array([xy[0], xy[1], float(point[2])])
     return out
