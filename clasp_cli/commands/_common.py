@@ -131,7 +131,8 @@ def load_keypoints_file(path: Path):
         ) from None
 
 
-BACKEND_HELP = "Cloth physics: pybullet (default) or mujoco (pip install 'clasp[mujoco]')."
+# help texts are rich markup: a literal "[" is written "\\[" (tests/test_cli_help.py)
+BACKEND_HELP = "Cloth physics: pybullet (default) or mujoco (pip install 'clasp\\[mujoco]')."
 
 
 def check_backend_option(name: str) -> str:

@@ -40,7 +40,7 @@ def bench(
         False, "--resume", help="Continue a killed bench in OUTDIR: finished trials are kept, the rest run."
     ),
     executor: str = typer.Option(
-        "local", "--executor", help="local (process pool) or ray (needs clasp[ray])."
+        "local", "--executor", help="local (process pool) or ray (needs clasp\\[ray])."
     ),
     ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address."),
     seed: int = typer.Option(

@@ -40,7 +40,7 @@ def plan(
         None, "--output", "-o", help="Write the plan to this file (.clasp, or .yaml for the YAML form)."
     ),
     embed: bool = typer.Option(
-        False, "--embed", help="embedded: retrieve with sentence embeddings (needs the [embed] extra)."
+        False, "--embed", help="embedded: retrieve with sentence embeddings (needs the \\[embed] extra)."
     ),
     camera_width: float = typer.Option(
         0.9,
@@ -50,10 +50,10 @@ def plan(
         help="embedded: metres the 224 px image spans, for 'leave 5 cm'.",
     ),
     llm_url: str | None = typer.Option(
-        None, "--llm-url", help="llm: OpenAI-compatible base URL [default: $CLASP_LLM_URL or Ollama's]."
+        None, "--llm-url", help="llm: OpenAI-compatible base URL (default: $CLASP_LLM_URL, else Ollama's)."
     ),
     model: str | None = typer.Option(
-        None, "--model", "-m", help="llm: model name [default: $CLASP_LLM_MODEL]."
+        None, "--model", "-m", help="llm: model name (default: $CLASP_LLM_MODEL)."
     ),
     constrain: str = typer.Option(
         "none", "--constrain", help="llm: none, grammar (GBNF, llama.cpp) or json (JSON schema)."

@@ -52,9 +52,8 @@ def list_tasks(
         return
     from rich.table import Table
 
-    table = Table(title=f"{len(tasks)} tasks", header_style="bold")
-    for column in ("id", "family", "garment", "split", "criterion", "instruction"):
-        table.add_column(column)
+    columns = ("id", "family", "garment", "split", "criterion", "instruction")
+    rows = []
     for t in tasks:
         split = t.task.split + (f" ({t.task.requirement})" if t.task.requirement else "")
         cells = (
@@ -65,7 +64,17 @@ def list_tasks(
             t.task.success.criterion,
             t.task.instructions[0],
         )
-        table.add_row(*(printable(str(cell), limit=200) for cell in cells))  # file text: no escapes or markup
+        rows.append([printable(str(cell), limit=200) for cell in cells])  # file text: no escapes or markup
+    if not console.is_terminal:  # piped: whole values, one task a line, tab-separated (grep, cut, awk)
+        typer.echo("\t".join(columns))
+        for row in rows:
+            typer.echo("\t".join(row))
+        return
+    table = Table(title=f"{len(tasks)} tasks", header_style="bold")
+    for column in columns:
+        table.add_column(column, no_wrap=column == "id")
+    for row in rows:
+        table.add_row(*row)
     console.print(table)
 
 

@@ -1,0 +1,71 @@
+"""Every command's --help shows its text whole: nothing in square brackets is eaten as markup, and a piped
+`tasks list` prints task ids in full."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+import typer
+from typer.testing import CliRunner
+
+from clasp_cli import cli
+
+BRACKETED = re.compile(r"\[[^\]\[]+\]")
+
+
+def _is_markup(bracketed: str) -> bool:
+    """[bold], [/], [dim red]: rich markup the help means to apply, not text to show."""
+    from rich.errors import StyleSyntaxError
+    from rich.style import Style
+
+    inner = bracketed[1:-1]
+    if inner.startswith("/"):
+        return True
+    try:
+        Style.parse(inner)
+    except StyleSyntaxError:
+        return False
+    return True
+
+
+def _commands(command, path: tuple[str, ...] = ()):
+    yield path, command
+    for name, sub in (getattr(command, "commands", None) or {}).items():  # a group's subcommands
+        yield from _commands(sub, (*path, name))
+
+
+def _source_texts(command) -> list[str]:
+    texts = [command.help or ""]
+    texts += [getattr(p, "help", None) or "" for p in command.params]
+    return [t.replace("\\[", "[") for t in texts]  # an escaped bracket is text, as it should show
+
+
+ROOT = typer.main.get_command(cli.app)
+COMMANDS = [(path, command) for path, command in _commands(ROOT)]
+
+
+@pytest.mark.parametrize("path, command", COMMANDS, ids=[" ".join(p) or "clasp" for p, _ in COMMANDS])
+def test_help_keeps_bracketed_text(path, command):
+    result = CliRunner().invoke(cli.app, [*path, "--help"], terminal_width=400)
+    assert result.exit_code == 0, result.output
+    shown = " ".join(result.output.replace("│", " ").split())
+    for text in _source_texts(command):
+        for bracketed in BRACKETED.findall(" ".join(text.split())):
+            if _is_markup(bracketed):
+                continue
+            assert bracketed in shown, f"{' '.join(path)} --help lost {bracketed!r}"
+
+
+def test_the_help_test_sees_bracketed_text():
+    """The check above has something to check: some help texts name extras or env vars in brackets."""
+    found = [
+        b for _, c in COMMANDS for t in _source_texts(c) for b in BRACKETED.findall(t) if not _is_markup(b)
+    ]
+    assert any("mujoco" in b or "embed" in b or "ray" in b for b in found), found
+
+
+def test_piped_tasks_list_prints_whole_ids():
+    result = CliRunner().invoke(cli.app, ["tasks", "list"], terminal_width=80)
+    assert result.exit_code == 0
+    assert "fold-towel-diagonal-other" in result.output and "fold-trousers-storage" in result.output
