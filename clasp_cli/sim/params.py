@@ -129,10 +129,10 @@ class MujocoParams:
     # Friction coefficients (MuJoCo takes the larger of the two surfaces'): None = ClothParams' values.
     # The cloth's own 0.5: cloth on cloth; cloth on the table keeps the table's 2.
     cloth_friction: float | None = 0.5  # the cloth's own: cloth on cloth, and its floor on the others
-    # The bar's: the table's 2 since the garment is carried over the bar high enough to drape without
-    # being dragged (primitives/moveto.yaml, hang_cross_margin): of 20 scratch hanging trials 18 hung at 2,
-    # 15 at 0.5, where draped garments slid off the bar (docs/sim.md). (0.5 had been chosen when the bar was crossed
-    # low, where at 2 the garments dragged over it hung to the table.)
+    # The bar's: the table's 2, since the garment is carried over the bar high enough to drape without
+    # being dragged (primitives/moveto.yaml, hang_cross_margin): of 20 scratch hanging trials 18 hung at
+    # 2, 15 at 0.5, where draped garments slid off the bar (docs/sim.md). 0.5 had been chosen while the
+    # bar was crossed low: at 2 the garments dragged over it slid on with the grippers to the table.
     bar_friction: float | None = None
     # A node falling at 2+ m/s moves 4 cm in a 1/60 s step and is up to 3.1 cm inside the (10 cm thick)
     # table for one step before the contact pushes it out (measured: a towel dropped from 28 cm); the
