@@ -118,10 +118,11 @@ class MujocoParams:
     # layers pass through each other there: a T-shirt fold's layers 1.5 mm apart (5.9 at 1/60), a towel's
     # folded corner under the layer it was laid on (docs/bench.md, "Backends")
     dt: float = 1.0 / 60.0
-    # With a hanger: a garment sliding off the bar falls 0.5 m, at 3 m/s a node passes 5.5 cm into the
-    # table in one 1/60 s step (the guard's floor is 4.5 cm); at 1/120 s 2.8 cm. 1/60 s with the floor at
-    # 10 cm hung 19 of 40 bench trials against 25 at 1/120 s.
-    hanger_dt: float = 1.0 / 120.0
+    # With a hanger. 1/120 s while garments were dragged over the bar and often slid off it (falling 0.5 m,
+    # a node passed 5.5 cm into the table in one 1/60 s step): 1/60 s hung 19 of 40 bench trials against 25.
+    # Since the garment drapes without being dragged (issue 12) nothing falls: 1/60 s hung 19 of 20 scratch
+    # trials against 18 of 20 at 1/120 s, with half the steps (docs/sim.md).
+    hanger_dt: float = 1.0 / 60.0
     # MuJoCo collides a flex's node spheres with geoms: a 25 mm mesh dropped on a 2 cm bar slipped
     # between its nodes (at 1/60 and at 1/240). A contact margin on the bar of about half the node
     # spacing catches it; the cloth then rests this much above the drawn bar.
