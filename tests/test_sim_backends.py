@@ -49,13 +49,15 @@ def test_each_backend_has_its_own_time_step_and_the_scene_reports_it(make_scene,
         assert scene.limits == BACKENDS[backend].limits
 
 
-def test_mujoco_takes_a_finer_step_in_a_scene_with_a_hanger():
+def test_mujoco_takes_its_hanger_step_in_a_scene_with_a_hanger():
     from clasp_cli.dsl.scene import HangerSpec, SceneSpec
-    from clasp_cli.sim.params import ClothParams
+    from clasp_cli.sim.params import ClothParams, MujocoParams
 
     rule = BACKENDS["mujoco"].dt
-    assert rule(ClothParams(), 0.1, 200, None) == pytest.approx(1 / 60)
-    assert rule(ClothParams(), 0.1, 200, SceneSpec(hanger=HangerSpec())) == pytest.approx(1 / 120)
+    assert rule(ClothParams(), 0.1, 200, None) == pytest.approx(MujocoParams().dt) == pytest.approx(1 / 60)
+    assert rule(ClothParams(), 0.1, 200, SceneSpec(hanger=HangerSpec())) == pytest.approx(
+        MujocoParams().hanger_dt
+    )
 
 
 def test_a_held_patch_follows_its_gripper_within_millimetres(make_scene):
