@@ -319,7 +319,7 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
             # contact points from this observation, targets as the plan meant them (loop/plan_frame.py)
             planned = targets_now(planned_on, observation)
             grounding = Grounding(
-                observation.points, task.scene, flat=estimate.layout(), between_points=planned
+                observation.points, task.scene, flat=estimate.layout(), planned_points=planned
             )
             targets = Grounding(planned, task.scene, flat=estimate.layout())
         try:

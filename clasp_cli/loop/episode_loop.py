@@ -131,7 +131,7 @@ class ClosedLoop:
         )
         if planned_on is not observation:  # the plan is older than this look (plan_frame.py)
             planned = targets_now(planned_on, observation)
-            grounding.between_points = planned
+            grounding.planned_points = planned
             if self._target_grounding is None:
                 self._target_grounding = Grounding(planned, self.task.scene, flat=self.estimate.layout())
         target_grounding, self._target_grounding = self._target_grounding or grounding, None

@@ -35,20 +35,20 @@ class Grounding:
     flat: dict[str, np.ndarray] | None = None
     # Descriptors seen (not covered) in the observation the points come from; None: trust every point.
     trusted: set[str] | None = None
-    # Where `between(...)` points are taken from, when not from `points`: the keypoints as the plan saw
-    # them (clasp_cli/loop/plan_frame.py). A fold since may have moved one end of the segment, and the
-    # same formula over today's keypoints names another place on the garment.
-    between_points: dict[str, np.ndarray] | None = None
+    # Where places derived from keypoints (`between(...)`, `across(...)`) are computed from, when not from
+    # `points`: the keypoints as the plan saw them (clasp_cli/loop/plan_frame.py). A fold since may have
+    # moved one of those keypoints, and the same formula over today's names another place on the garment.
+    planned_points: dict[str, np.ndarray] | None = None
 
     def point(self, arg) -> np.ndarray:
         if isinstance(arg, KeypointArg):
             return self._named(arg.name)
         if isinstance(arg, BetweenArg):
-            source = self.between_points if self.between_points is not None else self.points
+            source = self.planned_points if self.planned_points is not None else self.points
             a, b = self._named(arg.start, source), self._named(arg.end, source)
             return a + (b - a) * arg.fraction
         if isinstance(arg, AcrossArg):
-            source = self.between_points if self.between_points is not None else self.points
+            source = self.planned_points if self.planned_points is not None else self.points
             p = self._named(arg.point, source)
             a, b = self._named(arg.start, source), self._named(arg.end, source)
             return reflect_across(p, a, b)
