@@ -132,27 +132,50 @@ def markdown_table(summ: dict) -> str:
 
 
 def plot(summ: dict, path: Path) -> None:
+    """Table II as grouped bars: ours with 95% intervals beside the paper's, the three groups apart and
+    titled, a 0% result drawn as a mark on the axis (a bar of height 0 would not show), the legend outside."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
-    cells = [c for cells in summ["table_ii"].values() for c in cells]
+    titles = {"unseen_object": "unseen object", "seen_object": "seen object",
+              "unseen_requirement": "unseen requirement"}  # fmt: skip
+    groups = [(g, [c for c in cells]) for g, cells in summ["table_ii"].items() if cells]
+    xs, cells, spans, position = [], [], [], 0.0
+    for _, group in groups:  # a gap of one bar width between groups
+        start = position
+        for cell in group:
+            xs.append(position)
+            cells.append(cell)
+            position += 1.0
+        spans.append((start, position - 1.0))
+        position += 1.0
+    x = np.array(xs)
     names = [label(c["name"]) for c in cells]
     ours = np.array([100 * (c["rate"] or 0.0) for c in cells])
     err = np.array(
         [[100 * ((c["rate"] or 0) - c["ci95"][0]), 100 * (c["ci95"][1] - (c["rate"] or 0))] for c in cells]
     ).T
     paper = np.array([c["paper"] for c in cells])
-    x = np.arange(len(cells))
-    fig, ax = plt.subplots(figsize=(12, 4.5), dpi=110)
-    ax.bar(x - 0.2, ours, 0.4, yerr=err, capsize=2, label="CLASP (this implementation, PyBullet)")
+    backend = (summ.get("config") or {}).get("backend", "pybullet")
+    engine = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}.get(backend, backend)
+    fig, ax = plt.subplots(figsize=(12, 5), dpi=110)
+    ax.bar(x - 0.2, ours, 0.4, yerr=err, capsize=2, label=f"CLASP (this implementation, {engine})")
     ax.bar(x + 0.2, paper, 0.4, label="CLASP paper (SoftGym, different simulator)", alpha=0.6)
+    zero = [i for i, c in enumerate(cells) if c["rate"] == 0.0]
+    if zero:
+        ax.plot(x[zero] - 0.2, np.full(len(zero), 1.0), "v", color="C0", markersize=6, label="0%")
+    for (start, end), (group, _) in zip(spans, groups, strict=True):
+        ax.text((start + end) / 2, 103, titles.get(group, group), ha="center", va="bottom", fontsize=9)
+        if start > 0:
+            ax.axvline(start - 1.0, color="0.7", linewidth=0.8)
     ax.set_xticks(x, names, rotation=60, ha="right", fontsize=8)
     ax.set_ylabel("success rate (%)")
-    ax.set_ylim(0, 105)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.set_ylim(0, 112)
+    ax.set_xlim(x.min() - 0.8, x.max() + 0.8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.set_title(f"Table II analogue ({summ['trials']} trials)")
     fig.tight_layout()
     import io
