@@ -69,3 +69,34 @@ def test_piped_tasks_list_prints_whole_ids():
     result = CliRunner().invoke(cli.app, ["tasks", "list"], terminal_width=80)
     assert result.exit_code == 0
     assert "fold-towel-diagonal-other" in result.output and "fold-trousers-storage" in result.output
+
+
+@pytest.mark.parametrize(
+    "args, choices",
+    [
+        (["run", "--task", "fold-towel", "--keypoints", "foo"], ("oracle", "model")),
+        (["run", "--task", "fold-towel", "--planner", "foo"], ("embedded", "llm")),
+        (["run", "--task", "fold-towel", "--backend", "foo"], ("pybullet", "mujoco")),
+        (["bench", "--keypoints", "foo"], ("oracle", "model")),
+        (["bench", "--planner", "foo"], ("embedded", "llm")),
+        (["bench", "--executor", "foo"], ("local", "ray")),
+        (["bench", "--backend", "foo"], ("pybullet", "mujoco")),
+        (["plan", "fold the towel", "--format", "foo"], ("text", "yaml")),
+        (["plan", "fold the towel", "--planner", "foo"], ("embedded", "llm")),
+        (["plan", "fold the towel", "--constrain", "foo"], ("none", "grammar", "json")),
+        (["fmt", "examples/fold_towel.clasp", "--to", "foo"], ("clasp", "yaml")),
+        (["sim", "render", "--garment", "towel", "--state", "foo"], ("flat", "rotated", "crumpled")),
+        (["sim", "render", "--garment", "sweater"], ("towel", "tshirt", "trousers", "skirt")),
+    ],
+    ids=lambda v: " ".join(v) if isinstance(v, list) else None,
+)
+def test_a_closed_option_rejects_a_bad_value_with_the_usage_code_and_its_choices(
+    args, choices, tmp_path, repo
+):
+    args = [str(repo / a) if a.startswith("examples/") else a for a in args]
+    if args[0] == "sim":
+        args += ["-o", str(tmp_path / "out.png")]
+    result = CliRunner().invoke(cli.app, args)
+    assert result.exit_code == 2, result.output
+    shown = " ".join(result.output.split())
+    assert all(choice in shown for choice in choices), shown

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import BACKEND_HELP, check_backend_option, console, fail
+from clasp_cli.commands._common import BACKEND_HELP, EXIT_USAGE, check_backend_option, console, fail
 from clasp_cli.sim import DEFAULT_BACKEND
 
 sim_app = typer.Typer(
@@ -60,14 +60,14 @@ def render(
 
     backend = check_backend_option(backend)
     if state not in STATES:
-        raise fail(f"unknown state {state!r}", hint=f"use one of {', '.join(STATES)}")
+        raise fail(f"unknown state {state!r}", hint=f"use one of {', '.join(STATES)}", code=EXIT_USAGE)
     if not 32 <= size <= 2048:
-        raise fail(f"--size {size} is out of range", hint="use 32 to 2048 pixels")
+        raise fail(f"--size {size} is out of range", hint="use 32 to 2048 pixels", code=EXIT_USAGE)
     spacing = DEFAULT_SPACING if resolution is None else resolution / 100.0
     try:
         mesh = make_garment(canonical_garment(garment) or garment, variant, resolution=spacing)
-    except GarmentError as exc:
-        raise fail(str(exc)) from None
+    except GarmentError as exc:  # an unknown garment or variant: what was typed is wrong
+        raise fail(str(exc), code=EXIT_USAGE) from None
     camera = Camera.top_down(size=size)
     with ClothScene(None, mesh, state, seed, camera=camera, backend=backend) as scene:
         if not scene.status.ok:
