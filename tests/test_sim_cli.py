@@ -82,9 +82,10 @@ def test_flat_tshirt_keypoints_follow_the_image_convention(tmp_path):
         (["--garment", "towel", "--size", "8"], "--size"),
     ],
 )
-def test_bad_arguments_exit_1_with_a_message_and_no_traceback(tmp_path, args, message):
+def test_bad_arguments_exit_2_with_a_message_and_no_traceback(tmp_path, args, message):
+    """What was typed is wrong: the usage code, as every command answers a bad option value."""
     result = runner.invoke(app, ["sim", "render", *args, "-o", str(tmp_path / "x.png")])
-    assert result.exit_code == 1
+    assert result.exit_code == 2
     assert message in result.output and "Traceback" not in result.output
     assert not (tmp_path / "x.png").exists()
 
