@@ -202,7 +202,7 @@ def test_openai_api_key_is_the_fallback_and_no_key_sends_no_header(monkeypatch):
 
 
 def test_grammar_constraint_is_sent_narrowed_to_visible_descriptors():
-    with FakeLLM([GOOD]) as fake:
+    with FakeLLM([GOOD], dialect="llamacpp") as fake:
         planner(fake, constrain="grammar").plan("fold the towel", keypoints=keypoints_with_hidden("center"))
     grammar = fake.requests[0]["body"]["grammar"]
     assert "root ::=" in grammar and '"\\"top left\\""' in grammar
@@ -227,7 +227,7 @@ def test_json_constraint_sends_a_schema_and_reads_a_json_reply():
 
 def test_reasoning_turn_comes_first_and_is_kept():
     thought = "The left edge must go onto the right edge, with two arms."
-    with FakeLLM([thought, GOOD]) as fake:
+    with FakeLLM([thought, GOOD], dialect="llamacpp") as fake:
         result = planner(fake, reasoning=True, constrain="grammar").plan("fold the towel")
     first, second = (r["body"] for r in fake.requests)
     assert REASONING_REQUEST in first["messages"][-1]["content"] and "grammar" not in first

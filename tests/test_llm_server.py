@@ -7,6 +7,12 @@ the next scripted reply (the last one repeats):
   Slow(seconds, "text")       -> waits, then answers (for client timeouts)
   callable(request) -> reply  -> computed from the request body (one of the above)
 Every request (path, headers, JSON body) is kept in .requests.
+
+FakeLLM(replies, dialect=...) speaks one server's dialect: it answers that server's GET endpoints the
+way the real one does (/v1/models owned_by, Ollama's /api/version, vLLM's /version, llama.cpp's
+/props; kept in .probes) and answers 400 to a chat request carrying another server's constraint fields
+(the real ones mostly ignore them silently, which is what the planner must never rely on). dialect=None
+is a bare OpenAI-compatible server that answers no GET.
 """
 
 from __future__ import annotations
@@ -25,6 +31,43 @@ import pytest
 class Status:
     code: int
     message: str = "error"
+    headers: dict | None = None  # e.g. {"Retry-After": "2"}
+
+
+# Which constraint fields each dialect reads (vllm-legacy: vLLM before 0.10.2, guided_* fields)
+CONSTRAINT_FIELDS = {"grammar", "json_schema", "structured_outputs", "guided_grammar", "guided_json",
+                     "response_format", "format"}  # fmt: skip
+DIALECT_FIELDS = {
+    "llamacpp": {"grammar", "json_schema", "response_format"},
+    "vllm": {"structured_outputs", "response_format"},
+    "vllm-legacy": {"guided_grammar", "guided_json", "response_format"},
+    "ollama": {"response_format"},
+    "openai": {"response_format"},
+}
+
+
+def _older(version: str, than: tuple[int, ...]) -> bool:
+    return tuple(int(p) for p in version.split(".")) < than
+
+
+def dialect_get(dialect: str | None, version: str | None, path: str) -> tuple[int, dict | None]:
+    """What each server answers to the GETs that identify it."""
+    kind = "vllm" if dialect and dialect.startswith("vllm") else dialect
+    models = {
+        "llamacpp": {"owned_by": "llamacpp", "meta": {"n_ctx_train": 4096}},
+        "vllm": {"owned_by": "vllm", "root": "m", "max_model_len": 4096},
+        "ollama": {"owned_by": "library"},
+        "openai": {"owned_by": "system"},
+    }
+    if path == "/v1/models" and kind in models:
+        return 200, {"object": "list", "data": [{"id": "m", "object": "model", "created": 0, **models[kind]}]}
+    if path == "/version" and kind == "vllm":
+        return 200, {"version": version or "0.11.0"}
+    if path == "/api/version" and kind == "ollama":
+        return 200, {"version": version or "0.6.5"}
+    if path == "/props" and kind == "llamacpp":
+        return 200, {"default_generation_settings": {"n_ctx": 4096}, "total_slots": 1}
+    return 404, {"error": {"message": "not found", "code": 404}}
 
 
 @dataclass
@@ -42,9 +85,12 @@ class Trickle:
 
 
 class FakeLLM:
-    def __init__(self, replies):
+    def __init__(self, replies, dialect: str | None = None, version: str | None = None):
         self.replies = list(replies)
+        self.dialect = dialect
+        self.version = version
         self.requests: list[dict] = []
+        self.probes: list[str] = []  # the GET paths asked
         self._lock = threading.Lock()
         self._server: ThreadingHTTPServer | None = None
 
@@ -64,11 +110,30 @@ class FakeLLM:
         fake = self
 
         class Handler(BaseHTTPRequestHandler):
+            def do_GET(self):  # noqa: N802 - http.server's naming
+                with fake._lock:
+                    fake.probes.append(self.path)
+                if fake.dialect is None:
+                    self._send(404, {"error": "not found"})
+                    return
+                self._send(*dialect_get(fake.dialect, fake.version, self.path))
+
             def do_POST(self):  # noqa: N802 - http.server's naming
                 length = int(self.headers.get("content-length", 0))
                 body = json.loads(self.rfile.read(length) or b"{}")
                 request = {"path": self.path, "headers": {k.lower(): v for k, v in self.headers.items()}}
                 request["body"] = body
+                if fake.dialect is not None:
+                    dialect = fake.dialect
+                    if dialect == "vllm" and fake.version and _older(fake.version, (0, 10, 2)):
+                        dialect = "vllm-legacy"
+                    foreign = (set(body) & CONSTRAINT_FIELDS) - DIALECT_FIELDS[dialect]
+                    if foreign:
+                        with fake._lock:
+                            fake.requests.append(request)
+                        message = f"{dialect} does not read {sorted(foreign)}"
+                        self._send(400, {"error": {"message": message, "type": "invalid_request_error"}})
+                        return
                 reply = fake._next(request)
                 if isinstance(reply, Slow):
                     time.sleep(reply.seconds)
@@ -78,7 +143,7 @@ class FakeLLM:
                     return
                 if isinstance(reply, Status):
                     payload = {"error": {"message": reply.message, "type": "error", "code": reply.code}}
-                    self._send(reply.code, payload)
+                    self._send(reply.code, payload, reply.headers)
                     return
                 self._send(
                     200,
@@ -113,10 +178,12 @@ class FakeLLM:
                 except (BrokenPipeError, ConnectionResetError):
                     pass
 
-            def _send(self, code: int, payload: dict) -> None:
+            def _send(self, code: int, payload: dict | None, headers: dict | None = None) -> None:
                 data = json.dumps(payload).encode()
                 try:
                     self.send_response(code)
+                    for name, value in (headers or {}).items():
+                        self.send_header(name, value)
                     self.send_header("content-type", "application/json")
                     self.send_header("content-length", str(len(data)))
                     self.end_headers()

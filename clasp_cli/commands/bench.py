@@ -17,6 +17,18 @@ from clasp_cli.commands._common import (
     require_writable_dir,
     task_library,
 )
+from clasp_cli.commands._llm_options import (
+    BUDGET,
+    CONSTRAIN,
+    LLM_URL,
+    MAX_REPAIRS,
+    MODEL,
+    RETRIES,
+    SERVER,
+    STRICT,
+    TIMEOUT,
+    llm_planner_options,
+)
 from clasp_cli.sim import DEFAULT_BACKEND
 
 
@@ -30,8 +42,15 @@ def bench(
     workers: int = typer.Option(1, "--workers", "-w", min=1, help="Worker processes."),
     keypoints: str = typer.Option("oracle", "--keypoints", help="oracle or model."),
     planner: str = typer.Option("embedded", "--planner", help="embedded or llm."),
-    model: str | None = typer.Option(None, "--model", help="LLM model name (with --planner llm)."),
-    llm_url: str | None = typer.Option(None, "--llm-url", help="OpenAI-compatible server URL."),
+    model: str | None = MODEL,
+    llm_url: str | None = LLM_URL,
+    constrain: str = CONSTRAIN,
+    server: str = SERVER,
+    strict: bool = STRICT,
+    timeout: float = TIMEOUT,
+    retries: int = RETRIES,
+    max_repairs: int = MAX_REPAIRS,
+    budget: float = BUDGET,
     outdir: Path = typer.Option(Path("results"), "-o", "--outdir", help="Output folder."),
     force: bool = typer.Option(
         False, "--force", help="Start afresh in an OUTDIR that holds finished trials (they are deleted)."
@@ -96,7 +115,12 @@ def bench(
         raise fail_dsl(exc) from None
     if not selected:
         raise fail(f"no task matches {tasks!r}", "see `clasp tasks list`", code=EXIT_USAGE)
-    options = {k: v for k, v in {"model": model, "llm_url": llm_url}.items() if v is not None}
+    options = {}
+    if planner == "llm":  # the embedded planner's records keep an empty option set (resume compares it)
+        options = llm_planner_options(
+            llm_url=llm_url, model=model, constrain=constrain, server=server, strict=strict,
+            timeout=timeout, retries=retries, max_repairs=max_repairs, budget=budget,
+        )  # fmt: skip
     config = TrialConfig(
         keypoints=keypoints,
         planner=planner,

@@ -17,6 +17,19 @@ from clasp_cli.commands._common import (
     print_json,
     task_library,
 )
+from clasp_cli.commands._llm_options import (
+    BUDGET,
+    CONSTRAIN,
+    LLM_PANEL,
+    LLM_URL,
+    MAX_REPAIRS,
+    MODEL,
+    RETRIES,
+    SERVER,
+    STRICT,
+    TIMEOUT,
+    llm_planner_options,
+)
 
 
 def plan(
@@ -49,26 +62,18 @@ def plan(
         max=100.0,
         help="embedded: metres the 224 px image spans, for 'leave 5 cm'.",
     ),
-    llm_url: str | None = typer.Option(
-        None, "--llm-url", help="llm: OpenAI-compatible base URL (default: $CLASP_LLM_URL, else Ollama's)."
+    llm_url: str | None = LLM_URL,
+    model: str | None = MODEL,
+    constrain: str = CONSTRAIN,
+    server: str = SERVER,
+    strict: bool = STRICT,
+    max_repairs: int = MAX_REPAIRS,
+    reasoning: bool = typer.Option(
+        False, "--reasoning", help="A chain-of-thought turn first.", rich_help_panel=LLM_PANEL
     ),
-    model: str | None = typer.Option(
-        None, "--model", "-m", help="llm: model name (default: $CLASP_LLM_MODEL)."
-    ),
-    constrain: str = typer.Option(
-        "none", "--constrain", help="llm: none, grammar (GBNF, llama.cpp) or json (JSON schema)."
-    ),
-    max_repairs: int = typer.Option(2, "--max-repairs", help="llm: follow-up turns with the diagnostics."),
-    reasoning: bool = typer.Option(False, "--reasoning", help="llm: a chain-of-thought turn first."),
-    timeout: float = typer.Option(60.0, "--timeout", min=0.1, max=3600.0, help="llm: seconds per request."),
-    retries: int = typer.Option(2, "--retries", help="llm: retries of a failed request, with backoff."),
-    budget: float = typer.Option(
-        300.0,
-        "--llm-budget",
-        min=1.0,
-        max=86400.0,
-        help="llm: seconds for the whole planning, repairs included.",
-    ),
+    timeout: float = TIMEOUT,
+    retries: int = RETRIES,
+    budget: float = BUDGET,
 ) -> None:
     """Plan an instruction: print a plan that passes `clasp validate`, or fail with exit code 1.
 
@@ -91,7 +96,9 @@ def plan(
 
       clasp plan "hang the skirt on the hanger" --json
 
-      clasp plan "fold the towel from top to bottom" --planner llm --model qwen2.5:7b --constrain grammar
+      clasp plan "fold the towel from top to bottom" --planner llm --model qwen2.5:7b --constrain json
+
+      clasp plan "fold the towel in thirds" -p llm --llm-url http://localhost:8080/v1 --constrain grammar
     """
     from clasp_cli.dsl.plan_text import plan_to_text
     from clasp_cli.dsl.plan_yaml import plan_to_yaml
@@ -102,8 +109,10 @@ def plan(
         raise fail(f"--planner must be one of {', '.join(PLANNERS)}, not {planner!r}", code=EXIT_USAGE)
     if output_format not in ("text", "yaml"):
         raise fail(f"--format must be text or yaml, not {output_format!r}", code=EXIT_USAGE)
-    if constrain not in ("none", "grammar", "json"):
-        raise fail(f"--constrain must be none, grammar or json, not {constrain!r}", code=EXIT_USAGE)
+    llm_options = llm_planner_options(
+        llm_url=llm_url, model=model, constrain=constrain, server=server, strict=strict, timeout=timeout,
+        retries=retries, max_repairs=max_repairs, budget=budget,
+    )  # fmt: skip
     canonical = None
     if garment is not None:
         canonical = canonical_garment(garment)
@@ -126,16 +135,7 @@ def plan(
     options = (
         {"embed": embed, "camera_width_m": camera_width}
         if planner == "embedded"
-        else {
-            "url": llm_url,
-            "model": model,
-            "constrain": constrain,
-            "max_repairs": max_repairs,
-            "reasoning": reasoning,
-            "timeout_s": timeout,
-            "retries": retries,
-            "budget_s": budget,
-        }
+        else {**llm_options, "reasoning": reasoning}
     )
     try:
         chosen = make_planner(planner, **options)
@@ -175,6 +175,8 @@ def plan(
         sys.stdout.write(yaml_text if output_format == "yaml" else text)
         for note in result.record.notes:
             err_console.print(f"[yellow]note:[/] {note}")
+        for warning in result.record.warnings:
+            err_console.print(f"[yellow]warning:[/] {warning}")
         if output is not None:
             err_console.print(f"[green]wrote[/] {output}; run it with `clasp run --plan {output}`")
 

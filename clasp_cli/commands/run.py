@@ -24,6 +24,18 @@ from clasp_cli.commands._common import (
     require_writable_dir,
     task_library,
 )
+from clasp_cli.commands._llm_options import (
+    BUDGET,
+    CONSTRAIN,
+    LLM_URL,
+    MAX_REPAIRS,
+    MODEL,
+    RETRIES,
+    SERVER,
+    STRICT,
+    TIMEOUT,
+    llm_planner_options,
+)
 from clasp_cli.sim import DEFAULT_BACKEND
 
 
@@ -69,10 +81,15 @@ def run(
         help="model (the keypoint detector, default) or oracle (simulator ground truth).",
     ),
     planner: str = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
-    llm_url: str | None = typer.Option(
-        None, "--llm-url", help="OpenAI-compatible server (default: $CLASP_LLM_URL)."
-    ),
-    model: str | None = typer.Option(None, "--model", help="LLM model name."),
+    llm_url: str | None = LLM_URL,
+    model: str | None = MODEL,
+    constrain: str = CONSTRAIN,
+    server: str = SERVER,
+    strict: bool = STRICT,
+    timeout: float = TIMEOUT,
+    retries: int = RETRIES,
+    max_repairs: int = MAX_REPAIRS,
+    budget: float = BUDGET,
     outdir: Path = typer.Option(
         Path("runs/latest"), "-o", "--outdir", help="Where to write the episode's files."
     ),
@@ -149,7 +166,12 @@ def run(
 
     from clasp_cli.episode import EpisodeSpec, run_episode
 
-    options = {k: v for k, v in {"llm_url": llm_url, "model": model}.items() if v is not None}
+    options = {}
+    if planner == "llm":
+        options = llm_planner_options(
+            llm_url=llm_url, model=model, constrain=constrain, server=server, strict=strict,
+            timeout=timeout, retries=retries, max_repairs=max_repairs, budget=budget,
+        )  # fmt: skip
     spec = EpisodeSpec(
         task=loaded,
         instruction=instruction,

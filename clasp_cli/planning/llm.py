@@ -3,8 +3,9 @@
 It talks through the official `openai` client. The prompt is built from data (prompt.py); the reply is
 parsed into the plan language and checked against the keypoints and scene; the diagnostics of a reply
 that fails go back to the model (up to max_repairs times); a plan that still fails raises PlanningError
-and is never executed. Output can be constrained by the plan grammar (GBNF, llama.cpp's `grammar` field)
-or by a JSON schema (response_format json_schema), both narrowed to the visible descriptors.
+and is never executed. Output can be constrained by the plan grammar (GBNF) or by a JSON schema, both
+narrowed to the visible descriptors, and sent in the fields of the server at hand (servers.py: llama.cpp,
+vLLM, Ollama, OpenAI; `server="auto"` asks the server which it is).
 
 The API key is read from CLASP_LLM_API_KEY or OPENAI_API_KEY only, sent as a bearer token, and never
 printed, logged or stored in a record (errors are scrubbed of it too).
@@ -39,6 +40,15 @@ from clasp_cli.planning.prompt import (
 )
 from clasp_cli.planning.reply import parse_reply
 from clasp_cli.planning.resolve import resolve_task
+from clasp_cli.planning.servers import (
+    SERVERS,
+    Constraint,
+    ServerInfo,
+    build_constraint,
+    detect_server,
+    http_getter,
+    vllm_version,
+)
 
 DEFAULT_URL = "http://localhost:11434/v1"  # Ollama's OpenAI-compatible endpoint
 KEY_VARIABLES = ("CLASP_LLM_API_KEY", "OPENAI_API_KEY")
@@ -47,6 +57,7 @@ CANNOT = "CANNOT"  # the model's way to refuse (see the system prompt)
 # A plan is a few hundred characters; a 5 MB reply of 180,000 steps was parsed whole before this cap
 MAX_REPLY_CHARS = 32_000
 _RETRY_STATUS = {408, 409, 429}
+PROBE_TIMEOUT_S = 5.0  # each GET that asks a server what it is (--server auto)
 
 
 def api_key_from_env() -> str | None:
@@ -92,6 +103,8 @@ class LLMPlanner:
         url: str | None = None,
         model: str | None = None,
         constrain: Constrain = "none",
+        server: str = "auto",
+        strict: bool = False,
         max_repairs: int = 2,
         reasoning: bool = False,
         timeout_s: float = 60.0,
@@ -105,11 +118,16 @@ class LLMPlanner:
     ):
         if constrain not in ("none", "grammar", "json"):
             raise ValueError(f"constrain must be none, grammar or json, not {constrain!r}")
+        if server not in SERVERS:
+            raise ValueError(f"server must be one of {', '.join(SERVERS)}, not {server!r}")
         if max_repairs < 0 or retries < 0 or timeout_s <= 0 or not budget_s > 0:
             raise ValueError("max_repairs and retries must be >= 0, timeout_s and budget_s > 0")
         self.url = url or os.environ.get("CLASP_LLM_URL") or DEFAULT_URL
         self.model = model or os.environ.get("CLASP_LLM_MODEL")
         self.constrain: Constrain = constrain
+        self.server = server  # auto | llamacpp | vllm | ollama | openai
+        self.strict = strict  # a constraint the server cannot take is an error, not a warning
+        self._server_info: ServerInfo | None = None
         self.max_repairs = max_repairs
         self.reasoning = reasoning
         self.timeout_s = timeout_s
@@ -126,7 +144,10 @@ class LLMPlanner:
         self._client = None
 
     def __repr__(self) -> str:
-        return f"LLMPlanner(url={self.url!r}, model={self.model!r}, constrain={self.constrain!r})"
+        return (
+            f"LLMPlanner(url={self.url!r}, model={self.model!r}, constrain={self.constrain!r}, "
+            f"server={self.server!r})"
+        )
 
     # --- transport ---------------------------------------------------------------------------------
     def _openai(self):
@@ -140,10 +161,52 @@ class LLMPlanner:
             )
         return self._client
 
+    def server_info(self) -> ServerInfo:
+        """Which server this is (asked once, only when a constraint needs to know)."""
+        if self._server_info is None:
+            headers = {"Authorization": f"Bearer {self._api_key}"} if self._api_key else {}
+            timeout = min(PROBE_TIMEOUT_S, self.timeout_s)
+            plain = http_getter(headers, timeout)
+
+            def get(url: str):
+                try:  # bounded in wall time like every request (a trickling server cannot hold it)
+                    return _within(timeout, lambda: plain(url))
+                except TimeoutError:
+                    return None, None
+
+            if self.server == "auto":
+                self._server_info = detect_server(self.url, get)
+            elif self.server == "vllm":
+                self._server_info = vllm_version(self.url, get)
+            else:
+                self._server_info = ServerInfo(self.server)  # type: ignore[arg-type]
+        return self._server_info
+
+    def _constraint(self, ctx: PromptContext, record: PlanRecord) -> Constraint:
+        if self.constrain == "none":
+            return Constraint("none", "none")
+        info = self.server_info()
+        constraint = build_constraint(
+            info,
+            self.constrain,
+            lambda: plan_gbnf(ctx.garment, ctx.descriptors, tuple(ctx.library.names()), _receptacles(ctx)),
+            lambda: plan_json_schema(ctx.garment, ctx.descriptors, ctx.library),
+        )
+        record.settings["server"] = info.to_dict()
+        record.settings["constraint"] = constraint.to_dict()
+        if constraint.warning:
+            if self.strict:
+                raise PlanningError(
+                    f"{constraint.warning.split(';')[0]} (the server is {info.kind}, {info.detected_by})",
+                    "drop --strict to plan unconstrained, pick another --constrain, or set --server",
+                )
+            record.warnings.append(constraint.warning)
+        return constraint
+
     def _scrub(self, text: str) -> str:
         return text.replace(self._api_key, "***") if self._api_key else text
 
-    def _complete(self, messages: list[dict], attempt: Attempt, constrained: bool, ctx: PromptContext) -> str:
+    def _complete(self, messages: list[dict], attempt: Attempt, constraint: Constraint | None) -> str:
         import openai
 
         kwargs: dict[str, Any] = {
@@ -156,15 +219,10 @@ class LLMPlanner:
             kwargs["seed"] = self.seed
         if not self._api_key:
             kwargs["extra_headers"] = {"Authorization": openai.Omit()}
-        if constrained and self.constrain == "grammar":
-            grammar = plan_gbnf(ctx.garment, ctx.descriptors, tuple(ctx.library.names()), _receptacles(ctx))
-            kwargs["extra_body"] = {"grammar": grammar}
-        elif constrained and self.constrain == "json":
-            schema = plan_json_schema(ctx.garment, ctx.descriptors, ctx.library)
-            kwargs["response_format"] = {
-                "type": "json_schema",
-                "json_schema": {"name": "clasp_plan", "schema": schema},
-            }
+        if constraint is not None and constraint.fields:
+            kwargs["extra_body"] = constraint.fields
+        if constraint is not None and constraint.response_format:
+            kwargs["response_format"] = constraint.response_format
         last_error = "no attempt made"
         for index in range(self.retries + 1):
             started = time.perf_counter()
@@ -186,12 +244,25 @@ class LLMPlanner:
             except openai.APIStatusError as exc:
                 status = exc.status_code
                 last_error = f"HTTP {status}: {self._scrub(_status_message(exc))}"
-                attempt.http.append({"status": status, "error": last_error, "latency_s": _since(started)})
+                entry = {"status": status, "error": last_error, "latency_s": _since(started)}
+                attempt.http.append(entry)
                 if status not in _RETRY_STATUS and status < 500:
                     raise PlanningError(
                         f"the LLM server at {self.url} refused the request: {last_error}",
                         _status_hint(status, self.model),
                     ) from None
+                asked = retry_after_s(getattr(getattr(exc, "response", None), "headers", None))
+                if asked is not None and index < self.retries:
+                    entry["retry_after_s"] = asked
+                    left = self._deadline - time.perf_counter()
+                    if asked > left:
+                        raise PlanningError(
+                            f"the LLM server at {self.url} asks to retry after {asked:g} s ({last_error}); "
+                            f"{max(left, 0):.0f} s of the planning budget are left",
+                            "raise --llm-budget, or try again later",
+                        ) from None
+                    self._sleep(max(asked, self.backoff_s * (2**index)))
+                    continue
             except ValueError as exc:  # the body is not JSON (a truncated or non-JSON reply)
                 last_error = f"the reply is not JSON ({self._scrub(str(exc))[:200]})"
                 attempt.http.append({"status": 200, "error": last_error, "latency_s": _since(started)})
@@ -226,6 +297,8 @@ class LLMPlanner:
             "url": self.url,
             "model": self.model,
             "constrain": self.constrain,
+            "server_requested": self.server,
+            "strict": self.strict,
             "max_repairs": self.max_repairs,
             "reasoning": self.reasoning,
             "timeout_s": self.timeout_s,
@@ -290,6 +363,7 @@ class LLMPlanner:
         ctx = PromptContext(
             garment, descriptors, scene.receptacles() if scene else (), primitives, examples, form, progress
         )
+        constraint = self._constraint(ctx, record)
         messages = build_messages(instruction, ctx)
         record.messages = messages
         record.retrieved = [{"task": t.task.id} for t in examples]
@@ -300,7 +374,7 @@ class LLMPlanner:
             attempt = Attempt(kind="reasoning")
             record.attempts.append(attempt)
             t0 = time.perf_counter()
-            thought = self._complete(messages, attempt, False, ctx)
+            thought = self._complete(messages, attempt, None)
             attempt.reply, attempt.latency_s = thought, _since(t0)
             record.reasoning = thought
             messages += [
@@ -313,7 +387,7 @@ class LLMPlanner:
             attempt = Attempt(kind="plan" if turn == 0 else "repair")
             record.attempts.append(attempt)
             t0 = time.perf_counter()
-            reply = self._complete(messages, attempt, True, ctx)
+            reply = self._complete(messages, attempt, constraint)
             attempt.reply, attempt.latency_s = reply, _since(t0)
             messages.append({"role": "assistant", "content": reply})
             if reply.strip().upper().startswith(CANNOT):
@@ -357,6 +431,34 @@ class LLMPlanner:
             ]
         ctx = CheckContext(library=check.library, scene=check.scene, keypoints=check.keypoints, source=source)
         return plan, check_plan(plan, ctx)
+
+
+def retry_after_s(headers: Any) -> float | None:
+    """Seconds a Retry-After header asks for (delta-seconds or an HTTP date), None when absent or bad."""
+    if headers is None:
+        return None
+    value = headers.get("retry-after")
+    if not value:
+        return None
+    value = str(value).strip()
+    try:
+        seconds = float(value)
+    except ValueError:
+        from email.utils import parsedate_to_datetime
+
+        try:
+            when = parsedate_to_datetime(value)
+        except (TypeError, ValueError):
+            return None
+        if when is None:
+            return None
+        import datetime as dt
+
+        now = dt.datetime.now(when.tzinfo or dt.UTC)
+        seconds = (when - now).total_seconds()
+    if seconds != seconds:  # NaN
+        return None
+    return max(0.0, min(seconds, 86400.0))
 
 
 def _receptacles(ctx: PromptContext) -> tuple[str, ...]:
