@@ -3,7 +3,8 @@
 A case passes validation when the planner returns a plan that checks; it matches when the plan has the
 expected steps, in order, modulo arm order (the points of a two-point grasp and its moveto may be listed
 either way round, together) and modulo how a between(...) is written (between(a, b, t) is
-between(b, a, 1 - t)), with fractions compared to 0.01. A refusal case passes when the planner refuses.
+between(b, a, 1 - t)), with fractions compared to 0.01. A refusal case passes when the planner refuses (and, where the case says `refusal_mentions`, its message
+names that word: the action, garment or requirement it cannot honour).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class Case:
     expected: Plan | None  # None: the planner must refuse
     garment: str | None = None  # of the expected plan; the planner reads the garment from the instruction
     hidden: list[str] = field(default_factory=list)
+    refusal_mentions: str | None = None  # a refusal must name this (what it cannot do, the garment...)
 
     def keypoints(self) -> KeypointSet | None:
         """A nominal detection in a 224 px image with the hidden keypoints covered, if any are hidden."""
@@ -62,6 +64,7 @@ def load_cases(path: str | Path) -> list[Case]:
                 expected=expected,
                 garment=item.get("garment"),
                 hidden=list(item.get("hidden") or []),
+                refusal_mentions=item.get("refusal_mentions"),
             )
         )
     return cases
@@ -115,7 +118,9 @@ def run_case(planner: Planner, case: Case) -> Outcome:
         result = planner.plan(case.instruction, keypoints=case.keypoints())
     except PlanningError as exc:
         refused = case.expected is None
-        return Outcome(case, refused, refused, None, exc.message)
+        said = f"{exc.message} {exc.hint or ''}".lower()
+        named = case.refusal_mentions is None or case.refusal_mentions.lower() in said
+        return Outcome(case, refused, refused and named, None, exc.message)
     except DslError as exc:  # a planner bug, not a refusal: count it as a failure
         return Outcome(case, False, False, None, str(exc))
     if case.expected is None:
