@@ -55,6 +55,12 @@ def plan(
     embed: bool = typer.Option(
         False, "--embed", help="embedded: retrieve with sentence embeddings (needs the \\[embed] extra)."
     ),
+    lenient: bool = typer.Option(
+        False,
+        "--lenient",
+        help="embedded: plan even when the rules do not read some words (a warning names them) "
+        "instead of refusing.",
+    ),
     camera_width: float = typer.Option(
         0.9,
         "--camera-width",
@@ -133,7 +139,7 @@ def plan(
         if not available():
             raise fail("--embed needs the optional extra", "pip install 'clasp[embed]'", code=EXIT_USAGE)
     options = (
-        {"embed": embed, "camera_width_m": camera_width}
+        {"embed": embed, "camera_width_m": camera_width, "lenient": lenient}
         if planner == "embedded"
         else {**llm_options, "reasoning": reasoning}
     )

@@ -81,6 +81,11 @@ def run(
         help="model (the keypoint detector, default) or oracle (simulator ground truth).",
     ),
     planner: str = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
+    lenient: bool = typer.Option(
+        False,
+        "--lenient",
+        help="embedded: plan even when some words are not read (warned) instead of refusing.",
+    ),
     llm_url: str | None = LLM_URL,
     model: str | None = MODEL,
     constrain: str = CONSTRAIN,
@@ -166,7 +171,7 @@ def run(
 
     from clasp_cli.episode import EpisodeSpec, run_episode
 
-    options = {}
+    options: dict = {"lenient": True} if lenient and planner == "embedded" else {}
     if planner == "llm":
         options = llm_planner_options(
             llm_url=llm_url, model=model, constrain=constrain, server=server, strict=strict,

@@ -33,11 +33,19 @@ CATEGORIES: tuple[str, ...] = tuple(DESCRIPTORS)
 # Input spellings people (and LLMs) use for categories; keys are normalised (see _normalise).
 GARMENT_ALIASES: dict[str, str] = {
     "towel": "towel", "towels": "towel", "cloth": "towel", "napkin": "towel", "rag": "towel",
+    "washcloth": "towel", "wash cloth": "towel", "dishcloth": "towel", "dish cloth": "towel",
+    "dish towel": "towel", "tea towel": "towel", "hand towel": "towel", "bath towel": "towel",
+    "face cloth": "towel", "facecloth": "towel", "kitchen towel": "towel", "serviette": "towel",
+    "flannel": "towel", "duster": "towel",
     "tshirt": "tshirt", "t shirt": "tshirt", "tee": "tshirt", "tee shirt": "tshirt", "shirt": "tshirt",
-    "t shirts": "tshirt", "tshirts": "tshirt",
+    "t shirts": "tshirt", "tshirts": "tshirt", "tees": "tshirt", "polo": "tshirt", "polo shirt": "tshirt",
+    "undershirt": "tshirt", "jersey": "tshirt",
     "trousers": "trousers", "trouser": "trousers", "pants": "trousers", "pant": "trousers",
-    "jeans": "trousers", "slacks": "trousers", "shorts": "trousers",
-    "skirt": "skirt", "skirts": "skirt",
+    "jeans": "trousers", "slacks": "trousers", "chinos": "trousers", "sweatpants": "trousers",
+    "joggers": "trousers", "khakis": "trousers", "denims": "trousers", "pair of pants": "trousers",
+    "pair of trousers": "trousers", "pair of jeans": "trousers",
+    "skirt": "skirt", "skirts": "skirt", "miniskirt": "skirt", "mini skirt": "skirt", "maxi skirt": "skirt",
+    "midi skirt": "skirt", "pencil skirt": "skirt",
 }  # fmt: skip
 
 # Descriptor synonyms per category (normalised spelling -> canonical descriptor).

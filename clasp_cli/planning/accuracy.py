@@ -3,8 +3,9 @@
 A case passes validation when the planner returns a plan that checks; it matches when the plan has the
 expected steps, in order, modulo arm order (the points of a two-point grasp and its moveto may be listed
 either way round, together) and modulo how a between(...) is written (between(a, b, t) is
-between(b, a, 1 - t)), with fractions compared to 0.01. A refusal case passes when the planner refuses (and, where the case says `refusal_mentions`, its message
-names that word: the action, garment or requirement it cannot honour).
+between(b, a, 1 - t)), with fractions compared to 0.01. A refusal case passes when the planner refuses
+(and, where the case says `refusal_mentions`, its message names that word: the action, garment or
+requirement it cannot honour).
 """
 
 from __future__ import annotations

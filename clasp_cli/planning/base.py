@@ -43,9 +43,7 @@ class PlanRecord:
     messages: list[dict[str, Any]] = field(default_factory=list)  # the LLM conversation, in order
     reasoning: str | None = None
     notes: list[str] = field(default_factory=list)  # substitutions, approximations
-    warnings: list[str] = field(
-        default_factory=list
-    )  # asked for and not done (e.g. a constraint)
+    warnings: list[str] = field(default_factory=list)  # asked for and not done (e.g. a constraint)
     settings: dict[str, Any] = field(default_factory=dict)  # model, url, constrain (never the key)
     ok: bool = False
     error: str | None = None

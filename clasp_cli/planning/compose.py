@@ -202,7 +202,44 @@ class Composer:
                 "no visible keypoint lies on the edge that this fold must move",
                 "visible keypoints: " + ", ".join(self.layout.usable),
             )
-        return self._fold_steps(line, contacts, mirror=op.motion[0] != 0 and op.motion[1] != 0)
+        diagonal = op.motion[0] != 0 and op.motion[1] != 0
+        if len(contacts) == 2 and not diagonal:
+            contacts = self._clamped(contacts, line)
+        return self._fold_steps(line, contacts, mirror=diagonal)
+
+    def _clamped(self, contacts: list[Vertex], line: FoldLine) -> list[Vertex]:
+        """Contacts slid inward along the moving edge until their mirror image lies on the garment.
+
+        A partial fold of a garment that narrows past the fold line (a skirt's wide hem folded up a third
+        toward its narrow waist) would lay the corners beside the garment, where no keypoint can name
+        them. Holding the edge a little in from each corner lays them on the outline instead: the same
+        fold line, the flap's corners tucked in (a note says how far).
+        """
+        out, moved_cm = [], []
+        for own, other in (contacts, contacts[::-1]):
+            landing = line.reflect(own.point)
+            if self.flat.covers(landing, self.tolerance) or ground(landing, self.layout, beyond=True):
+                out.append(own)  # on the garment, or close enough to a keypoint to be named by it
+                continue
+            step = 0.0
+            for step in np.linspace(0.0, 0.45, 46)[1:]:
+                point = own.point + step * (other.point - own.point)
+                if self.flat.covers(line.reflect(point), self.tolerance):
+                    break
+            else:
+                out.append(own)  # nothing inside reaches the outline: named (or refused) as before
+                continue
+            moved_cm.append(
+                float(np.linalg.norm(step * (other.point - own.point))) * self.layout.metres_per_unit * 100
+            )
+            out.append(Vertex(point))
+        if moved_cm:
+            self.notes.append(
+                "the fold would lay the edge's ends beside the narrower garment: held "
+                + " and ".join(f"{m:.1f} cm" for m in moved_cm)
+                + " in from them, so they land on the outline"
+            )
+        return out
 
     def _landing(self, target: Target, low: float, high: float, flat_low: float, flat_high: float) -> float:
         per_metre = 1.0 / self.layout.metres_per_unit

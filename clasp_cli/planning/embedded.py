@@ -45,9 +45,11 @@ class EmbeddedPlanner:
         self,
         similarity: TextSimilarity | None = None,
         camera_width_m: float = 0.9,
+        lenient: bool = False,
     ):
         self.similarity = similarity or LexicalSimilarity()
         self.camera_width_m = camera_width_m
+        self.lenient = lenient  # words no rule reads are a warning, not a refusal
 
     def plan(
         self,
@@ -60,7 +62,11 @@ class EmbeddedPlanner:
         started = time.perf_counter()
         library = task_library or default_tasks()
         record = PlanRecord(planner=self.name, instruction=instruction)
-        record.settings = {"similarity": self.similarity.name, "camera_width_m": self.camera_width_m}
+        record.settings = {
+            "similarity": self.similarity.name,
+            "camera_width_m": self.camera_width_m,
+            "lenient": self.lenient,
+        }
         try:
             result = self._plan(instruction, garment, keypoints, library, scene, record)
         except PlanningError as exc:
@@ -132,12 +138,24 @@ class EmbeddedPlanner:
         intent = parse_instruction(instruction, garment or (keypoints.garment if keypoints else None))
         record.intent = intent.to_dict()
         record.garment = intent.garment
+        record.notes += [f"read {typed!r} as {known!r}" for typed, known in intent.corrections]
         if intent.problems:
             raise PlanningError(f"cannot plan {instruction!r}: {intent.problems[0]}", _HINT)
         if intent.garment is None:
             raise PlanningError(
-                f"which garment? {instruction!r} names none", "name it, or pass --garment / --keypoints"
+                f"which garment? {instruction!r} names none{did_you_mean(intent.unread, 'garment')}",
+                "name it (towel, tshirt, trousers, skirt), or pass --garment / --keypoints",
             )
+        if intent.unread:
+            words = ", ".join(repr(w) for w in intent.unread)
+            message = f"the planner does not read {words} in {instruction!r}"
+            if not self.lenient:
+                raise PlanningError(
+                    f"cannot plan {instruction!r}: it does not read {words}{did_you_mean(intent.unread)}",
+                    "rephrase without it (docs/planning.md lists the wording the rules read), "
+                    "or pass --lenient to plan ignoring it",
+                )
+            record.warnings.append(f"{message}: planned ignoring it (--lenient)")
         if keypoints is not None and keypoints.garment != intent.garment:
             raise PlanningError(
                 f"the instruction speaks of a {intent.garment} but the keypoints are of a {keypoints.garment}"
@@ -192,7 +210,8 @@ class EmbeddedPlanner:
         if best is None or best.score < self.similarity.threshold:
             score = f" (closest: {best.phrasing!r}, similarity {best.score:.2f})" if best else ""
             raise PlanningError(
-                f"cannot tell what {intent.instruction!r} asks for{score}",
+                f"cannot tell what {intent.instruction!r} asks for{score}"
+                + did_you_mean(intent.unread, "verb"),
                 "say fold, flatten, hang or place; e.g. 'fold the towel in half from left to right'",
             )
         record.notes.append(
@@ -201,13 +220,14 @@ class EmbeddedPlanner:
         )
         family = best.loaded.task.family
         clauses = [
-            c if c.family else Clause(c.text, family, c.verb, c.receptacle, c.fold) for c in intent.clauses
+            c if c.family else Clause(c.text, family, c.verb, c.receptacle, c.fold, c.hold)
+            for c in intent.clauses
         ] or [Clause(intent.text, family)]
         if family == "fold":
             clauses = [
                 c
                 if c.fold
-                else Clause(c.text, c.family, c.verb, c.receptacle, _fold_of(c.text, intent.garment))
+                else Clause(c.text, c.family, c.verb, c.receptacle, _fold_of(c.text, intent.garment), c.hold)
                 for c in clauses
             ]
         return Intent(intent.instruction, intent.text, intent.garment, clauses, intent.problems)
@@ -221,8 +241,16 @@ class EmbeddedPlanner:
         layout: Layout,
         sequence: bool,
     ) -> tuple[list[Step], Motion | None]:
+        if clause.hold and clause.family not in ("hang", "place"):
+            held = " and ".join(clause.hold)
+            raise CompositionError(
+                f"cannot choose where to hold the garment to {clause.family} it (asked: {held})",
+                "a fold holds the edge its direction moves and flattening the corners it lays out; "
+                "say the direction instead ('fold it from the collar down')",
+            )
         if clause.family != "fold":
-            return composer.transfer(example.loaded.example), previous
+            steps = composer.transfer(example.loaded.example)
+            return (_held_by(steps, clause.hold, layout) if clause.hold else steps), previous
         spec = clause.fold
         assert spec is not None  # fold clauses always carry a FoldSpec
         if spec.kind == "corner":
@@ -242,6 +270,44 @@ class EmbeddedPlanner:
             steps += composer.fold(op)
             previous = op.motion
         return steps, previous
+
+
+def _held_by(steps: list[Step], hold: tuple[str, ...], layout: Layout) -> list[Step]:
+    """The example's hang/place steps holding the garment by the named keypoints instead."""
+    from clasp_cli.dsl.models import KeypointArg
+
+    hidden = [name for name in hold if name not in layout.usable]
+    if hidden:
+        raise CompositionError(
+            f"cannot hold the garment by {' and '.join(hold)}: {', '.join(hidden)} is not visible",
+            "hold it by a visible part, or let the planner choose",
+        )
+    out: list[Step] = []
+    for step in steps:
+        if step.primitive == "grasp":
+            step = step.model_copy(update={"args": [KeypointArg(name=n) for n in hold]})
+        out.append(step)
+    return out
+
+
+def did_you_mean(words: list[str], kind: str = "any") -> str:
+    """' (did you mean "towel"?)' for unread words close to a garment or verb word, else ''."""
+    import difflib
+
+    from clasp_cli.garments.ontology import GARMENT_ALIASES
+    from clasp_cli.planning import lexicon as lx
+
+    pools = {
+        "garment": list(GARMENT_ALIASES),
+        "verb": [v for verbs in lx.FAMILY_VERBS.values() for v in verbs if " " not in v],
+    }
+    pool = pools.get(kind) or pools["garment"] + pools["verb"]
+    guesses = []
+    for word in words:
+        close = difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+        if close:
+            guesses.append(f"{close[0]!r} for {word!r}")
+    return f" (did you mean {', '.join(guesses)}?)" if guesses else ""
 
 
 def _fold_of(text: str, garment: str | None) -> FoldSpec:

@@ -68,10 +68,13 @@ class Clause:
     verb: str | None = None
     receptacle: str | None = None
     fold: FoldSpec | None = None
+    hold: tuple[str, ...] = ()  # "by the shoulders": the keypoints to hold the garment by
 
     def signature(self) -> tuple:
-        return (self.family, self.receptacle if self.family in ("hang", "place") else None) + (
-            self.fold.signature() if self.fold else ()
+        return (
+            (self.family, self.receptacle if self.family in ("hang", "place") else None)
+            + (self.fold.signature() if self.fold else ())
+            + ((("hold",) + self.hold) if self.hold else ())
         )
 
 
@@ -82,6 +85,8 @@ class Intent:
     garment: str | None
     clauses: list[Clause]
     problems: list[str] = field(default_factory=list)  # why it cannot be planned, if it cannot
+    corrections: list[tuple[str, str]] = field(default_factory=list)  # spelling: (typed, read as)
+    unread: list[str] = field(default_factory=list)  # words no rule reads (the planner reports them)
 
     @property
     def family(self) -> str | None:
@@ -113,10 +118,12 @@ class Intent:
             "family": self.family,
             "clauses": [
                 {"text": c.text, "family": c.family, "verb": c.verb, "receptacle": c.receptacle,
-                 "fold": fold(c.fold)}
+                 "fold": fold(c.fold), "hold": list(c.hold)}
                 for c in self.clauses
             ],
             "problems": list(self.problems),
+            "corrections": [list(c) for c in self.corrections],
+            "unread": list(self.unread),
         }  # fmt: skip
 
 
@@ -217,7 +224,8 @@ _NOUN = _alternation(lx.PART_NOUNS)
 # "onto", "over to", and the same after an adverb ("up over the upper half", "back to the left").
 _TO = (
     r"(?:(?:up|down|back|across|over|all the way) )?"
-    r"(?:over to|across to|on top of|to meet|up to|down to|onto|on to|over|towards|toward|to|into|across)"
+    r"(?:over to|across to|on top of|to meet|up to|down to|onto|on to|in to|over|towards|toward|to|into"
+    r"|across)"
 )
 _ADVERBS = "upwards|upward|up|downwards|downward|down|over|across|in"
 _CENTER = (
@@ -434,8 +442,15 @@ def _reach_target(fraction: float, problems: list[str]) -> Target | None:
 
 # --- the whole instruction --------------------------------------------------------------------------
 def parse_instruction(instruction: str, garment: str | None = None) -> Intent:
-    """Read an instruction. `garment` (canonical) is used when the text names none ("fold it")."""
-    text = normalise(instruction)
+    """Read an instruction. `garment` (canonical) is used when the text names none ("fold it").
+
+    Spelling slips are corrected first (wording.py: "towle" -> "towel", in `corrections`); the words no
+    rule reads are listed in `unread` for the planner to refuse or warn about.
+    """
+    from clasp_cli.planning.wording import read_words
+
+    reading = read_words(normalise(instruction))
+    text = reading.text
     problems: list[str] = []
     named = _garments(text)
     if len(named) > 1:
@@ -451,10 +466,21 @@ def parse_instruction(instruction: str, garment: str | None = None) -> Intent:
             if _find(word, text):
                 resolved = implied
                 break
+    if resolved is not None:
+        problems += _missing_parts(text, resolved)
     clauses: list[Clause] = []
     previous: str | None = None
+    hold: tuple[str, ...] = ()  # from a handling clause ("hold the shirt by the collar and ...")
     for piece in _split_clauses(text):
+        held = _hold(piece, resolved, problems)
+        if _find(_FLATTEN_CUE, piece):  # "get the wrinkles out": flattening, whatever the verb
+            clauses.append(Clause(piece, "flatten", "get the wrinkles out", None, None, held or hold))
+            previous, hold = "flatten", ()
+            continue
         verb, family, unsupported = _verb(piece)
+        if verb is None and _find(_HANDLING_ONLY, piece):
+            hold = held or hold  # "take the towel": not a task; "hold it by the collar": where to hold
+            continue
         if unsupported:
             problems.append(
                 f"cannot {verb}: the planner folds, flattens, hangs and places garments "
@@ -485,6 +511,50 @@ def parse_instruction(instruction: str, garment: str | None = None) -> Intent:
         if family == "hang" and receptacle is None:
             receptacle = "hanger"
         fold = fold_spec(core, resolved, problems) if family == "fold" else None
-        clauses.append(Clause(piece, family, verb, receptacle, fold))
-        previous = family or previous
-    return Intent(instruction, text, resolved, clauses, problems)
+        clauses.append(Clause(piece, family, verb, receptacle, fold, held or hold))
+        previous, hold = family or previous, ()
+    if hold:  # "hold the towel by its corners" and nothing else: no task to hold it for
+        problems.append("the instruction says how to hold the garment but not what to do with it")
+    return Intent(instruction, text, resolved, clauses, problems, reading.corrections, reading.unread)
+
+
+# --- everyday wording: flattening without a verb, handling clauses, held parts ----------------------
+_FLATTEN_NOUN = _alternation(lx.FLATTEN_NOUNS)
+_FLATTEN_CUE = (
+    rf"(?:{_alternation(lx.FLATTEN_CUES)}) (?:\w+ ){{0,4}}?(?:{_FLATTEN_NOUN})"
+    rf"|(?:{_FLATTEN_NOUN}) (?:\w+ ){{0,3}}?out|(?:no|without) (?:\w+ )?(?:{_FLATTEN_NOUN})"
+)
+_HANDLING_ONLY = rf"^(?:(?:{_alternation(lx.FILLER_WORDS)}) )*(?:{_alternation(lx.HANDLING_VERBS)})(?![a-z])"
+
+
+def _hold(piece: str, garment: str | None, problems: list[str]) -> tuple[str, ...]:
+    """Keypoints named by "by the <part>" ("hang it by the shoulders"), checked against the garment."""
+    if garment is None:
+        return ()
+    parts = lx.GRASP_PARTS.get(garment, {})
+    names = _alternation([*parts, *lx.PART_WORDS, "corners", "corner", "edges", "edge", "ends"])
+    m = _find(rf"by (?:the |its |their |both |two |each )*(?P<part>{names})", piece)
+    if m is None:
+        return ()
+    part = m.group("part")
+    if part in parts:
+        return parts[part]
+    held_by = ", ".join(f"the {p}" for p in parts)
+    problems.append(f"cannot hold the {garment} by the {part}: it can be held by {held_by}")
+    return ()
+
+
+def _missing_parts(text: str, garment: str) -> list[str]:
+    """A part named for a garment that has none ("fold the towel's hem up"): refused, not ignored."""
+    has = set()
+    for phrase in [*lx.PART_SIDES.get(garment, {}), *lx.GRASP_PARTS.get(garment, {}), *DESCRIPTORS[garment],
+                   *DESCRIPTOR_ALIASES.get(garment, {})]:  # fmt: skip
+        has.update(phrase.split())
+    if garment == "tshirt":
+        has.update({"sleeve", "sleeves", "arms", "arm"})
+    for word in lx.PART_WORDS:
+        if word not in has and _find(word, text):
+            return [
+                f"a {garment} has no {word} CLASP can see (its keypoints: {', '.join(DESCRIPTORS[garment])})"
+            ]
+    return []

@@ -8,19 +8,20 @@ from __future__ import annotations
 # Verb phrases that name a task family. Longer phrases are tried first, so "put away" beats "put".
 FAMILY_VERBS: dict[str, tuple[str, ...]] = {
     "fold": (
-        "fold up", "fold over", "fold in", "fold", "folds", "folding", "refold", "crease", "double over",
+        "fold up", "fold over", "fold in", "fold", "folds", "folding", "folded", "refold", "crease",
+        "double over",
         "tuck in", "tuck", "halve", "make a triangle", "trifold", "tri fold", "double", "flip over", "flip",
     ),
     "flatten": (
         "flatten", "flatten out", "smooth out", "smooth", "spread out", "spread", "unfold", "unwrinkle",
         "lay flat", "lay out", "straighten out", "straighten", "even out", "stretch out", "tidy up",
         "tidy", "uncrumple", "uncrease", "de wrinkle", "dewrinkle", "iron out the wrinkles",
-        "lay",
+        "lay", "flattened", "smoothed", "spread flat",
     ),
-    "hang": ("hang up", "hang", "drape", "hook"),
+    "hang": ("hang up", "hang", "hung", "hanging", "drape", "draped", "hook"),
     "place": (
-        "put away", "pack away", "store", "stow", "pack", "place", "put", "drop", "deposit", "move",
-        "carry", "transfer", "tuck away", "throw", "toss", "bring",
+        "put away", "pack away", "store", "stow", "stow away", "pack", "packed", "place", "placed", "put",
+        "drop", "deposit", "move", "carry", "transfer", "tuck away", "throw", "toss", "bring", "stored",
     ),
 }  # fmt: skip
 
@@ -36,8 +37,82 @@ UNSUPPORTED_VERBS: tuple[str, ...] = (
 UNSUPPORTED_GARMENTS: tuple[str, ...] = (
     "sweater", "jumper", "jacket", "coat", "hoodie", "dress", "sock", "socks", "scarf", "blanket",
     "sheet", "bedsheet", "glove", "gloves", "hat", "cap", "bra", "underwear", "blouse", "vest",
-    "pillowcase", "tablecloth", "shoe", "shoes", "necktie",
+    "pillowcase", "tablecloth", "shoe", "shoes", "necktie", "shorts", "short pants", "trunks", "leggings",
+    "cardigan", "pullover", "sweatshirt", "parka", "gown", "robe", "bathrobe", "kimono", "swimsuit",
+    "beanie", "mitten", "mittens", "stocking", "stockings", "tights", "handkerchief", "bandana",
+    "pyjamas", "pajamas", "onesie", "overalls", "apron", "duvet", "quilt", "curtain", "mat", "rug",
 )  # fmt: skip
+
+# Everyday flattening said without a flattening verb: "get the wrinkles out", "remove the creases".
+FLATTEN_NOUNS: tuple[str, ...] = ("wrinkles", "wrinkle", "creases", "crinkles", "rumples", "kinks")
+FLATTEN_CUES: tuple[str, ...] = (
+    "get", "getting", "take", "taking", "remove", "removing", "work", "working", "smooth", "smoothing",
+    "shake", "pull", "pulling", "rid of", "free of", "out",
+)  # fmt: skip
+
+# Handling verbs that only say which garment is meant ("take the towel and fold it"): such a clause is
+# not a task of its own. With "by the <part>" it says where to hold the garment (a grasp requirement).
+HANDLING_VERBS: tuple[str, ...] = (
+    "pick up", "take", "grab", "get", "hold", "grip", "grasp", "seize", "lift", "lift up", "pick",
+)  # fmt: skip
+
+# Parts a garment may be held by ("hang the T-shirt by the shoulders"), per garment: the keypoints.
+GRASP_PARTS: dict[str, dict[str, tuple[str, ...]]] = {
+    "tshirt": {
+        "shoulders": ("left shoulder", "right shoulder"), "shoulder": ("left shoulder", "right shoulder"),
+        "hem": ("left hem", "right hem"), "bottom hem": ("left hem", "right hem"),
+        "bottom": ("left hem", "right hem"), "sleeves": ("left sleeve", "right sleeve"),
+        "arms": ("left sleeve", "right sleeve"), "collar": ("collar",), "neck": ("collar",),
+        "armpits": ("left armpit", "right armpit"),
+    },
+    "trousers": {
+        "waist": ("left waist", "right waist"), "waistband": ("left waist", "right waist"),
+        "top": ("left waist", "right waist"), "legs": ("left leg outer", "right leg outer"),
+        "cuffs": ("left leg outer", "right leg outer"), "ankles": ("left leg outer", "right leg outer"),
+        "hems": ("left leg outer", "right leg outer"), "bottom": ("left leg outer", "right leg outer"),
+    },
+    "skirt": {
+        "waist": ("left waist", "right waist"), "waistband": ("left waist", "right waist"),
+        "top": ("left waist", "right waist"), "hem": ("left hem", "right hem"),
+        "hemline": ("left hem", "right hem"), "bottom": ("left hem", "right hem"),
+    },
+    "towel": {
+        "top corners": ("top left", "top right"), "top edge": ("top left", "top right"),
+        "top": ("top left", "top right"), "bottom corners": ("bottom left", "bottom right"),
+        "bottom edge": ("bottom left", "bottom right"), "bottom": ("bottom left", "bottom right"),
+        "left corners": ("top left", "bottom left"), "left edge": ("top left", "bottom left"),
+        "right corners": ("top right", "bottom right"), "right edge": ("top right", "bottom right"),
+    },
+}  # fmt: skip
+
+# Garment parts by name, for "the towel has no hem": a part named for a garment that lacks it is refused.
+PART_WORDS: tuple[str, ...] = (
+    "hem", "hems", "hemline", "collar", "neck", "neckline", "sleeve", "sleeves", "arms", "shoulder",
+    "shoulders", "waist", "waistband", "legs", "leg", "cuffs", "cuff", "ankles", "armpit", "armpits",
+    "crotch", "pocket", "pockets", "hood", "button", "buttons", "zipper", "fly", "belt", "label",
+)  # fmt: skip
+
+# Words that carry no requirement: politeness, pronouns, manner the planner always aims for, the
+# setting. Every other word of an instruction is read by a rule or reported (never silently dropped).
+FILLER_WORDS: frozenset[str] = frozenset(
+    """
+    a an the it its it's them they their this that these those here there me my mine your yours our us
+    i im id ive you u we he she his her one ones
+    please pls plz kindly could can would will should shall must may might you'd lets let want wanted
+    need needs needed like love like to be is are was were being been am do does did done have has had
+    get got go going gonna wanna just also now then next first finally afterwards after so very really
+    quite nice nicely neat neatly tidily carefully gently properly correctly well good neat clean
+    for to of in on into onto at by with from up down out over off about as and or but if
+    all both each every whole entire full fully completely rest
+    thing stuff piece item garment clothing clothes cloth laundry fabric material
+    table surface tabletop workspace desk counter there
+    robot hand hands gripper grippers yourself
+    make sure ok okay alright hey hi thanks thank yes
+    lying lies lie sits sit sitting laid lays
+    wrinkled crumpled rumpled crinkled messy creased scrunched bunched dirty fresh washed dry clean
+    """.split()
+)
+
 
 RECEPTACLE_WORDS: dict[str, tuple[str, ...]] = {
     "hanger": (
@@ -111,3 +186,14 @@ FRACTION_WORDS: dict[str, float] = {
 STOPWORDS: frozenset[str] = frozenset(
     "the a an it its this that please then and to of in on into onto with by for from my your".split()
 )
+
+# Words the direction, position and count rules of intent.py read (beyond the tables above).
+POSITION_WORDS: tuple[str, ...] = (
+    "way", "halfway", "leave", "leaving", "keep", "keeping", "showing", "exposing", "short", "shy", "gap",
+    "margin", "strip", "band", "uncovered", "exposed", "visible", "percent", "center", "middle", "line",
+    "centerline", "midline", "meet", "meets", "before", "away", "stopping", "stop", "roughly",
+    "approximately", "across", "back", "towards", "toward", "diagonal", "diagonally", "triangle",
+    "lengthwise", "lengthways", "long", "widthwise", "widthways", "crosswise", "width", "length", "along",
+    "times", "again", "letter", "trifold", "point", "tip", "upwards", "upward", "downwards", "downward",
+    "opposite", "other", "top", "bottom", "sides", "side", "edge", "edges", "over", "onto", "lengthways",
+)  # fmt: skip

@@ -176,9 +176,10 @@ cases:
     category: direction
     instruction: fold the towel diagonally from top right to bottom left
     garment: towel
+    # a diagonal fold runs along the diagonal (issue 12): the corner lands at its mirror image across it
     expected: |
       grasp("top right")
-      moveto("bottom left")
+      moveto(across("top right", "top left", "bottom right"))
       release()
   - id: direction-11
     category: direction
@@ -186,7 +187,7 @@ cases:
     garment: towel
     expected: |
       grasp("top left")
-      moveto("bottom right")
+      moveto(across("top left", "top right", "bottom left"))
       release()
   - id: direction-12
     category: direction
@@ -194,7 +195,7 @@ cases:
     garment: towel
     expected: |
       grasp("top left")
-      moveto("bottom right")
+      moveto(across("top left", "top right", "bottom left"))
       release()
   - id: corner-01
     category: corner
@@ -210,7 +211,7 @@ cases:
     garment: towel
     expected: |
       grasp("bottom right")
-      moveto("top left")
+      moveto(across("bottom right", "top right", "bottom left"))
       release()
   - id: corner-03
     category: corner
