@@ -72,6 +72,7 @@ class EpisodeResult:
     keypoint_source: str = "oracle"  # oracle (simulator ground truth) or model (the detector)
     cycles: list[dict[str, Any]] = field(default_factory=list)  # closed loop: one record per cycle
     loop: dict[str, Any] = field(default_factory=dict)  # closed loop: policy and why it stopped
+    criterion_source: str = "task"  # "task": a task file's criterion; "derived": from the instruction
 
     def record(self) -> dict[str, Any]:
         """The JSON-able result record (result.json, one bench line)."""
@@ -79,6 +80,7 @@ class EpisodeResult:
 
         return {
             "task": self.task,
+            "criterion_source": self.criterion_source,
             "garment": self.garment,
             "variant": self.variant,
             "split": self.split,
@@ -168,6 +170,7 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         spec.seed,
         timings=clock.timings,
         keypoint_source=spec.keypoints,
+        criterion_source="derived" if str(spec.task.path) == "<derived>" else "task",
     )
     policy = policy_for(task.family, task.loop, max_cycles=spec.max_cycles)
     with clock.stage("setup"):

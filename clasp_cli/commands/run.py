@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import typer
@@ -39,19 +40,37 @@ from clasp_cli.commands._llm_options import (
 from clasp_cli.sim import DEFAULT_BACKEND
 
 
-def _resolve_task(instruction: str, task_id: str | None, garment: str | None, plan_garment: str | None):
+def _resolve_task(
+    instruction: str,
+    task_id: str | None,
+    garment: str | None,
+    plan_garment: str | None,
+    seed: int = 0,
+    variant: int | None = None,
+):
+    """The task file the instruction asks for, else a task derived from the instruction (its scene and
+    success criterion read from it: planning/derive.py); (LoadedTask, derived YAML text or None)."""
     if task_id is not None:
-        return lookup_task(task_id)
+        return lookup_task(task_id), None
     from clasp_cli.planning import resolve_task
 
     library = task_library()
     resolved = resolve_task(instruction, garment or plan_garment, library)
-    if resolved is None:
+    if resolved is not None:
+        return library[resolved.id], None
+    if not instruction.strip():
         raise fail(
-            f"no task matches {instruction!r}",
-            'name one with --task (see `clasp tasks list`), or rephrase: e.g. "fold the towel"',
+            "the plan file has no instruction and no task was given",
+            "pass --task ID (see `clasp tasks list`) or an instruction",
+            code=EXIT_USAGE,
         )
-    return library[resolved.id]
+    from clasp_cli.planning.derive import DerivationError, derive_task
+
+    try:
+        derived = derive_task(instruction, garment or plan_garment, library, _flat_points(seed, variant))
+    except DerivationError as exc:
+        raise fail(exc.message, exc.hint) from None
+    return derived.loaded, derived.yaml_text
 
 
 def run(
@@ -117,6 +136,12 @@ def run(
     ),
     backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
+    dry_run: bool = typer.Option(
+        False,
+        "--dry-run",
+        help="Show the task and success criterion the episode would use (a task file's, or derived from "
+        "the instruction) and stop.",
+    ),
 ) -> None:
     """Run one episode: observe, detect keypoints, plan, validate, execute in the cloth simulation, and
     measure the task's success.
@@ -140,8 +165,9 @@ def run(
     if planner not in ("embedded", "llm"):
         raise fail(f"--planner must be embedded or llm, not {planner!r}", code=EXIT_USAGE)
     backend = check_backend_option(backend)
-    require_writable_dir(outdir)
-    if export is not None:
+    if not dry_run:
+        require_writable_dir(outdir)
+    if export is not None and not dry_run:
         require_writable_dir(export.parent, "--export")
     if instruction is None and task is None and plan_file is None:
         raise fail(
@@ -160,9 +186,17 @@ def run(
             plan, _ = load_plan(plan_file)
         except DslError as exc:
             raise fail_dsl(exc) from None
-    loaded = _resolve_task(
-        instruction or (plan.instruction if plan else "") or "", task, garment, plan.garment if plan else None
+    loaded, derived_yaml = _resolve_task(
+        instruction or (plan.instruction if plan else "") or "",
+        task,
+        garment,
+        plan.garment if plan else None,
+        seed,
+        variant,
     )
+    if dry_run:
+        _explain(loaded, derived_yaml, as_json)
+        raise typer.Exit(EXIT_OK)
     if plan is not None and plan.garment != loaded.task.garment:
         raise fail(f"the plan is for a {plan.garment}, the task {loaded.task.id} for a {loaded.task.garment}")
     instruction = instruction or (
@@ -239,6 +273,11 @@ def run(
     from clasp_cli.episode_files import write_episode
 
     files = write_episode(result, outdir, export)
+    if derived_yaml is not None:  # the derived task, to inspect or keep as a task file
+        from clasp_cli.io_utils import write_text_atomic
+
+        files["task"] = outdir / "task.yaml"
+        write_text_atomic(files["task"], derived_yaml)
     record = result.record() | {"instruction": instruction, "files": {k: str(v) for k, v in files.items()}}
     if as_json:
         print_json(record)
@@ -248,6 +287,43 @@ def run(
         print_diagnostics([d for d in result.diagnostics if d.is_error][:10])
         raise typer.Exit(EXIT_INVALID)
     raise typer.Exit(EXIT_OK if result.success else EXIT_TASK_FAILED)
+
+
+def _flat_points(seed: int, variant: int | None):
+    """The flat keypoints of the garment instance the episode will draw (a derived task is unseen: test
+    instances), for deriving its criterion on that shape."""
+
+    def points(garment: str):
+        from clasp_cli.episode import choose_variant
+        from clasp_cli.garments import make_garment
+
+        mesh = make_garment(
+            garment, variant if variant is not None else choose_variant(garment, "unseen", seed)
+        )
+        return {name: mesh.vertices[index][:2] for name, index in mesh.keypoint_vertices.items()}
+
+    return points
+
+
+def _explain(loaded, derived_yaml: str | None, as_json: bool) -> None:
+    """--dry-run: which task and success criterion an episode would use, and where they come from."""
+    task = loaded.task
+    source = "derived" if derived_yaml is not None else "task"
+    success = task.success.model_dump(mode="json")
+    if as_json:
+        print_json({"criterion_source": source, "task": task.id, "family": task.family,
+                    "garment": task.garment, "scene": task.scene.receptacles(),
+                    "initial_state": task.initial_state, "success": success,
+                    "task_yaml": derived_yaml})  # fmt: skip
+        return
+    if derived_yaml is None:
+        console.print(f"criterion_source: task ({task.id}, {loaded.path})", highlight=False)
+        import yaml
+
+        sys.stdout.write(yaml.safe_dump({"success": success}, sort_keys=False))
+    else:
+        console.print("criterion_source: derived (no task file asks for this instruction)", highlight=False)
+        sys.stdout.write(derived_yaml)
 
 
 def _summary(result, instruction: str, files: dict) -> None:

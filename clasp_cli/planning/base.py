@@ -58,6 +58,9 @@ class PlanResult:
     plan: Plan
     record: PlanRecord
     diagnostics: list[Diagnostic] = field(default_factory=list)  # warnings of the final check
+    # The embedded planner's geometry: (layout, [(fold line, contact points), ...]) in the layout's frame,
+    # from which planning/derive.py makes a success criterion for an instruction without a task file.
+    geometry: Any = None
 
     @property
     def family(self) -> str | None:

@@ -138,6 +138,7 @@ class Composer:
         self.state = ClothState([list(outline)])
         self.notes: list[str] = []
         self.tolerance = 0.02 * layout.size()
+        self.fold_lines: list[tuple[FoldLine, list[np.ndarray]]] = []  # each fold made, with its contacts
 
     # --- folds -----------------------------------------------------------------------------------------
     def _direction(self, motion: Motion) -> np.ndarray:
@@ -257,6 +258,7 @@ class Composer:
         grasp = [self._name(v.point, line.direction, "contact point") for v in contacts]
         targets = [self._target(g, v.point, line, mirror) for g, v in zip(grasp, contacts, strict=True)]
         self.state = self.state.fold(line)
+        self.fold_lines.append((line, [v.point for v in contacts]))
         return [
             Step(primitive="grasp", args=[g.arg for g in grasp]),
             Step(primitive="moveto", args=[t.arg for t in targets]),

@@ -199,7 +199,7 @@ class EmbeddedPlanner:
             )
         if task is not None and len(steps) > task.max_steps:
             record.notes.append(f"{len(steps)} steps, over the task's budget of {task.max_steps}")
-        return PlanResult(plan, record, diagnostics)
+        return PlanResult(plan, record, diagnostics, geometry=(layout, list(composer.fold_lines)))
 
     def _settle_family(self, intent: Intent, seen, record: PlanRecord) -> Intent:
         """When no rule named the family, take the most similar seen task's, if it is similar enough."""
@@ -298,13 +298,13 @@ def did_you_mean(words: list[str], kind: str = "any") -> str:
     from clasp_cli.planning import lexicon as lx
 
     pools = {
-        "garment": list(GARMENT_ALIASES),
+        "garment": [g for g in GARMENT_ALIASES if " " not in g],
         "verb": [v for verbs in lx.FAMILY_VERBS.values() for v in verbs if " " not in v],
     }
     pool = pools.get(kind) or pools["garment"] + pools["verb"]
     guesses = []
     for word in words:
-        close = difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+        close = difflib.get_close_matches(word, pool, n=1, cutoff=0.7)
         if close:
             guesses.append(f"{close[0]!r} for {word!r}")
     return f" (did you mean {', '.join(guesses)}?)" if guesses else ""
