@@ -64,10 +64,11 @@ def _resolve_task(
             "pass --task ID (see `clasp tasks list`) or an instruction",
             code=EXIT_USAGE,
         )
-    from clasp_cli.planning.derive import DerivationError, derive_task
+    from clasp_cli.planning.derive import DerivationError, derive_task, instance_flat_points
 
     try:
-        derived = derive_task(instruction, garment or plan_garment, library, _flat_points(seed, variant))
+        flat = instance_flat_points(seed, variant)
+        derived = derive_task(instruction, garment or plan_garment, library, flat)
     except DerivationError as exc:
         raise fail(exc.message, exc.hint) from None
     return derived.loaded, derived.yaml_text
@@ -287,22 +288,6 @@ def run(
         print_diagnostics([d for d in result.diagnostics if d.is_error][:10])
         raise typer.Exit(EXIT_INVALID)
     raise typer.Exit(EXIT_OK if result.success else EXIT_TASK_FAILED)
-
-
-def _flat_points(seed: int, variant: int | None):
-    """The flat keypoints of the garment instance the episode will draw (a derived task is unseen: test
-    instances), for deriving its criterion on that shape."""
-
-    def points(garment: str):
-        from clasp_cli.episode import choose_variant
-        from clasp_cli.garments import make_garment
-
-        mesh = make_garment(
-            garment, variant if variant is not None else choose_variant(garment, "unseen", seed)
-        )
-        return {name: mesh.vertices[index][:2] for name, index in mesh.keypoint_vertices.items()}
-
-    return points
 
 
 def _explain(loaded, derived_yaml: str | None, as_json: bool) -> None:

@@ -129,6 +129,21 @@ def derive_task(
     return DerivedTask(loaded, text, sibling.task.id if sibling else None)
 
 
+def instance_flat_points(seed: int, variant: int | None = None) -> FlatPoints:
+    """The flat keypoints of the garment instance an episode with this seed draws (a derived task is
+    unseen: test instances, as run_episode's choose_variant picks them)."""
+
+    def points(garment: str) -> dict[str, np.ndarray]:
+        from clasp_cli.episode import choose_variant
+        from clasp_cli.garments import make_garment
+
+        drawn = variant if variant is not None else choose_variant(garment, "unseen", seed)
+        mesh = make_garment(garment, drawn)
+        return {name: mesh.vertices[index][:2] for name, index in mesh.keypoint_vertices.items()}
+
+    return points
+
+
 def _flat_keypoints(garment: str, points: dict[str, np.ndarray]):
     """Flat positions (metres, y up) as a keypoint detection in a virtual top view (pixels, y down)."""
     from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
