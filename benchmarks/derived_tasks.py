@@ -1,6 +1,6 @@
 """Instructions without a task file, run end to end with a derived success criterion (issue 13).
 
-    python benchmarks/derived_tasks.py [--seeds 10] [--resolution CM] [-o docs/bench/derived-tasks.jsonl] [--resume]
+    python benchmarks/derived_tasks.py [--seeds 10] [--resolution CM] [-o FILE.jsonl] [--resume]
 
 For each instruction (default: the ones below, none of which a task file asks for) and seed, derive the
 task from the instruction on the drawn garment instance (clasp_cli/planning/derive.py), plan it with the
@@ -89,8 +89,8 @@ def main() -> int:
                 out.write(json.dumps(record) + "\n")
                 out.flush()
                 os.fsync(out.fileno())
-                print(f"{instruction!r} seed {seed}: {'ok' if result.success else 'FAILED'} ({result.reason})",
-                      file=sys.stderr)  # fmt: skip
+                verdict = "ok" if result.success else "FAILED"
+                print(f"{instruction!r} seed {seed}: {verdict} ({result.reason})", file=sys.stderr)
     rows: dict[str, list[int]] = defaultdict(lambda: [0, 0])
     for line in args.output.read_text().splitlines():
         record = json.loads(line)

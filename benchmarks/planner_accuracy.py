@@ -18,7 +18,15 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-CASES = [ROOT / "tests" / "data" / "planner_cases.yaml", ROOT / "tests" / "data" / "planner_cases_blind.yaml"]
+CASES = [
+    ROOT / "tests" / "data" / name
+    for name in (
+        "planner_cases.yaml",
+        "planner_cases_blind.yaml",
+        "planner_cases_blind2_dev.yaml",
+        "planner_cases_blind2_test.yaml",
+    )
+]
 DOCS = ROOT / "docs" / "planning.md"
 BEGIN, END = "<!-- planner-accuracy:begin -->", "<!-- planner-accuracy:end -->"
 

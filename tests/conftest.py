@@ -17,7 +17,7 @@ def repo() -> Path:
 def _backend_param(name: str):
     from clasp_cli.sim.backends import available
 
-    why = f"the {name} backend's extra is not installed (pip install 'clasp[{name}]')"
+    why = f"the {name} backend's extra is not installed (pip install 'clasp-cloth[{name}]')"
     skip = pytest.mark.skip(reason=why)
     return pytest.param(name, marks=() if available(name) else (skip,), id=name)
 

@@ -126,7 +126,7 @@ def test_bench_usage_errors(argv):
 
 
 def test_ray_executor_runs_the_same_trials(tmp_path):
-    ray = pytest.importorskip("ray")  # the optional extra: pip install "clasp[ray]"
+    ray = pytest.importorskip("ray")  # the optional extra: pip install "clasp-cloth[ray]"
     # Ray's workers must import the stand-in trial function from this folder.
     path = os.pathsep.join([os.path.dirname(__file__), os.environ.get("PYTHONPATH", "")])
     ray.init(num_cpus=2, include_dashboard=False, runtime_env={"env_vars": {"PYTHONPATH": path}})

@@ -49,3 +49,23 @@ def test_matching_ignores_arm_order_and_between_orientation_only():
 def test_refusal_cases_are_refused(case):
     outcome = run_case(EmbeddedPlanner(), case)
     assert outcome.match and outcome.plan is None and outcome.error
+
+
+BLIND2_DEV = load_cases(DATA / "planner_cases_blind2_dev.yaml")
+BLIND2_TEST = load_cases(DATA / "planner_cases_blind2_test.yaml")
+
+
+def test_the_second_blind_batch_keeps_its_rule_cases_apart_from_its_measuring_cases():
+    dev = {normalise(c.instruction) for c in BLIND2_DEV}
+    test = {normalise(c.instruction) for c in BLIND2_TEST}
+    assert not dev & test
+    kinds = {"paraphrase", "typo", "synonym", "direction", "count", "position", "receptacle", "refusal"}
+    assert {c.category for c in BLIND2_DEV} == kinds == {c.category for c in BLIND2_TEST}
+
+
+@pytest.mark.parametrize(("cases", "bar"), [(BLIND2_DEV, 1.0), (BLIND2_TEST, 0.95)], ids=["dev", "test"])
+def test_the_second_blind_batch_is_planned_or_refused_right(cases, bar):
+    # dev drove the wording rules (all must pass); test was held out and scored once after (>= 95%)
+    outcomes = [run_case(EmbeddedPlanner(), case) for case in cases]
+    rows = {row[0]: row for row in summarise(outcomes)}
+    assert rows["all"][3] >= bar, [o.case.id for o in outcomes if not o.match]

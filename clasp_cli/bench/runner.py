@@ -24,6 +24,7 @@ class TrialConfig:
     max_cycles: int | None = None  # closed loop: override the families' cycle budgets
     audit_coverage: bool = False  # record the true coverage after each cycle (analysing the estimate)
     backend: str = DEFAULT_BACKEND  # cloth physics engine
+    thumbnail_dir: str | None = None  # write each trial's before|after picture here (for the HTML report)
 
     def identity(self) -> dict[str, Any]:
         """What makes two runs' records comparable: stored in every record, checked on --resume. The
@@ -62,6 +63,12 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             backend=config.backend,
         )
         result = run_episode(spec)
+        if config.thumbnail_dir is not None:  # a picture for the report; never part of the record
+            from pathlib import Path
+
+            from clasp_cli.bench.html_report import thumbnail_name, write_thumbnail
+
+            write_thumbnail(result, Path(config.thumbnail_dir) / thumbnail_name(trial.task, trial.trial))
         episode = result.record()
         record.update(
             success=bool(result.success),
@@ -144,11 +151,11 @@ def _worker_init() -> None:
 def run_ray(
     trials: Iterable[Trial], config: TrialConfig, address: str | None = None, fn: TrialFn = run_trial
 ) -> Iterator[dict]:
-    """The same trials as Ray tasks (`pip install "clasp[ray]"`), for clusters."""
+    """The same trials as Ray tasks (`pip install "clasp-cloth[ray]"`), for clusters."""
     try:
         import ray
     except ImportError:
-        raise RuntimeError('the ray executor needs Ray: pip install "clasp[ray]"') from None
+        raise RuntimeError('the ray executor needs Ray: pip install "clasp-cloth[ray]"') from None
     if not ray.is_initialized():
         ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
     remote = ray.remote(num_cpus=1)(fn)

@@ -16,6 +16,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "plan",
     "run",
     "bench",
+    "report",
     "dataset",
     "train",
     "detect",

@@ -78,6 +78,12 @@ def bench(
         "estimate (analysis only: the loop never decides on it).",
     ),
     backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    report: bool = typer.Option(
+        False,
+        "--report",
+        help="Also record each trial's before|after picture and write OUTDIR/report.html, a "
+        "self-contained page (see `clasp report`).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Run each task for N trials with distinct seeds and garment instances (test instances for
@@ -129,6 +135,7 @@ def bench(
         max_cycles=max_cycles,
         audit_coverage=audit_coverage,
         backend=backend,
+        thumbnail_dir=str(outdir / "thumbs") if report else None,
     )
     from rich.progress import (
         BarColumn,
@@ -184,6 +191,12 @@ def bench(
             raise fail(exc.args[0], exc.args[1], code=EXIT_USAGE) from None
         except RuntimeError as exc:
             raise fail(str(exc)) from None
+    if report:
+        from clasp_cli.bench.html_report import write_report
+
+        page = write_report(outdir)
+        if not as_json:
+            console.print(f"report: {page}", markup=False)
     if as_json:
         print_json(summ)
         return

@@ -137,7 +137,9 @@ def plan(
         from clasp_cli.planning.embedding import available
 
         if not available():
-            raise fail("--embed needs the optional extra", "pip install 'clasp[embed]'", code=EXIT_USAGE)
+            raise fail(
+                "--embed needs the optional extra", "pip install 'clasp-cloth[embed]'", code=EXIT_USAGE
+            )
     options = (
         {"embed": embed, "camera_width_m": camera_width, "lenient": lenient}
         if planner == "embedded"

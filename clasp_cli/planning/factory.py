@@ -26,7 +26,7 @@ def make_planner(name: str = "embedded", **options: Any) -> Planner:
             from clasp_cli.planning.embedding import EmbeddingSimilarity, available
 
             if not available():
-                raise ValueError("embed=True needs the optional extra: pip install 'clasp[embed]'")
+                raise ValueError("embed=True needs the optional extra: pip install 'clasp-cloth[embed]'")
 
             similarity = EmbeddingSimilarity(**({"threshold": threshold} if threshold is not None else {}))
         return EmbeddedPlanner(similarity=similarity, **options)

@@ -83,7 +83,8 @@ def check_backend(name: str) -> Backend:
         raise BackendError(f"unknown backend {name!r}{hint}; expected one of {', '.join(BACKENDS)}")
     if not available(name):
         raise BackendError(
-            f"the {name} backend needs the {backend.package!r} package: pip install 'clasp[{backend.extra}]'"
+            f"the {name} backend needs the {backend.package!r} package: "
+            f"pip install 'clasp-cloth[{backend.extra}]'"
         )
     return backend
 
