@@ -29,7 +29,7 @@ def test_a_missing_engine_says_which_extra_to_install(monkeypatch):
     import clasp_cli.sim.backends as backends
 
     monkeypatch.setattr(backends.importlib.util, "find_spec", lambda name: None)
-    with pytest.raises(BackendError, match=r"pip install 'clasp\[mujoco\]'"):
+    with pytest.raises(BackendError, match=r"pip install 'clasp-cloth\[mujoco\]'"):
         check_backend("mujoco")
 
 
