@@ -73,6 +73,7 @@ class EpisodeResult:
     cycles: list[dict[str, Any]] = field(default_factory=list)  # closed loop: one record per cycle
     loop: dict[str, Any] = field(default_factory=dict)  # closed loop: policy and why it stopped
     criterion_source: str = "task"  # "task": a task file's criterion; "derived": from the instruction
+    planning: dict[str, Any] = field(default_factory=dict)  # the first plan's record: notes, warnings...
 
     def record(self) -> dict[str, Any]:
         """The JSON-able result record (result.json, one bench line)."""
@@ -81,6 +82,7 @@ class EpisodeResult:
         return {
             "task": self.task,
             "criterion_source": self.criterion_source,
+            "planning": self.planning,
             "garment": self.garment,
             "variant": self.variant,
             "split": self.split,
@@ -207,7 +209,8 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
                 if plan is None or (not spec.open_loop and policy.mode == "until_done"):
                     planner = _make_planner(spec, observation)
                 if plan is None:
-                    plan = _first_plan(spec, planner, policy, observation)
+                    first = _first_plan(spec, planner, policy, observation)
+                    plan, result.planning = first.plan, _planning_summary(first.record)
             except PlanningError as exc:
                 result.stage, result.reason, result.diagnostics = "plan", exc.message, exc.diagnostics
                 return result
@@ -285,7 +288,18 @@ def _make_planner(spec: EpisodeSpec, observation):
     return make_planner(spec.planner, **options)
 
 
-def _first_plan(spec: EpisodeSpec, planner, policy, observation) -> Plan:
+def _planning_summary(record) -> dict[str, Any]:
+    """What result.json keeps of the planner's record: who planned, what it noted and warned, its
+    settings (the LLM's server and the constraint applied; never a key), not the whole conversation."""
+    return {
+        "planner": record.planner,
+        "notes": list(record.notes),
+        "warnings": list(record.warnings),
+        "settings": dict(record.settings),
+    }
+
+
+def _first_plan(spec: EpisodeSpec, planner, policy, observation):
     """The plan to start from: the whole plan (open loop, or a family that follows its plan), or the
     first cycle from the observation (a family the closed loop plans cycle by cycle)."""
     from clasp_cli.dsl.task_library import default_tasks
@@ -294,10 +308,8 @@ def _first_plan(spec: EpisodeSpec, planner, policy, observation) -> Plan:
     task = spec.task.task
     if not spec.open_loop and policy.mode == "until_done":
         request = ReplanRequest(spec.instruction, task.garment, task.family, observation, task.scene)
-        return planner.replan(request).plan
-    return planner.plan(
-        spec.instruction, task.garment, observation.keypoints, default_tasks(), task.scene
-    ).plan
+        return planner.replan(request)
+    return planner.plan(spec.instruction, task.garment, observation.keypoints, default_tasks(), task.scene)
 
 
 def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clock, on_step) -> str:

@@ -155,3 +155,16 @@ def test_derived_tasks_succeed_in_simulation(instruction, seed, tmp_path):
     record = json.loads((tmp_path / "result.json").read_text())
     assert record["criterion_source"] == "derived"
     assert result.exit_code == 0, record["reason"]
+
+
+def test_a_run_keeps_the_planners_warnings_in_result_json(tmp_path):
+    args = ["run", "fold the towel slowly", "--keypoints", "oracle", "--resolution", "4", "--no-gif"]
+    refused = CliRunner().invoke(app, [*args, "-o", str(tmp_path / "strict")])
+    assert (
+        refused.exit_code == 1
+        and "slowly" in json.loads((tmp_path / "strict" / "result.json").read_text())["reason"]
+    )
+    lenient = CliRunner().invoke(app, [*args, "--lenient", "-o", str(tmp_path / "lenient")])
+    assert lenient.exit_code in (0, 3), lenient.output
+    planning = json.loads((tmp_path / "lenient" / "result.json").read_text())["planning"]
+    assert planning["planner"] == "embedded" and "'slowly'" in planning["warnings"][0]

@@ -135,7 +135,7 @@ def render_report(records: list[dict], requirements: dict[str, str], folder: Pat
     out.append("</tbody></table>")
     plot = folder / "table_ii.png"
     if plot.is_file():
-        out.append(_image(plot, "Table II analogue as bars").replace("class=\"thumb\"", "width=900"))
+        out.append(_image(plot, "Table II analogue as bars").replace('class="thumb"', "width=900"))
     out.append("<h2>Per task</h2><table id=per-task><thead><tr><th>task</th><th>successes</th>"
                "<th>95% CI</th></tr></thead><tbody>")  # fmt: skip
     for task, row in summ["per_task"].items():

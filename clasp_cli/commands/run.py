@@ -273,6 +273,8 @@ def run(
             raise fail(str(exc)) from None
     from clasp_cli.episode_files import write_episode
 
+    for warning in result.planning.get("warnings", []):
+        err_console.print(f"[yellow]warning:[/] {warning}")
     files = write_episode(result, outdir, export)
     if derived_yaml is not None:  # the derived task, to inspect or keep as a task file
         from clasp_cli.io_utils import write_text_atomic
