@@ -20,7 +20,7 @@ app = typer.Typer(
     help="CLASP: general-purpose robot clothes manipulation with semantic keypoints.\n\n"
     "Plan in a declarative language over keypoints, execute in a PyBullet cloth world, measure success.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,  # --install-completion / --show-completion: task ids, garments, every choice
     rich_markup_mode="rich",
     pretty_exceptions_enable=False,
 )

@@ -24,7 +24,7 @@ run() {  # run NAME COMMAND...: skip when finished, resume when started
 
 evaluate() {  # evaluate NAME: test-split metrics of a fine-tuned run
   [ -f "$WORK/$1.test.json" ] || clasp eval keypoints --data "$DATA" --checkpoint "$WORK/$1/keypoints.pt" \
-    --split test --json "$WORK/$1.test.json" > "$WORK/$1.test.txt"
+    --split test --json-out "$WORK/$1.test.json" > "$WORK/$1.test.txt"
 }
 
 run pre-m75-t2 train pretrain --data "$DATA" --steps "$PRE_STEPS" --mask-ratio 0.75 --frames 2

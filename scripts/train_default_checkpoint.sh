@@ -43,7 +43,7 @@ train ft-scratch 1 keypoints --data data/kp-v4 --steps 4000 --orientation-weight
 for run in ft ft-scratch; do
   for data in kp-v2 kp-v4; do
     clasp eval keypoints --data "data/$data" --checkpoint "$WORK/$run/keypoints.pt" --split test \
-      --json "$WORK/$run.$data.test.json"
+      --json-out "$WORK/$run.$data.test.json"
   done
   python benchmarks/detector_on_scenes.py --checkpoint "$WORK/$run/keypoints.pt" --json "$WORK/$run.scenes.json"
 done

@@ -30,4 +30,4 @@ stage() {  # stage NAME ARGS...
 stage pre pretrain --data "$DATA" --steps "$PRE_STEPS" --frames 4 --mask-ratio 0.75 --lr 1.5e-3
 stage ft keypoints --data "$DATA" --steps "$FT_STEPS" --init "$WORK/pre/mae.pt" --lr 1e-3 --eval-every 2000 \
   --orientation-weight 0.2
-clasp eval keypoints --data "$DATA" --checkpoint "$WORK/ft/keypoints.pt" --json "$WORK/ft.test.json"
+clasp eval keypoints --data "$DATA" --checkpoint "$WORK/ft/keypoints.pt" --json-out "$WORK/ft.test.json"

@@ -100,3 +100,43 @@ def test_a_closed_option_rejects_a_bad_value_with_the_usage_code_and_its_choices
     assert result.exit_code == 2, result.output
     shown = " ".join(result.output.split())
     assert all(choice in shown for choice in choices), shown
+
+
+def test_the_cli_choices_are_the_sets_the_code_defines():
+    """_choices.py keeps literals (for a fast `clasp --help`); each must equal its source of truth."""
+    from typing import get_args
+
+    from clasp_cli.commands import _choices as ch
+    from clasp_cli.dsl.schema import SCHEMAS
+    from clasp_cli.dsl.task_spec import FAMILIES
+    from clasp_cli.garments.ontology import CATEGORIES
+    from clasp_cli.planning.factory import PLANNERS
+    from clasp_cli.planning.servers import SERVERS
+    from clasp_cli.sim.backends import BACKENDS
+
+    assert get_args(ch.PlannerName) == PLANNERS
+    assert get_args(ch.ServerName) == SERVERS
+    assert set(get_args(ch.BackendName)) == set(BACKENDS)
+    assert get_args(ch.FamilyName) == FAMILIES
+    assert set(get_args(ch.SchemaKind)) == set(SCHEMAS)
+    assert set(ch.GARMENTS) == set(CATEGORIES)
+
+
+@pytest.mark.parametrize("path, command", COMMANDS, ids=[" ".join(p) or "clasp" for p, _ in COMMANDS])
+def test_every_option_says_what_it_does_and_every_command_shows_examples(path, command):
+    if getattr(command, "commands", None):  # a group: its commands are checked one by one
+        return
+    quiet = {"help", "install_completion", "show_completion"}
+    missing = [p.name for p in command.params if not (getattr(p, "help", None) or p.name in quiet)]
+    assert not missing, f"{' '.join(path)}: options without help: {missing}"
+    text = (command.help or "") + (getattr(command, "epilog", None) or "")
+    assert "Example" in text, f"{' '.join(path)} --help has no examples"
+
+
+def test_shell_completion_offers_task_ids_and_garments():
+    from clasp_cli.commands._choices import complete_garment, complete_task_id
+
+    assert "fold-towel-diagonal-other" in complete_task_id("fold-towel-d")
+    assert complete_garment("t") == ["towel", "tshirt", "trousers"]
+    result = CliRunner().invoke(cli.app, ["--show-completion", "bash"], env={"SHELL": "/bin/bash"})
+    assert result.exit_code == 0 and "complete" in result.output

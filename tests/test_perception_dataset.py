@@ -234,7 +234,7 @@ def test_cli_show_train_and_eval(dataset, tmp_path) -> None:
             str(dataset),
             "--checkpoint",
             str(tmp_path / "k" / "keypoints.pt"),
-            "--json",
+            "--json-out",
             str(out),
         ],
     )

@@ -38,7 +38,8 @@ def test_a_missing_engine_says_which_extra_to_install(monkeypatch):
 def test_the_commands_refuse_an_unknown_backend_as_a_usage_error(tmp_path, command):
     result = runner.invoke(app, [*command, "--backend", "bullet", "-o", str(tmp_path / "out")])
     assert result.exit_code == 2, result.output
-    assert "unknown backend 'bullet'" in result.output and "Traceback" not in result.output
+    said = " ".join(result.output.replace("│", " ").split())  # rich wraps the error box's lines
+    assert "'bullet' is not one of 'pybullet', 'mujoco'" in said and "Traceback" not in said
 
 
 def test_each_backend_has_its_own_time_step_and_the_scene_reports_it(make_scene, backend):

@@ -26,7 +26,7 @@ def _render(tmp_path, name: str, *args: str):
             str(out / "f.png"),
             "--npy",
             str(out / "d.npy"),
-            "--json",
+            "--keypoints-out",
             str(out / "k.json"),
         ],
     )
@@ -48,6 +48,16 @@ def test_render_writes_picture_depth_and_keypoints_byte_identically(tmp_path):
     keypoints = KeypointSet.load(a / "k.json")
     assert keypoints.garment == "towel" and len(keypoints.keypoints) == 9
     assert "towel variant 3 (train), rotated" in " ".join(first.output.split())
+
+
+def test_render_json_prints_only_json(tmp_path):
+    import json
+
+    result = runner.invoke(app, ["sim", "render", "--garment", "towel", "--resolution", "4", "-o",
+                                 str(tmp_path / "f.png"), "--json"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    shown = json.loads(result.stdout)
+    assert shown["picture"].endswith("f.png") and shown["keypoints"]["garment"] == "towel"
 
 
 def test_other_seeds_give_other_pictures(tmp_path):
@@ -77,7 +87,7 @@ def test_flat_tshirt_keypoints_follow_the_image_convention(tmp_path):
         (["--garment", "tshrt"], "did you mean 'tshirt'"),
         (["--garment", "sock"], "unknown garment 'sock'"),
         (["--garment", "towel", "--variant", "50"], "out of range: use 0 to 49"),
-        (["--garment", "towel", "--state", "folded"], "use one of flat, rotated, crumpled"),
+        (["--garment", "towel", "--state", "folded"], "is not one of 'flat', 'rotated', 'crumpled'"),
         (["--garment", "towel", "--resolution", "0.1"], "resolution"),
         (["--garment", "towel", "--size", "8"], "--size"),
     ],
@@ -86,7 +96,8 @@ def test_bad_arguments_exit_2_with_a_message_and_no_traceback(tmp_path, args, me
     """What was typed is wrong: the usage code, as every command answers a bad option value."""
     result = runner.invoke(app, ["sim", "render", *args, "-o", str(tmp_path / "x.png")])
     assert result.exit_code == 2
-    assert message in result.output and "Traceback" not in result.output
+    said = " ".join(result.output.replace("│", " ").split())  # rich wraps the error box's lines
+    assert message in said and "Traceback" not in said
     assert not (tmp_path / "x.png").exists()
 
 

@@ -132,7 +132,7 @@ def load_keypoints_file(path: Path):
 
 
 # help texts are rich markup: a literal "[" is written "\\[" (tests/test_cli_help.py)
-BACKEND_HELP = "Cloth physics: pybullet (default) or mujoco (pip install 'clasp\\[mujoco]')."
+BACKEND_HELP = "Cloth physics: pybullet (default) or mujoco (the \\[mujoco] extra)."
 
 
 def check_backend_option(name: str) -> str:

@@ -6,6 +6,14 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import (
+    BackendName,
+    ConstrainName,
+    ExecutorName,
+    KeypointSource,
+    PlannerName,
+    ServerName,
+)
 from clasp_cli.commands._common import (
     BACKEND_HELP,
     EXIT_USAGE,
@@ -40,25 +48,29 @@ def bench(
     ),
     trials: int = typer.Option(120, "--trials", "-n", min=1, help="Trials per task (the paper used 120)."),
     workers: int = typer.Option(1, "--workers", "-w", min=1, help="Worker processes."),
-    keypoints: str = typer.Option("oracle", "--keypoints", help="oracle or model."),
-    planner: str = typer.Option("embedded", "--planner", help="embedded or llm."),
+    keypoints: KeypointSource = typer.Option(
+        "oracle", "--keypoints", help="oracle (simulator ground truth) or model (the detector)."
+    ),
+    planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
     model: str | None = MODEL,
     llm_url: str | None = LLM_URL,
-    constrain: str = CONSTRAIN,
-    server: str = SERVER,
+    constrain: ConstrainName = CONSTRAIN,
+    server: ServerName = SERVER,
     strict: bool = STRICT,
     timeout: float = TIMEOUT,
     retries: int = RETRIES,
     max_repairs: int = MAX_REPAIRS,
     budget: float = BUDGET,
-    outdir: Path = typer.Option(Path("results"), "-o", "--outdir", help="Output folder."),
+    outdir: Path = typer.Option(
+        Path("results"), "-o", "--output", "--outdir", help="Folder for results.jsonl and the reports."
+    ),
     force: bool = typer.Option(
         False, "--force", help="Start afresh in an OUTDIR that holds finished trials (they are deleted)."
     ),
     resume: bool = typer.Option(
         False, "--resume", help="Continue a killed bench in OUTDIR: finished trials are kept, the rest run."
     ),
-    executor: str = typer.Option(
+    executor: ExecutorName = typer.Option(
         "local", "--executor", help="local (process pool) or ray (needs clasp\\[ray])."
     ),
     ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address."),
@@ -77,7 +89,7 @@ def bench(
         help="Also record the simulator's true coverage after every cycle, to compare with the loop's "
         "estimate (analysis only: the loop never decides on it).",
     ),
-    backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    backend: BackendName = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
     report: bool = typer.Option(
         False,
         "--report",

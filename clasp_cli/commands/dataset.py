@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import BackendName, SplitName
 from clasp_cli.commands._common import (
     BACKEND_HELP,
     EXIT_USAGE,
@@ -31,7 +32,7 @@ def generate(
     frames: int = typer.Option(4, help="Frames per sequence (T)."),
     size: int = typer.Option(224, help="Image width and height in pixels."),
     per_shard: int = typer.Option(8, help="Sequences per shard file."),
-    seed: int = typer.Option(0),
+    seed: int = typer.Option(0, help="Base seed: each sequence's seed derives from it and its index."),
     noise: float = typer.Option(1.0, help="Depth-sensor noise strength (0 = clean renders)."),
     categories: str = typer.Option(
         ",".join(("towel", "tshirt", "trousers", "skirt")), help="Comma-separated garment categories."
@@ -43,14 +44,21 @@ def generate(
     physics_share: float = typer.Option(
         0.0, help="Share of sequences rendered from a cloth-simulator rollout (one per shard; seconds each)."
     ),
-    backend: str = typer.Option(
+    backend: BackendName = typer.Option(
         DEFAULT_BACKEND, "--backend", help="Physics rollouts' " + BACKEND_HELP[0].lower() + BACKEND_HELP[1:]
     ),
     workers: int = typer.Option(1, help="Worker processes."),
     resume: bool = typer.Option(False, "--resume", help="Complete an interrupted dataset in OUT."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
 ) -> None:
-    """Generate depth sequences of garments being folded, crumpled, flattened and dragged."""
+    """Generate depth sequences of garments being folded, crumpled, flattened and dragged.
+
+    [bold]Examples[/]
+
+      clasp dataset generate data/kp --sequences 800 --workers 2
+
+      clasp dataset generate data/kp --resume
+    """
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
     from clasp_cli.garments.ontology import canonical_garment
@@ -115,10 +123,17 @@ def generate(
 def show(
     path: Path = typer.Argument(..., help="Dataset folder."),
     index: int = typer.Option(0, "--index", "-i", help="Sequence index within the split."),
-    split: str = typer.Option("train"),
+    split: SplitName = typer.Option("train", help="train, val or test."),
     output: Path = typer.Option(Path("sequence.png"), "--output", "-o", help="PNG to write."),
 ) -> None:
-    """Write a PNG of one sequence: its depth frames with keypoints drawn and labelled."""
+    """Write a PNG of one sequence: its depth frames with keypoints drawn and labelled.
+
+    [bold]Examples[/]
+
+      clasp dataset show data/kp --index 3 -o seq3.png
+
+      clasp dataset show data/kp --split test --index 0
+    """
     import numpy as np
 
     from clasp_cli.dsl.keypoints import Keypoint, KeypointSet

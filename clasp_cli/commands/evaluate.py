@@ -7,7 +7,8 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import console, fail
+from clasp_cli.commands._choices import SplitName
+from clasp_cli.commands._common import console, fail, print_json
 
 eval_app = typer.Typer(help="Evaluate components on held-out data.", no_args_is_help=True)
 
@@ -16,12 +17,20 @@ eval_app = typer.Typer(help="Evaluate components on held-out data.", no_args_is_
 def keypoints(
     data: Path = typer.Option(..., "--data", help="Dataset folder from `clasp dataset generate`."),
     checkpoint: Path | None = typer.Option(None, help="Keypoint checkpoint (default: the shipped one)."),
-    split: str = typer.Option("test", help="train, val or test (test = unseen garment shapes)."),
+    split: SplitName = typer.Option("test", help="train, val or test (test = unseen garment shapes)."),
     limit: int | None = typer.Option(None, help="Evaluate only the first N sequences."),
-    json_path: Path | None = typer.Option(None, "--json", help="Also write the results as JSON here."),
+    json_path: Path | None = typer.Option(None, "--json-out", help="Also write the results as JSON here."),
+    as_json: bool = typer.Option(False, "--json", help="Print the results as JSON instead of the table."),
     threads: int = typer.Option(1, help="torch threads."),
 ) -> None:
-    """Keypoint accuracy over visible keypoints, per category and overall, at 224 x 224."""
+    """Keypoint accuracy over visible keypoints, per category and overall, at 224 x 224.
+
+    [bold]Examples[/]
+
+      clasp eval keypoints --data data/kp --split test
+
+      clasp eval keypoints --data data/kp --checkpoint runs/kp/model.pt --json-out eval.json
+    """
     import torch
     from rich.table import Table
 
@@ -67,21 +76,24 @@ def keypoints(
             str(row["count"]),
             f"{row['akd_any_name']:.2f}",
         )
+    report = {
+        "checkpoint": str(detector.path),
+        "data": str(data),
+        "split": split,
+        "sequences": len(store),
+        "frames": store.frames,
+        "metrics": rows,
+    }
+    if json_path is not None:
+        write_text_atomic(json_path, json.dumps(report, indent=2) + "\n")
+    if as_json:
+        print_json(report)
+        return
     console.print(table)
     console.print(
         "any-name: AKD of each prediction against the nearest visible keypoint of any name "
         "(small here, large AKD: the places are found, the names are not)"
     )
-    if json_path is not None:
-        report = {
-            "checkpoint": str(detector.path),
-            "data": str(data),
-            "split": split,
-            "sequences": len(store),
-            "frames": store.frames,
-            "metrics": rows,
-        }
-        write_text_atomic(json_path, json.dumps(report, indent=2) + "\n")
 
 
 def register(app: typer.Typer) -> None:

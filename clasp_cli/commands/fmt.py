@@ -6,12 +6,13 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import FmtForm
 from clasp_cli.commands._common import fail, fail_dsl, require_file
 
 
 def fmt(
     file: Path = typer.Argument(..., help="A plan file (.clasp or .yaml)."),
-    to: str | None = typer.Option(
+    to: FmtForm | None = typer.Option(
         None,
         "--to",
         help="Output form: clasp or yaml (default: the other form, or the output file's suffix).",

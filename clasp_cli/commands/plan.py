@@ -7,6 +7,14 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import (
+    ConstrainName,
+    PlanForm,
+    PlannerName,
+    ServerName,
+    complete_garment,
+    complete_task_id,
+)
 from clasp_cli.commands._common import (
     EXIT_INVALID,
     EXIT_USAGE,
@@ -35,7 +43,11 @@ from clasp_cli.commands._llm_options import (
 def plan(
     instruction: str = typer.Argument(..., help='What to do, e.g. "fold the towel from top to bottom".'),
     garment: str | None = typer.Option(
-        None, "--garment", "-g", help="towel, tshirt, trousers or skirt, when the instruction does not say."
+        None,
+        "--garment",
+        "-g",
+        help="towel, tshirt, trousers or skirt, when the instruction does not say.",
+        autocompletion=complete_garment,
     ),
     keypoints: Path | None = typer.Option(
         None,
@@ -44,10 +56,16 @@ def plan(
         help="Detected keypoints JSON: plan with the visible ones, their positions.",
     ),
     task: str | None = typer.Option(
-        None, "--task", "-t", help="Check against this task's scene (default: resolved from the instruction)."
+        None,
+        "--task",
+        "-t",
+        help="Check against this task's scene (default: resolved from the instruction).",
+        autocompletion=complete_task_id,
     ),
-    planner: str = typer.Option("embedded", "--planner", "-p", help="embedded (offline, default) or llm."),
-    output_format: str = typer.Option("text", "--format", "-f", help="text (.clasp form) or yaml."),
+    planner: PlannerName = typer.Option(
+        "embedded", "--planner", "-p", help="embedded (offline, default) or llm."
+    ),
+    output_format: PlanForm = typer.Option("text", "--format", "-f", help="text (.clasp form) or yaml."),
     as_json: bool = typer.Option(False, "--json", help="Print the plan and the planner's record as JSON."),
     output: Path | None = typer.Option(
         None, "--output", "-o", help="Write the plan to this file (.clasp, or .yaml for the YAML form)."
@@ -70,8 +88,8 @@ def plan(
     ),
     llm_url: str | None = LLM_URL,
     model: str | None = MODEL,
-    constrain: str = CONSTRAIN,
-    server: str = SERVER,
+    constrain: ConstrainName = CONSTRAIN,
+    server: ServerName = SERVER,
     strict: bool = STRICT,
     max_repairs: int = MAX_REPAIRS,
     reasoning: bool = typer.Option(

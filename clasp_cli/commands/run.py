@@ -7,6 +7,15 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import (
+    BackendName,
+    ConstrainName,
+    KeypointSource,
+    PlannerName,
+    ServerName,
+    complete_garment,
+    complete_task_id,
+)
 from clasp_cli.commands._common import (
     BACKEND_HELP,
     EXIT_INVALID,
@@ -77,10 +86,18 @@ def _resolve_task(
 def run(
     instruction: str = typer.Argument(None, help='What to do, e.g. "fold the towel". Optional with --task.'),
     task: str | None = typer.Option(
-        None, "--task", "-t", help="Task id (default: resolved from the instruction)."
+        None,
+        "--task",
+        "-t",
+        help="Task id (default: resolved from the instruction).",
+        autocompletion=complete_task_id,
     ),
     garment: str | None = typer.Option(
-        None, "--garment", "-g", help="Garment category, when the instruction does not say."
+        None,
+        "--garment",
+        "-g",
+        help="Garment category, when the instruction does not say.",
+        autocompletion=complete_garment,
     ),
     variant: int | None = typer.Option(
         None,
@@ -95,12 +112,12 @@ def run(
     plan_file: Path | None = typer.Option(
         None, "--plan", help="Run this hand-written plan (.clasp or .yaml) instead of planning."
     ),
-    keypoints: str = typer.Option(
+    keypoints: KeypointSource = typer.Option(
         "model",
         "--keypoints",
         help="model (the keypoint detector, default) or oracle (simulator ground truth).",
     ),
-    planner: str = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
+    planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
     lenient: bool = typer.Option(
         False,
         "--lenient",
@@ -108,15 +125,15 @@ def run(
     ),
     llm_url: str | None = LLM_URL,
     model: str | None = MODEL,
-    constrain: str = CONSTRAIN,
-    server: str = SERVER,
+    constrain: ConstrainName = CONSTRAIN,
+    server: ServerName = SERVER,
     strict: bool = STRICT,
     timeout: float = TIMEOUT,
     retries: int = RETRIES,
     max_repairs: int = MAX_REPAIRS,
     budget: float = BUDGET,
     outdir: Path = typer.Option(
-        Path("runs/latest"), "-o", "--outdir", help="Where to write the episode's files."
+        Path("runs/latest"), "-o", "--output", "--outdir", help="Folder to write the episode's files into."
     ),
     export: Path | None = typer.Option(
         None, "--export", help="Also write the executed trajectory (JSON, close to ROS JointTrajectory) here."
@@ -135,7 +152,7 @@ def run(
     max_cycles: int | None = typer.Option(
         None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles (default: the task's)."
     ),
-    backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    backend: BackendName = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
     dry_run: bool = typer.Option(
         False,

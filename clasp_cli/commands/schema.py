@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import typer
 
+from clasp_cli.commands._choices import SchemaKind
 from clasp_cli.commands._common import fail, print_json
 
 
 def schema(
-    kind: str = typer.Argument(
+    kind: SchemaKind = typer.Argument(
         ..., help="plan, task, primitive, keypoints, or plan-model (the internal model)."
     ),
 ) -> None:

@@ -6,7 +6,15 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._common import BACKEND_HELP, EXIT_USAGE, check_backend_option, console, fail
+from clasp_cli.commands._choices import BackendName, InitialState, complete_garment
+from clasp_cli.commands._common import (
+    BACKEND_HELP,
+    EXIT_USAGE,
+    check_backend_option,
+    console,
+    fail,
+    print_json,
+)
 from clasp_cli.sim import DEFAULT_BACKEND
 
 sim_app = typer.Typer(
@@ -26,25 +34,32 @@ _RENDER_EPILOG = (
 @sim_app.command("render", epilog=_RENDER_EPILOG)
 def render(
     garment: str = typer.Option(
-        ..., "--garment", "-g", help="Garment category: tshirt, trousers, skirt, towel."
+        ...,
+        "--garment",
+        "-g",
+        help="Garment category: tshirt, trousers, skirt, towel.",
+        autocompletion=complete_garment,
     ),
     variant: int = typer.Option(
         0, "--variant", help="Garment instance, 0-49 (every fifth, 4, 9, ..., is a test one)."
     ),
-    state: str = typer.Option("flat", "--state", help="Initial state: flat, rotated or crumpled."),
+    state: InitialState = typer.Option("flat", "--state", help="Initial state: flat, rotated or crumpled."),
     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the rotated/crumpled initial state."),
     out: Path = typer.Option(
-        ..., "--out", "-o", help="Colour-mapped depth picture (PNG) with keypoints labelled."
+        ..., "-o", "--output", "--out", help="Colour-mapped depth picture (PNG) with keypoints labelled."
     ),
     npy: Path | None = typer.Option(None, "--npy", help="Also write the raw float32 depth (metres) as .npy."),
     json_path: Path | None = typer.Option(
-        None, "--json", help="Also write the keypoints (KeypointSet JSON)."
+        None, "--keypoints-out", help="Also write the keypoints here (KeypointSet JSON)."
     ),
     resolution: float | None = typer.Option(
         None, "--resolution", help="Mesh node spacing in cm (default 2.5; smaller is finer and slower)."
     ),
     size: int = typer.Option(224, "--size", help="Image width and height in pixels."),
-    backend: str = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    backend: BackendName = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    as_json: bool = typer.Option(
+        False, "--json", help="Print what was written and the keypoints as JSON (nothing else on stdout)."
+    ),
 ) -> None:
     """Build a garment in its initial state, render its depth image and keypoints, write the files."""
     import io
@@ -82,6 +97,14 @@ def render(
     if json_path is not None:
         _write(json_path, keypoints.to_json().encode())
     visible = len(keypoints.visible_names())
+    if as_json:
+        import json
+
+        print_json({"picture": str(out), "depth": str(npy) if npy else None,
+                    "keypoints_file": str(json_path) if json_path else None, "garment": mesh.category,
+                    "variant": mesh.variant, "split": mesh.split, "state": state, "nodes": mesh.num_nodes,
+                    "keypoints": json.loads(keypoints.to_json())})  # fmt: skip
+        return
     console.print(
         f"{out}: {mesh.category} variant {mesh.variant} ({mesh.split}), {state}, {mesh.num_nodes} nodes, "
         f"{visible}/{len(keypoints.keypoints)} keypoints visible"

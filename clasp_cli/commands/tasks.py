@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import FamilyName, complete_garment, complete_task_id
 from clasp_cli.commands._common import (
     EXIT_USAGE,
     console,
@@ -80,7 +81,7 @@ def list_tasks(
 
 @tasks_app.command("show")
 def show_task(
-    task_id: str = typer.Argument(..., help="Task id, e.g. fold-towel."),
+    task_id: str = typer.Argument(..., help="Task id, e.g. fold-towel.", autocompletion=complete_task_id),
     as_json: bool = typer.Option(False, "--json", help="Print the task as JSON."),
 ) -> None:
     """Show one task: its file, scene, success criterion and example plan.
@@ -160,8 +161,10 @@ def skeleton(task_id: str, family: str, garment: str) -> str:
 @tasks_app.command("new")
 def new_task(
     task_id: str = typer.Argument(..., help="<family>-<garment>[-suffix], e.g. fold-towel-mine."),
-    family: str = typer.Option(..., "--family", help="fold, flatten, hang or place."),
-    garment: str = typer.Option(..., "--garment", help="towel, tshirt, trousers or skirt."),
+    family: FamilyName = typer.Option(..., "--family", help="fold, flatten, hang or place."),
+    garment: str = typer.Option(
+        ..., "--garment", help="towel, tshirt, trousers or skirt.", autocompletion=complete_garment
+    ),
     directory: Path = typer.Option(Path("tasks"), "--dir", help="Folder to write <id>.yaml into."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
 ) -> None:

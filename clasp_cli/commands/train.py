@@ -111,7 +111,9 @@ def _run(
 
 
 _DATA = typer.Option(..., "--data", help="Dataset folder from `clasp dataset generate`.")
-_OUT = typer.Option(..., "--out", "-o", help="Work folder: state.pt (resumable), log.jsonl, the model.")
+_OUT = typer.Option(
+    ..., "-o", "--output", "--out", help="Work folder: state.pt (resumable), log.jsonl, the model."
+)
 _STEPS = typer.Option(2000, help="Total optimisation steps of the run (a resumed run continues to it).")
 _MINUTES = typer.Option(None, help="Stop after this many minutes (state saved; continue with --resume).")
 _RESUME = typer.Option(False, "--resume", help="Continue the run in --out.")
@@ -128,18 +130,25 @@ def pretrain(
     resume: bool = _RESUME,
     threads: int = _THREADS,
     device: str = _DEVICE,
-    batch_size: int = typer.Option(16),
-    lr: float = typer.Option(1e-3),
-    seed: int = typer.Option(0),
+    batch_size: int = typer.Option(16, help="Clips per optimisation step."),
+    lr: float = typer.Option(1e-3, help="AdamW learning rate."),
+    seed: int = typer.Option(0, help="Seed of initialisation, masking and batch order."),
     frames: int = typer.Option(2, help="Frames per clip (1 = single-frame MAE)."),
     mask_ratio: float = typer.Option(0.75, help="Share of spacetime patches masked."),
-    patch_size: int | None = typer.Option(None),
-    dim: int | None = typer.Option(None),
-    depth: int | None = typer.Option(None),
-    heads: int | None = typer.Option(None),
+    patch_size: int | None = typer.Option(None, help="ViT patch size in pixels (default: the model's)."),
+    dim: int | None = typer.Option(None, help="Token width (default: the model's)."),
+    depth: int | None = typer.Option(None, help="Transformer blocks (default: the model's)."),
+    heads: int | None = typer.Option(None, help="Attention heads (default: the model's)."),
     json_out: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
 ) -> None:
-    """Stage 1: spatiotemporal masked auto-encoding of depth clips."""
+    """Stage 1: spatiotemporal masked auto-encoding of depth clips. Resumable: --resume continues in -o.
+
+    [bold]Examples[/]
+
+      clasp train pretrain --data data/kp -o runs/pre --steps 500
+
+      clasp train pretrain --data data/kp -o runs/pre --steps 2000 --minutes 30 --resume
+    """
     if not 0.0 <= mask_ratio < 1.0:
         raise fail("--mask-ratio must be in [0, 1)")
     settings = {"batch_size": batch_size, "lr": lr, "seed": seed, "frames": frames, "mask_ratio": mask_ratio}
@@ -161,23 +170,30 @@ def keypoints(
     resume: bool = _RESUME,
     threads: int = _THREADS,
     device: str = _DEVICE,
-    batch_size: int = typer.Option(16),
-    lr: float = typer.Option(1e-3),
-    seed: int = typer.Option(0),
+    batch_size: int = typer.Option(16, help="Clips per optimisation step."),
+    lr: float = typer.Option(1e-3, help="AdamW learning rate."),
+    seed: int = typer.Option(0, help="Seed of initialisation, masking and batch order."),
     frames: int = typer.Option(1, help="Frames fed to the encoder (1 = single-frame detection)."),
     sigma: float = typer.Option(1.5, help="Target Gaussian sigma in heatmap cells."),
     peak_weight: float = typer.Option(20.0, help="Loss weight of the peak region (0 = plain MSE)."),
     orientation_weight: float = typer.Option(
         0.0, help="Weight of the auxiliary garment-orientation loss (0 = off; adds a 2-output head)."
     ),
-    eval_every: int = typer.Option(500),
-    patch_size: int | None = typer.Option(None),
-    dim: int | None = typer.Option(None),
-    depth: int | None = typer.Option(None),
-    heads: int | None = typer.Option(None),
+    eval_every: int = typer.Option(500, help="Steps between validation passes (the best one is kept)."),
+    patch_size: int | None = typer.Option(None, help="ViT patch size in pixels (default: the model's)."),
+    dim: int | None = typer.Option(None, help="Token width (default: the model's)."),
+    depth: int | None = typer.Option(None, help="Transformer blocks (default: the model's)."),
+    heads: int | None = typer.Option(None, help="Attention heads (default: the model's)."),
     json_out: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
 ) -> None:
-    """Stage 2: keypoint heatmaps on the (pre-trained) encoder."""
+    """Stage 2: keypoint heatmaps on the (pre-trained) encoder. Resumable: --resume continues in -o.
+
+    [bold]Examples[/]
+
+      clasp train keypoints --data data/kp -o runs/ft --init runs/pre/mae.pt --steps 700
+
+      clasp train keypoints --data data/kp -o runs/ft --steps 700 --device cuda --threads 8
+    """
     settings = {
         "batch_size": batch_size,
         "lr": lr,

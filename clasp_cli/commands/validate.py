@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from clasp_cli.commands._choices import complete_task_id
 from clasp_cli.commands._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -21,7 +22,11 @@ from clasp_cli.commands._common import (
 def validate(
     files: list[Path] = typer.Argument(..., help="Plan files (.clasp, .yaml) and task files (tasks/*.yaml)."),
     task: str | None = typer.Option(
-        None, "--task", "-t", help="Check plans against this task's scene (its receptacles) and garment."
+        None,
+        "--task",
+        "-t",
+        help="Check plans against this task's scene (its receptacles) and garment.",
+        autocompletion=complete_task_id,
     ),
     keypoints: Path | None = typer.Option(
         None,
