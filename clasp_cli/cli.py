@@ -44,9 +44,23 @@ def _root(
     debug: bool = typer.Option(
         False, "--debug", help="On an internal error, print the full traceback (also: CLASP_DEBUG=1)."
     ),
+    quiet: bool = typer.Option(
+        False,
+        "-q",
+        "--quiet",
+        help="No progress, notes or per-cycle lines on stderr (errors and warnings stay).",
+    ),
+    verbose: bool = typer.Option(
+        False, "-v", "--verbose", help="More on stderr: the planner's notes, tracebacks of internal errors."
+    ),
 ) -> None:
     """CLASP command line."""
-    _debug["on"] = debug
+    from clasp_cli.commands._common import VERBOSITY
+
+    if quiet and verbose:
+        raise typer.BadParameter("-q and -v exclude each other")
+    VERBOSITY["level"] = -1 if quiet else (1 if verbose else 0)
+    _debug["on"] = debug or verbose
 
 
 def _register() -> None:

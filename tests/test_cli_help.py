@@ -140,3 +140,25 @@ def test_shell_completion_offers_task_ids_and_garments():
     assert complete_garment("t") == ["towel", "tshirt", "trousers"]
     result = CliRunner().invoke(cli.app, ["--show-completion", "bash"], env={"SHELL": "/bin/bash"})
     assert result.exit_code == 0 and "complete" in result.output
+
+
+def test_quiet_drops_notes_but_keeps_results_and_warnings():
+    runner = CliRunner()
+    normal = runner.invoke(cli.app, ["plan", "fold the towle"])
+    quiet = runner.invoke(cli.app, ["-q", "plan", "fold the towle"])
+    assert normal.exit_code == quiet.exit_code == 0
+    assert "read 'towle' as 'towel'" in normal.stderr and "read 'towle'" not in quiet.stderr
+    assert normal.stdout == quiet.stdout and quiet.stdout.startswith("# fold the towle")
+    lenient = runner.invoke(cli.app, ["-q", "plan", "fold the towel slowly", "--lenient"])
+    assert "warning:" in lenient.stderr  # a warning is not a note
+    assert runner.invoke(cli.app, ["-q", "-v", "tasks", "list"]).exit_code == 2
+
+
+def test_tasks_list_formats():
+    import json
+
+    runner = CliRunner()
+    plain = runner.invoke(cli.app, ["tasks", "list", "fold-towel*", "--format", "plain"]).stdout.splitlines()
+    assert plain[0].split("\t")[0] == "id" and all(len(line.split("\t")) == 6 for line in plain)
+    listed = json.loads(runner.invoke(cli.app, ["tasks", "list", "fold-towel*", "--format", "json"]).stdout)
+    assert [t["id"] for t in listed] == [line.split("\t")[0] for line in plain[1:]]

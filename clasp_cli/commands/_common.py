@@ -13,8 +13,38 @@ from clasp_cli.dsl.diagnostics import Diagnostic, DslError
 
 EXIT_OK, EXIT_INVALID, EXIT_USAGE, EXIT_TASK_FAILED = 0, 1, 2, 3
 
-console = Console(highlight=False)
-err_console = Console(stderr=True, highlight=False, soft_wrap=True)
+console = Console(highlight=False)  # results: stdout
+err_console = Console(stderr=True, highlight=False, soft_wrap=True)  # errors, warnings, progress, notes
+
+# -q / -v (the root callback sets it): -1 quiet (no progress, notes or cycle lines; errors and warnings
+# still), 0 normal, 1 verbose (notes the planner made, tracebacks of internal errors).
+VERBOSITY = {"level": 0}
+
+
+def quiet() -> bool:
+    return VERBOSITY["level"] < 0
+
+
+def verbose() -> bool:
+    return VERBOSITY["level"] > 0
+
+
+def note(message: str) -> None:
+    """A non-essential line on stderr (suppressed by -q)."""
+    if not quiet():
+        err_console.print(message, highlight=False)
+
+
+def steps_column():
+    """ "3/12" while the total is known, nothing before (instead of "0/None" while observing, planning)."""
+    from rich.progress import ProgressColumn
+    from rich.text import Text
+
+    class Steps(ProgressColumn):
+        def render(self, task) -> Text:  # noqa: ANN001 - rich's Task
+            return Text("" if task.total is None else f"{int(task.completed)}/{int(task.total)}")
+
+    return Steps()
 
 
 def print_diagnostics(diagnostics: list[Diagnostic]) -> None:

@@ -19,9 +19,11 @@ from clasp_cli.commands._common import (
     EXIT_USAGE,
     check_backend_option,
     console,
+    err_console,
     fail,
     fail_dsl,
     print_json,
+    quiet,
     require_writable_dir,
     task_library,
 )
@@ -166,8 +168,8 @@ def bench(
         TextColumn("{task.description}"),
         TimeElapsedColumn(),
         TimeRemainingColumn(),
-        console=console,
-        disable=as_json,
+        console=err_console,
+        disable=as_json or quiet(),
     ) as progress:
         bar = progress.add_task("", total=None)
 

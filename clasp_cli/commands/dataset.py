@@ -15,6 +15,7 @@ from clasp_cli.commands._common import (
     err_console,
     fail,
     print_json,
+    quiet,
 )
 from clasp_cli.sim import DEFAULT_BACKEND
 
@@ -101,6 +102,7 @@ def generate(
         TimeRemainingColumn(),
         console=err_console,
         transient=True,
+        disable=quiet(),
     ) as bar:
         task = bar.add_task("sequences", total=total)
         try:

@@ -21,6 +21,7 @@ from clasp_cli.commands._common import (
     err_console,
     fail,
     load_keypoints_file,
+    note,
     print_diagnostics,
     print_json,
     task_library,
@@ -199,8 +200,8 @@ def plan(
         print_diagnostics(result.diagnostics)
         # Plain stdout, not rich: a plan must never be wrapped (`clasp plan ... > plan.clasp`).
         sys.stdout.write(yaml_text if output_format == "yaml" else text)
-        for note in result.record.notes:
-            err_console.print(f"[yellow]note:[/] {note}")
+        for planner_note in result.record.notes:
+            note(f"[yellow]note:[/] {planner_note}")
         for warning in result.record.warnings:
             err_console.print(f"[yellow]warning:[/] {warning}")
         if output is not None:

@@ -28,11 +28,15 @@ from clasp_cli.commands._common import (
     fail,
     fail_dsl,
     lookup_task,
+    note,
     print_diagnostics,
     print_json,
+    quiet,
     require_file,
     require_writable_dir,
+    steps_column,
     task_library,
+    verbose,
 )
 from clasp_cli.commands._llm_options import (
     BUDGET,
@@ -249,11 +253,11 @@ def run(
     with Progress(
         TextColumn("[bold]{task.description}"),
         BarColumn(),
-        TextColumn("{task.completed}/{task.total}"),
+        steps_column(),
         TimeElapsedColumn(),
-        console=console,
+        console=err_console,
         transient=True,
-        disable=as_json,
+        disable=as_json or quiet(),
     ) as progress:
         bar = progress.add_task(f"{loaded.task.id}: observing and planning", total=None)
 
@@ -274,10 +278,9 @@ def run(
             measure = record.get("measure") or {}
             cycle["n"] = record["cycle"] + 1
             cycle["last"] = f" (last: coverage ~{measure['coverage']:.2f})" if "coverage" in measure else ""
-            err_console.print(
+            note(
                 f"cycle {record['cycle']} ({record['kind']}): {record['steps']} -> "
-                f"{record['decision']['action']}: {record['decision']['why']}",
-                highlight=False,
+                f"{record['decision']['action']}: {record['decision']['why']}"
             )
 
         from clasp_cli.garments import GarmentError
@@ -292,6 +295,9 @@ def run(
 
     for warning in result.planning.get("warnings", []):
         err_console.print(f"[yellow]warning:[/] {warning}")
+    if verbose():
+        for planner_note in result.planning.get("notes", []):
+            err_console.print(f"[dim]note:[/] {planner_note}")
     files = write_episode(result, outdir, export)
     if derived_yaml is not None:  # the derived task, to inspect or keep as a task file
         from clasp_cli.io_utils import write_text_atomic

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._choices import FamilyName, complete_garment, complete_task_id
+from clasp_cli.commands._choices import FamilyName, ListFormat, complete_garment, complete_task_id
 from clasp_cli.commands._common import (
     EXIT_USAGE,
     console,
@@ -23,7 +23,13 @@ tasks_app = typer.Typer(help="List, show and create task files (tasks/*.yaml).",
 @tasks_app.command("list")
 def list_tasks(
     pattern: str | None = typer.Argument(None, help="Glob over task ids, e.g. 'fold-*'."),
-    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON (the same as --format json)."),
+    output_format: ListFormat | None = typer.Option(
+        None,
+        "--format",
+        help="table, plain (tab-separated, one task a line, whole values) or json; default: table on a "
+        "terminal, plain when piped.",
+    ),
 ) -> None:
     """List the tasks (id, family, garment, split, criterion, first instruction).
 
@@ -32,9 +38,12 @@ def list_tasks(
       clasp tasks list
 
       clasp tasks list 'fold-towel*' --json
+
+      clasp tasks list --format plain | cut -f1
     """
     tasks = task_library().select(pattern)
-    if as_json:
+    form = "json" if as_json else output_format or ("table" if console.is_terminal else "plain")
+    if form == "json":
         print_json(
             [
                 {
@@ -66,7 +75,7 @@ def list_tasks(
             t.task.instructions[0],
         )
         rows.append([printable(str(cell), limit=200) for cell in cells])  # file text: no escapes or markup
-    if not console.is_terminal:  # piped: whole values, one task a line, tab-separated (grep, cut, awk)
+    if form == "plain":  # whole values, one task a line, tab-separated (grep, cut, awk)
         typer.echo("\t".join(columns))
         for row in rows:
             typer.echo("\t".join(row))
