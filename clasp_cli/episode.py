@@ -66,6 +66,7 @@ class EpisodeResult:
     depth_after: np.ndarray | None = None
     keypoints_after: KeypointSet | None = None
     frames: list[np.ndarray] = field(default_factory=list)
+    frame_captions: list[str] = field(default_factory=list)  # the step each frame was taken during
     trajectory: Any = None  # motion.ArmPlan of what was played
     sim_steps: int = 0
     stage: str = "done"  # where it ended: setup, plan, validate, execute, evaluate, done
@@ -227,13 +228,29 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
         from clasp_cli.execution import Executor
 
         frames: list[np.ndarray] = result.frames
+        now = {"step": "observed: planning"}  # what the GIF's caption says while a frame is taken
+
+        def take_frame() -> None:
+            frames.append(scene.observe())
+            result.frame_captions.append(now["step"])
+
         executor = Executor(
             scene,
             frame_every=spec.frame_every if spec.record_frames else 0,
-            on_frame=(lambda: frames.append(scene.observe())) if spec.record_frames else None,
+            on_frame=take_frame if spec.record_frames else None,
         )
         if spec.record_frames:
             frames.append(observation.depth)
+            result.frame_captions.append(now["step"])
+        user_on_step = on_step
+
+        def on_step(index, total, step):  # noqa: F811 - the caller's callback, plus the caption
+            from clasp_cli.dsl.plan_text import step_text
+
+            now["step"] = f"step {index + 1}/{total}: {step_text(step)}"
+            if user_on_step is not None:
+                user_on_step(index, total, step)
+
         with clock.stage("execute"):
             if not spec.open_loop:
                 from clasp_cli.loop.episode_loop import ClosedLoop

@@ -20,24 +20,53 @@ def _png_bytes(rgb: np.ndarray) -> bytes:
     return buf.tobytes()
 
 
-def write_gif(frames: list[np.ndarray], path: Path, fps: int = 10, max_frames: int = 80) -> None:
-    """Animated GIF of colour-mapped depth frames (Pillow ships with matplotlib).
-
-    At most `max_frames` frames, evenly spaced, at the camera's resolution: encoding dominates the cost.
-    """
+def write_gif(
+    frames: list[np.ndarray],
+    path: Path,
+    fps: int = 10,
+    max_frames: int = 80,
+    captions: list[str] | None = None,
+) -> None:
+    """Animated GIF of depth frames on one colour scale for the whole episode (the same height is the
+    same colour in every frame), each captioned with the step it was taken during (Pillow ships with
+    matplotlib). At most `max_frames` frames, evenly spaced, at the camera's resolution."""
     import io
 
     from PIL import Image
 
-    from clasp_cli.sim.render import depth_to_png
+    from clasp_cli.pictures import DepthScale, depth_picture
 
     keep = np.unique(np.linspace(0, len(frames) - 1, min(len(frames), max_frames)).round().astype(int))
-    images = [Image.fromarray(depth_to_png(frames[i], scale=1)) for i in keep]
+    scale = DepthScale.of(*[frames[i] for i in keep])
+    texts = captions if captions is not None and len(captions) == len(frames) else [""] * len(frames)
+    images = [Image.fromarray(depth_picture(frames[i], None, scale, upscale=1, text=texts[i], lines=2))
+              for i in keep]  # fmt: skip
     buffer = io.BytesIO()
     images[0].save(
         buffer, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0
     )
     write_bytes_atomic(path, buffer.getvalue())
+
+
+def episode_pictures(result: EpisodeResult) -> dict[str, np.ndarray]:
+    """before.png and after.png: one colour scale for both, the keypoints, and what happened."""
+    from clasp_cli.pictures import DepthScale, depth_picture
+
+    depths = [d for d in (result.depth_before, result.depth_after) if d is not None]
+    if not depths:
+        return {}
+    scale = DepthScale.of(*depths)
+    metric = ", ".join(f"{k} {v:.3g}" for k, v in (result.metric or {}).items() if isinstance(v, int | float))
+    where = f"{result.task} ({result.garment} #{result.variant}, seed {result.seed})"
+    out = {}
+    if result.depth_before is not None:
+        out["before"] = depth_picture(result.depth_before, result.keypoints, scale, text=f"before: {where}")
+    if result.depth_after is not None:
+        verdict = "success" if result.success else "failed"
+        text = f"after: {verdict}: {result.reason}" + (f" ({metric})" if metric else "")
+        out["after"] = depth_picture(result.depth_after, result.keypoints_after, scale, text=text,
+                                     ok=bool(result.success))  # fmt: skip
+    return out
 
 
 EPISODE_FILES = ("plan.clasp", "keypoints.json", "before.png", "after.png", "episode.gif", "result.json")
@@ -54,8 +83,6 @@ def write_episode(result: EpisodeResult, outdir: Path, export: Path | None = Non
     import shutil
     import tempfile
 
-    from clasp_cli.sim.render import depth_to_png
-
     outdir.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(dir=outdir, prefix=".episode-"))
     staged: dict[str, Path] = {}
@@ -66,16 +93,12 @@ def write_episode(result: EpisodeResult, outdir: Path, export: Path | None = Non
         if result.keypoints is not None:
             staged["keypoints"] = stage / "keypoints.json"
             write_text_atomic(staged["keypoints"], result.keypoints.to_json())
-        for name, depth, kps in (
-            ("before", result.depth_before, result.keypoints),
-            ("after", result.depth_after, result.keypoints_after),
-        ):
-            if depth is not None:
-                staged[name] = stage / f"{name}.png"
-                write_bytes_atomic(staged[name], _png_bytes(depth_to_png(depth, kps)))
+        for name, picture in episode_pictures(result).items():
+            staged[name] = stage / f"{name}.png"
+            write_bytes_atomic(staged[name], _png_bytes(picture))
         if len(result.frames) > 1:
             staged["gif"] = stage / "episode.gif"
-            write_gif(result.frames, staged["gif"])
+            write_gif(result.frames, staged["gif"], captions=result.frame_captions)
         staged["result"] = stage / "result.json"
         write_text_atomic(staged["result"], json.dumps(result.record(), indent=2) + "\n")
         written = {path.name for path in staged.values()}

@@ -202,14 +202,16 @@ def write_thumbnail(result, path: Path, size: int = 112) -> None:
 
     from clasp_cli.episode_files import _png_bytes
     from clasp_cli.io_utils import write_bytes_atomic
-    from clasp_cli.sim.render import depth_to_png
+    from clasp_cli.pictures import DepthScale, colour_depth, draw_keypoints
 
     panels = []
-    for depth, kps in ((result.depth_before, result.keypoints), (result.depth_after, result.keypoints_after)):
+    pairs = ((result.depth_before, result.keypoints), (result.depth_after, result.keypoints_after))
+    scale = DepthScale.of(*[d for d, _ in pairs if d is not None])  # one scale for both
+    for depth, kps in pairs:
         if depth is None:
             panels.append(np.full((size, size, 3), 255, np.uint8))
             continue
-        rgb = depth_to_png(depth, kps)
-        panels.append(cv2.resize(rgb, (size, size), interpolation=cv2.INTER_AREA))
+        rgb = cv2.resize(colour_depth(depth, scale), (size, size), interpolation=cv2.INTER_AREA)
+        panels.append(draw_keypoints(rgb, kps, labels=False) if kps is not None else rgb)
     gap = np.full((size, 2, 3), 255, np.uint8)
     write_bytes_atomic(path, _png_bytes(np.hstack([panels[0], gap, panels[1]])))

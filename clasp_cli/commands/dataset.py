@@ -136,12 +136,14 @@ def show(
 
       clasp dataset show data/kp --split test --index 0
     """
+    import cv2
     import numpy as np
 
     from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
     from clasp_cli.garments.ontology import DESCRIPTORS
     from clasp_cli.perception.dataset.shards import DatasetError, manifest_specs, read_manifest, read_shard
-    from clasp_cli.perception.overlay import colourise, draw_keypoints, write_png
+    from clasp_cli.perception.overlay import write_png
+    from clasp_cli.pictures import DepthScale, colour_depth, draw_keypoints
 
     try:
         specs = manifest_specs(read_manifest(path), split)
@@ -160,6 +162,8 @@ def show(
         raise fail(str(exc)) from exc
     names = DESCRIPTORS[spec.garment]
     panels = []
+    frames = [shard["depth"][index, t].astype(np.float64) / 1000.0 for t in range(shard["depth"].shape[1])]
+    scale = DepthScale.of(*[np.where(f > 0, f, np.nan) for f in frames])  # one scale for the sequence
     for t in range(shard["depth"].shape[1]):
         depth = shard["depth"][index, t].astype(np.float64) / 1000.0
         kps = KeypointSet(
@@ -172,8 +176,9 @@ def show(
                 )
             },
         )
-        panels.append(draw_keypoints(colourise(depth), kps, scale=2))
-    write_png(output, np.concatenate(panels, axis=1))
+        upscaled = cv2.resize(colour_depth(depth, scale), None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+        panels.append(draw_keypoints(upscaled, kps))
+    write_png(output, np.concatenate(panels, axis=1))  # the scale bar would repeat per frame: none
     program = str(shard["program"][index]) if "program" in shard else "?"
     console.print(
         f"{output}: {spec.garment} variant {spec.variant} ({spec.split}), {program}, {len(panels)} frames"

@@ -141,11 +141,13 @@ def register(app: typer.Typer) -> None:
             raise fail(f"{depth_path}: {exc}") from exc
         keypoints = result.keypoints
         if overlay is not None:
-            from clasp_cli.perception.overlay import colourise, draw_keypoints, write_png
+            from clasp_cli.perception.overlay import write_png
+            from clasp_cli.pictures import depth_picture
 
-            image = colourise(np.where(depth > 0, depth, 0.0))
             scale = max(1, int(round(448 / max(depth.shape))))
-            write_png(overlay, draw_keypoints(image, keypoints, scale=scale))
+            title = f"{keypoints.garment} keypoints detected in {depth_path.name}"
+            picture = depth_picture(np.where(depth > 0, depth, np.nan), keypoints, upscale=scale, text=title)
+            write_png(overlay, picture)
         if json_out:
             import sys
 

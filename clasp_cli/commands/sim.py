@@ -70,7 +70,7 @@ def render(
     from clasp_cli.garments.ontology import canonical_garment
     from clasp_cli.sim.camera import Camera
     from clasp_cli.sim.initial import STATES
-    from clasp_cli.sim.render import depth_to_png, png_bytes, project_keypoints
+    from clasp_cli.sim.render import png_bytes, project_keypoints
     from clasp_cli.sim.scene import ClothScene
 
     backend = check_backend_option(backend)
@@ -89,7 +89,10 @@ def render(
             raise fail(f"the simulation failed while preparing the {state} state: {scene.status.reason}")
         depth = scene.observe()
         keypoints = project_keypoints(camera, depth, scene.keypoints_3d(), mesh)
-    _write(out, png_bytes(depth_to_png(depth, keypoints)))
+    from clasp_cli.pictures import depth_picture
+
+    title = f"{mesh.category} #{mesh.variant} ({mesh.split}), {state}, seed {seed}"
+    _write(out, png_bytes(depth_picture(depth, keypoints, text=title)))
     if npy is not None:
         buffer = io.BytesIO()
         np.save(buffer, depth, allow_pickle=False)

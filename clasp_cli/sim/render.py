@@ -136,40 +136,11 @@ def project_keypoints(
 
 
 def depth_to_png(depth: np.ndarray, keypoints: KeypointSet | None = None, scale: int = 2) -> np.ndarray:
-    """A colour-mapped picture (H*scale, W*scale, 3) uint8 RGB of a depth image, keypoints labelled.
+    """A colour-mapped picture (H*scale, W*scale, 3) uint8 RGB of a depth image, keypoints labelled, in
+    the house style (clasp_cli/pictures.py; no colour bar or caption: `depth_picture` adds those)."""
+    from clasp_cli.pictures import depth_picture
 
-    Colour is height above the background (the deepest value, normally the table): the bare background
-    is dark grey, the rest runs through the turbo colour map over max(3 cm, the tallest point), with a
-    square-root curve so a cloth lying 3 mm above the table and a second layer on it stay distinguishable.
-    Visible keypoints are filled dots, occluded ones rings.
-    """
-    import cv2
-
-    font = cv2.FONT_HERSHEY_SIMPLEX
-    d = np.asarray(depth, dtype=np.float64)
-    finite = np.isfinite(d)
-    far = d[finite].max() if finite.any() else 0.0
-    height = np.where(finite, far - d, 0.0)
-    span = max(0.03, float(height.max()))
-    level = np.sqrt(np.clip(height / span, 0.0, 1.0))
-    index = np.round(64 + 191 * level).astype(np.uint8)
-    bgr = cv2.applyColorMap(index, cv2.COLORMAP_TURBO)
-    bgr[height < 1e-4] = (40, 40, 40)
-    if scale != 1:
-        bgr = cv2.resize(bgr, (d.shape[1] * scale, d.shape[0] * scale), interpolation=cv2.INTER_NEAREST)
-    if keypoints is not None:
-        sx = bgr.shape[1] / keypoints.image_size[0]
-        sy = bgr.shape[0] / keypoints.image_size[1]
-        for name, kp in keypoints.keypoints.items():
-            centre = (int(round((kp.u + 0.5) * sx - 0.5)), int(round((kp.v + 0.5) * sy - 0.5)))
-            cv2.circle(bgr, centre, 4, (255, 255, 255), -1 if kp.visible else 1, lineType=cv2.LINE_AA)
-            cv2.circle(bgr, centre, 4, (0, 0, 0), 1, lineType=cv2.LINE_AA)
-            (tw, th), _ = cv2.getTextSize(name, font, _FONT_SCALE, 1)
-            x = centre[0] + 7 if centre[0] + 7 + tw < bgr.shape[1] - 2 else centre[0] - 7 - tw  # stay inside
-            org = (x, int(np.clip(centre[1] + th // 2, th + 3, bgr.shape[0] - 4)))
-            cv2.rectangle(bgr, (org[0] - 2, org[1] - th - 2), (org[0] + tw + 1, org[1] + 3), (30, 30, 30), -1)
-            cv2.putText(bgr, name, org, font, _FONT_SCALE, (255, 255, 255), 1, cv2.LINE_AA)
-    return np.ascontiguousarray(bgr[:, :, ::-1])
+    return depth_picture(depth, keypoints, upscale=scale, bar=False)
 
 
 def png_bytes(rgb: np.ndarray) -> bytes:
