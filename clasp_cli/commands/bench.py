@@ -51,7 +51,10 @@ def bench(
     trials: int = typer.Option(120, "--trials", "-n", min=1, help="Trials per task (the paper used 120)."),
     workers: int = typer.Option(1, "--workers", "-w", min=1, help="Worker processes."),
     keypoints: KeypointSource = typer.Option(
-        "oracle", "--keypoints", help="oracle (simulator ground truth) or model (the detector)."
+        "oracle",
+        "--keypoint-source",
+        "--keypoints",
+        help="oracle (simulator ground truth) or model (the detector).",
     ),
     planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
     model: str | None = MODEL,

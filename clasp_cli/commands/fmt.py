@@ -15,6 +15,7 @@ def fmt(
     to: FmtForm | None = typer.Option(
         None,
         "--to",
+        "--format",
         help="Output form: clasp or yaml (default: the other form, or the output file's suffix).",
     ),
     output: Path | None = typer.Option(None, "-o", "--output", help="Write here instead of standard output."),

@@ -118,6 +118,7 @@ def run(
     ),
     keypoints: KeypointSource = typer.Option(
         "model",
+        "--keypoint-source",
         "--keypoints",
         help="model (the keypoint detector, default) or oracle (simulator ground truth).",
     ),
