@@ -87,6 +87,19 @@ def test_piped_tasks_list_prints_whole_ids():
         (["fmt", "examples/fold_towel.clasp", "--to", "foo"], ("clasp", "yaml")),
         (["sim", "render", "--garment", "towel", "--state", "foo"], ("flat", "rotated", "crumpled")),
         (["sim", "render", "--garment", "sweater"], ("towel", "tshirt", "trousers", "skirt")),
+        (["run", "--task", "fold-towel", "--constrain", "foo"], ("none", "grammar", "json")),
+        (
+            ["run", "--task", "fold-towel", "--server", "foo"],
+            ("auto", "llamacpp", "vllm", "ollama", "openai"),
+        ),
+        (["bench", "--server", "foo"], ("auto", "llamacpp", "vllm", "ollama", "openai")),
+        (["plan", "fold the towel", "--server", "foo"], ("auto", "llamacpp", "vllm", "ollama")),
+        (["schema", "foo"], ("plan", "task", "primitive", "keypoints")),
+        (["tasks", "new", "fold-towel-x", "--family", "foo", "--garment", "towel"], ("fold", "flatten")),
+        (["tasks", "list", "--format", "foo"], ("table", "plain", "json")),
+        (["dataset", "show", ".", "--split", "foo"], ("train", "val", "test")),
+        (["eval", "keypoints", "--data", ".", "--split", "foo"], ("train", "val", "test")),
+        (["sim", "render", "--garment", "towel", "--backend", "foo"], ("pybullet", "mujoco")),
     ],
     ids=lambda v: " ".join(v) if isinstance(v, list) else None,
 )
@@ -98,7 +111,7 @@ def test_a_closed_option_rejects_a_bad_value_with_the_usage_code_and_its_choices
         args += ["-o", str(tmp_path / "out.png")]
     result = CliRunner().invoke(cli.app, args)
     assert result.exit_code == 2, result.output
-    shown = " ".join(result.output.split())
+    shown = " ".join(result.output.replace("│", " ").split())
     assert all(choice in shown for choice in choices), shown
 
 
