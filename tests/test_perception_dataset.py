@@ -197,7 +197,7 @@ def test_cli_show_train_and_eval(dataset, tmp_path) -> None:
     assert result.exit_code == 0, result.output
     import cv2
 
-    assert cv2.imread(str(png)).shape == (128, 256, 3)
+    assert cv2.imread(str(png)).shape == (128, 256 + 58, 3)  # two 64 px frames at 2x, the colour bar
     assert runner.invoke(app, ["dataset", "show", str(dataset), "--index", "99"]).exit_code == 1
     assert runner.invoke(app, ["dataset", "show", str(tmp_path)]).exit_code == 1
     small = ["--patch-size", "16", "--dim", "16", "--depth", "1", "--heads", "2", "--batch-size", "2"]

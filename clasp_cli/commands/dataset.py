@@ -143,7 +143,7 @@ def show(
     from clasp_cli.garments.ontology import DESCRIPTORS
     from clasp_cli.perception.dataset.shards import DatasetError, manifest_specs, read_manifest, read_shard
     from clasp_cli.perception.overlay import write_png
-    from clasp_cli.pictures import DepthScale, colour_depth, draw_keypoints
+    from clasp_cli.pictures import DepthScale, colour_bar, colour_depth, draw_keypoints
 
     try:
         specs = manifest_specs(read_manifest(path), split)
@@ -178,7 +178,8 @@ def show(
         )
         upscaled = cv2.resize(colour_depth(depth, scale), None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
         panels.append(draw_keypoints(upscaled, kps))
-    write_png(output, np.concatenate(panels, axis=1))  # the scale bar would repeat per frame: none
+    strip = np.concatenate(panels, axis=1)
+    write_png(output, np.hstack([strip, colour_bar(strip.shape[0], scale)]))  # one scale, one bar
     program = str(shard["program"][index]) if "program" in shard else "?"
     console.print(
         f"{output}: {spec.garment} variant {spec.variant} ({spec.split}), {program}, {len(panels)} frames"
