@@ -135,17 +135,17 @@ def run_local(
                     pending[pool.submit(fn, nxt, config)] = nxt
 
 
+# One thread per worker: W workers on W cores, no oversubscription. The variables are read when the BLAS
+# and OpenMP runtimes load (numpy, torch), so they are set before any is imported in the worker; torch is
+# not imported to set its threads (that alone cost a worker 1.1 s of start-up, for trials that never use it).
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+
 def _worker_init() -> None:
-    # One thread per worker: W workers on W cores, no oversubscription.
     import os
 
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:  # pragma: no cover - torch is a dependency
-        pass
+    for name in THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
 
 
 def run_ray(
