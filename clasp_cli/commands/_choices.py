@@ -23,6 +23,7 @@ FamilyName = Literal["fold", "flatten", "hang", "place"]
 SchemaKind = Literal["plan", "task", "primitive", "keypoints", "plan-model"]
 SplitName = Literal["train", "val", "test"]
 ListFormat = Literal["table", "plain", "json"]
+KeypointsFormat = Literal["table", "clasp", "coco"]
 
 GARMENTS = ("towel", "tshirt", "trousers", "skirt")
 

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
+from clasp_cli.commands._choices import KeypointsFormat
 from clasp_cli.commands._common import EXIT_USAGE, console, err_console, fail, require_file
 
 if TYPE_CHECKING:  # numpy is imported inside the functions: `clasp --help` must start fast
@@ -101,6 +102,12 @@ def register(app: typer.Typer) -> None:
         ),
         overlay: Path | None = typer.Option(None, "--output", "-o", help="Write an overlay PNG here."),
         json_out: bool = typer.Option(False, "--json", help="Print the keypoints JSON (KeypointSet)."),
+        output_format: KeypointsFormat = typer.Option(
+            "table",
+            "--format",
+            help="table, clasp (the KeypointSet JSON, as --json) or coco (a COCO keypoints file with "
+            "one image and one scored annotation).",
+        ),
         threads: int = typer.Option(1, help="torch threads."),
     ) -> None:
         """Detect semantic keypoints in a depth image (simulated or from a real RGB-D camera).
@@ -110,6 +117,8 @@ def register(app: typer.Typer) -> None:
           clasp detect depth.npy --garment tshirt -o overlay.png
 
           clasp detect camera.png --depth-scale 0.001 --json
+
+          clasp detect frame.npy --garment towel --format coco > detections.json
         """
         import numpy as np
 
@@ -148,7 +157,12 @@ def register(app: typer.Typer) -> None:
             title = f"{keypoints.garment} keypoints detected in {depth_path.name}"
             picture = depth_picture(np.where(depth > 0, depth, np.nan), keypoints, upscale=scale, text=title)
             write_png(overlay, picture)
-        if json_out:
+        if output_format == "coco":
+            from clasp_cli.commands._common import print_json
+            from clasp_cli.perception.coco import to_coco
+
+            print_json(to_coco([(depth_path.name, keypoints)], with_scores=True))
+        elif json_out or output_format == "clasp":
             import sys
 
             sys.stdout.write(keypoints.to_json())

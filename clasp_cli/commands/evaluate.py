@@ -15,7 +15,19 @@ eval_app = typer.Typer(help="Evaluate components on held-out data.", no_args_is_
 
 @eval_app.command("keypoints")
 def keypoints(
-    data: Path = typer.Option(..., "--data", help="Dataset folder from `clasp dataset generate`."),
+    data: Path | None = typer.Option(
+        None, "--data", help="Dataset folder from `clasp dataset generate` (or --coco for your own frames)."
+    ),
+    coco: Path | None = typer.Option(
+        None,
+        "--coco",
+        help="A COCO keypoints file of your own labelled depth frames (categories named after the garments, "
+        "keypoints after their descriptors; images .npy metres or 16-bit PNG mm).",
+    ),
+    images: Path | None = typer.Option(
+        None, "--images", help="--coco: the folder the file names are relative to (default: the file's)."
+    ),
+    depth_scale: float = typer.Option(0.001, help="--coco: metres per unit of integer depth (PNG)."),
     checkpoint: Path | None = typer.Option(None, help="Keypoint checkpoint (default: the shipped one)."),
     split: SplitName = typer.Option("test", help="train, val or test (test = unseen garment shapes)."),
     limit: int | None = typer.Option(None, help="Evaluate only the first N sequences."),
@@ -30,7 +42,11 @@ def keypoints(
       clasp eval keypoints --data data/kp --split test
 
       clasp eval keypoints --data data/kp --checkpoint runs/kp/model.pt --json-out eval.json
+
+      clasp eval keypoints --coco my_frames/labels.json        # your own labelled depth frames
     """
+    if (data is None) == (coco is None):
+        raise fail("give --data DIR (a generated dataset) or --coco FILE (your labelled frames)", code=2)
     import torch
     from rich.table import Table
 
@@ -47,12 +63,28 @@ def keypoints(
     cv2.setNumThreads(threads)  # the RANSAC/inpainting pre-processing, likewise
     try:
         detector = Detector.load(checkpoint)
-        store = load_split(data, split, limit=limit)
-    except (CheckpointError, DatasetError) as exc:
+    except CheckpointError as exc:
         raise fail(str(exc)) from exc
-    frames = int(detector.meta.get("train_config", {}).get("frames", 1))
-    rows = evaluate_store(detector.model, store, frames=frames).summary()
-    table = Table(title=f"keypoints on {data} [{split}]: {len(store)} sequences x {store.frames} frames")
+    if coco is not None:
+        from clasp_cli.commands._common import require_file
+        from clasp_cli.commands.detect import read_depth
+        from clasp_cli.perception.coco import CocoError, evaluate_coco
+
+        require_file(coco)
+        try:
+            rows, count = evaluate_coco(detector, coco, images, lambda p: read_depth(p, depth_scale))
+        except (CocoError, ValueError, OSError) as exc:
+            raise fail(str(exc), "see docs/perception.md, 'Your own frames (COCO)'") from None
+        source, frames_per = str(coco), 1
+    else:
+        try:
+            store = load_split(data, split, limit=limit)
+        except DatasetError as exc:
+            raise fail(str(exc)) from exc
+        frames = int(detector.meta.get("train_config", {}).get("frames", 1))
+        rows = evaluate_store(detector.model, store, frames=frames).summary()
+        source, count, frames_per = f"{data} [{split}]", len(store), store.frames
+    table = Table(title=f"keypoints on {source}: {count} sequences x {frames_per} frames")
     columns = (
         "category",
         "AKD px",
@@ -78,10 +110,11 @@ def keypoints(
         )
     report = {
         "checkpoint": str(detector.path),
-        "data": str(data),
-        "split": split,
-        "sequences": len(store),
-        "frames": store.frames,
+        "data": str(data) if data is not None else None,
+        "coco": str(coco) if coco is not None else None,
+        "split": split if data is not None else None,
+        "sequences": count,
+        "frames": frames_per,
         "metrics": rows,
     }
     if json_path is not None:
