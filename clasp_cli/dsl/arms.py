@@ -9,6 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+# Plain data, no pydantic: the physics worker reads these too (sim/grippers.py, sim/rigid.py).
+ARMS: tuple[str, ...] = ("left", "right")  # the order arms are named, driven and exported in
+# Where the grippers start and return: off the cloth, toward the robot (-y), 30 cm up (metres, world frame).
+HOME: dict[str, tuple[float, float, float]] = {"left": (-0.30, -0.60, 0.30), "right": (0.30, -0.60, 0.30)}
+BOX_FLOOR_THICKNESS = 0.01  # m: a box's floor is a slab on the table; cloth in the box rests on it
+
 
 def _side_from_name(name: str) -> str | None:
     words = name.split()

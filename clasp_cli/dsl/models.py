@@ -12,11 +12,10 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
+from clasp_cli.dsl.arms import ARMS  # noqa: F401 - the plan language's arm names (one definition)
 from clasp_cli.dsl.diagnostics import Span
 from clasp_cli.dsl.types import GarmentName
 from clasp_cli.garments.ontology import canonical_descriptor
-
-ARMS: tuple[str, ...] = ("left", "right")
 
 
 class _Located(BaseModel):

@@ -6,7 +6,11 @@ along +x and image v along -y, so the garment's opening (collar, waist) toward t
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from pydantic import BaseModel, ConfigDict, Field
+
+from clasp_cli.dsl.arms import BOX_FLOOR_THICKNESS
 
 
 class _Strict(BaseModel):
@@ -37,6 +41,8 @@ class BoxSpec(_Strict):
         0.04, gt=0, description="Wall thickness, m. Thin walls (1 cm) let cloth nodes end up inside them."
     )
 
+    FLOOR_THICKNESS: ClassVar[float] = BOX_FLOOR_THICKNESS
+
 
 class SceneSpec(_Strict):
     """What stands on the table besides the garment."""
@@ -44,6 +50,10 @@ class SceneSpec(_Strict):
     table: bool = Field(True, description="The table plane at z = 0 (always present in simulation).")
     hanger: HangerSpec | None = Field(None, description="A hanger bar, for hanging tasks.")
     box: BoxSpec | None = Field(None, description="An open box, for placing tasks.")
+
+    def floor_z(self) -> float:
+        """Height of the surface cloth rests on: the box floor's top, else the table (0)."""
+        return BoxSpec.FLOOR_THICKNESS if self.box is not None else 0.0
 
     def receptacles(self) -> tuple[str, ...]:
         """Names a plan may use as moveto targets in this scene."""

@@ -45,14 +45,6 @@ def _arc(x0: float, x1: float, y_end: float, sag: float, n: int) -> list[tuple[f
     return pts
 
 
-def _named_middle(
-    points: list[tuple[float, float]], name: str
-) -> list[tuple[str | None, tuple[float, float]]]:
-    """Label the middle point of an odd-length arc (snapped onto x = 0) with a descriptor."""
-    mid = len(points) // 2
-    return [(name, (0.0, y)) if i == mid else (None, (x, y)) for i, (x, y) in enumerate(points)]
-
-
 def _outline(
     category: str,
     points: list[tuple[str | None, tuple[float, float]]],

@@ -6,7 +6,7 @@ detection reads only the requested category's channels, so the layout is a pure 
 
 from __future__ import annotations
 
-from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
+from clasp_cli.garments.ontology import DESCRIPTORS
 
 
 def channel_layout(descriptors: dict[str, tuple[str, ...] | list[str]] | None = None) -> dict[str, slice]:
@@ -23,7 +23,3 @@ def channel_layout(descriptors: dict[str, tuple[str, ...] | list[str]] | None = 
 def num_channels(descriptors: dict[str, tuple[str, ...] | list[str]] | None = None) -> int:
     descriptors = DESCRIPTORS if descriptors is None else descriptors
     return sum(len(names) for names in descriptors.values())
-
-
-def category_index(category: str) -> int:
-    return CATEGORIES.index(category)

@@ -7,17 +7,15 @@ from typing import Literal
 
 import numpy as np
 
+from clasp_cli.dsl.arms import ARMS  # noqa: E402 - one definition (dsl/arms.py)
+from clasp_cli.dsl.arms import HOME as _HOME  # noqa: E402
 from clasp_cli.dsl.primitive_spec import PrimitiveSpec
+from clasp_cli.primitives.errors import PrimitiveError  # noqa: F401 - re-exported: primitives.base's API
 from clasp_cli.primitives.grounding import Grounding
 
-ARMS = ("left", "right")
 ARMS_ORDER = ARMS  # the order arms are driven and exported in
 # Where the arms wait, out of the camera's view (the robot stands at the image bottom, -y).
-HOME = {"left": np.array([-0.30, -0.60, 0.30]), "right": np.array([0.30, -0.60, 0.30])}
-
-
-class PrimitiveError(ValueError):
-    """A step that cannot be turned into motion (e.g. no implementation, a target out of reach)."""
+HOME = {arm: np.array(position) for arm, position in _HOME.items()}
 
 
 @dataclass

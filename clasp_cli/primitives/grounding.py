@@ -8,6 +8,7 @@ import numpy as np
 
 from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, ReceptacleArg
 from clasp_cli.dsl.scene import SceneSpec
+from clasp_cli.primitives.errors import PrimitiveError
 
 
 def reflect_across(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -59,8 +60,6 @@ class Grounding:
     def _named(self, name: str, source: dict[str, np.ndarray] | None = None) -> np.ndarray:
         source = self.points if source is None else source
         if name not in source:
-            from clasp_cli.primitives.base import PrimitiveError
-
             raise PrimitiveError(f'keypoint "{name}" is not available (not detected)')
         return np.asarray(source[name], dtype=float)
 
@@ -70,7 +69,6 @@ class Grounding:
         if name == "box" and self.scene.box is not None:
             x, y = self.scene.box.position
             return np.array([x, y, 0.0])
-        from clasp_cli.primitives.base import PrimitiveError
 
         raise PrimitiveError(f"the scene has no {name}")
 

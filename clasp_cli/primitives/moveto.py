@@ -6,7 +6,6 @@ import numpy as np
 
 from clasp_cli.dsl.models import ReceptacleArg, Step
 from clasp_cli.primitives.base import ExpandContext, Motion, Phase, PrimitiveError, arc, lifted
-from clasp_cli.sim.rigid import box_floor_z
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -102,7 +101,8 @@ def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     # How far the garment hangs below the held edge: its extent at right angles to the edge.
     points = np.array(list(ctx.grounding.points.values()), dtype=float)
     hang = float(np.max(np.abs((points - mid) @ direction))) if len(points) else 0.3
-    floor = box_floor_z(ctx.grounding.scene)  # the surface the garment lies on inside the box
+    scene = ctx.grounding.scene
+    floor = scene.floor_z() if scene is not None else 0.0  # the surface the garment lies on in the box
     margin = 0.06
     lay = min(hang, 2 * (half_depth - margin))
     entry = centre - direction * lay / 2  # the laid garment ends up centred in the box

@@ -18,11 +18,8 @@ from typing import Protocol
 
 import numpy as np
 
+from clasp_cli.dsl.arms import ARMS, HOME  # noqa: E402, F401 - one definition (dsl/arms.py)
 from clasp_cli.sim.params import Workspace
-
-ARMS: tuple[str, ...] = ("left", "right")
-# Where the grippers start: off the cloth, toward the robot (-y), as clasp_cli/primitives' HOME.
-HOME: dict[str, tuple[float, float, float]] = {"left": (-0.30, -0.60, 0.30), "right": (0.30, -0.60, 0.30)}
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,8 @@ import numpy as np
 if TYPE_CHECKING:  # the physics worker unpickles parts without loading pydantic
     from clasp_cli.dsl.scene import SceneSpec
 
-BOX_FLOOR_THICKNESS = 0.01  # the box floor is a slab on the table; the cloth in the box rests on it
+from clasp_cli.dsl.arms import BOX_FLOOR_THICKNESS  # noqa: E402, F401 - one definition
+
 TABLE_HALF_SIZE = 3.0  # the table is a 6 m x 6 m slab whose top is z = 0
 TABLE_THICKNESS = 0.1
 CYLINDER_SEGMENTS = 24
@@ -111,7 +112,7 @@ def scene_parts(spec: SceneSpec | None) -> list[Part]:
 
 def box_floor_z(spec: SceneSpec | None) -> float:
     """Height of the surface cloth rests on inside the box (0.0 when there is no box: the table)."""
-    return BOX_FLOOR_THICKNESS if spec is not None and spec.box is not None else 0.0
+    return spec.floor_z() if spec is not None else 0.0
 
 
 def scene_triangles(spec: SceneSpec | None) -> np.ndarray:

@@ -1,0 +1,8 @@
+"""The primitives' one error type, in a module of its own so that base.py and grounding.py both import it
+without importing each other."""
+
+from __future__ import annotations
+
+
+class PrimitiveError(ValueError):
+    """A step that cannot be turned into motion (e.g. no implementation, a target out of reach)."""
