@@ -40,8 +40,8 @@ def main() -> None:
     import torch
 
     from clasp_cli.perception.detector import Detector
+    from clasp_cli.perception.inference import predict
     from clasp_cli.perception.preprocess import prepare_depth
-    from clasp_cli.perception.train.loop import predict
 
     torch.set_num_threads(args.threads)
     cv2.setNumThreads(args.threads)

@@ -19,7 +19,6 @@ from clasp_cli.dsl.files import LoadedTask
 from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan
 from clasp_cli.dsl.primitive_spec import default_primitives
-from clasp_cli.dsl.task_spec import HangCriterion, PlaceCriterion
 from clasp_cli.sim import DEFAULT_BACKEND
 
 KeypointSource = Literal["oracle", "model"]
@@ -269,10 +268,7 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
             if failure:
                 result.stage, result.reason = "execute", failure
                 return result
-            settle = (
-                task.success.settle_time if isinstance(task.success, (HangCriterion, PlaceCriterion)) else 0.5
-            )
-            scene.settle(settle)
+            scene.settle(evaluation.settle_time(task))
             if not scene.status.ok:
                 result.stage, result.reason = (
                     "execute",

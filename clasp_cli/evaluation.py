@@ -2,24 +2,20 @@
 
 The bridge between task files (clasp_cli/dsl/task_spec.py) and the pure metric functions
 (clasp_cli/metrics/): it turns fold lines over keypoints of the flat garment into table points, the
-scene's hanger and box into metric geometry, and picks the right criterion.
+scene's hanger and box into metric geometry, and judges with the criterion's entry in JUDGES.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from clasp_cli import metrics
-from clasp_cli.dsl.task_spec import (
-    FlattenCriterion,
-    FoldCriterion,
-    HangCriterion,
-    PlaceCriterion,
-    PointRef,
-    TaskSpec,
-)
+from clasp_cli.dsl.task_spec import FoldCriterion, PointRef, TaskSpec
 
 
 def table_point(ref: PointRef, keypoints: dict[str, np.ndarray]) -> tuple[float, float]:
@@ -59,6 +55,63 @@ def _symmetries(flat_nodes: np.ndarray) -> list[np.ndarray]:
     return out
 
 
+@dataclass(frozen=True)
+class Judge:
+    """How a criterion is judged: its evaluation and how long the cloth settles first (seconds)."""
+
+    evaluate: Callable[..., metrics.MetricResult]  # (criterion, task, nodes, flat_nodes, flat_kps, floor_z)
+    settle_time: Callable[[Any], float]
+
+
+def _judge_flatten(criterion, task, nodes, flat_nodes, flat_keypoints, box_floor_z):
+    radius = metrics.particle_radius_for(flat_nodes)
+    return metrics.flatten_success(nodes, flat_nodes, radius, threshold=criterion.threshold)
+
+
+def _judge_fold(criterion, task, nodes, flat_nodes, flat_keypoints, box_floor_z):
+    target = metrics.fold_target(flat_nodes, fold_lines(criterion, flat_keypoints))
+    symmetries = _symmetries(flat_nodes) if criterion.symmetric else []
+    return metrics.fold_success(
+        nodes, target, metrics.garment_size(flat_nodes), criterion.threshold, symmetries=symmetries
+    )
+
+
+def _judge_hang(criterion, task, nodes, flat_nodes, flat_keypoints, box_floor_z):
+    hanger = task.scene.hanger
+    assert hanger is not None  # the task model guarantees a hanger for hanging tasks
+    bar = metrics.Hanger.from_yaw(hanger.position, math.radians(hanger.yaw_deg), hanger.length, hanger.radius)
+    return metrics.hang_success(nodes, bar, clearance=criterion.clearance)
+
+
+def _judge_place(criterion, task, nodes, flat_nodes, flat_keypoints, box_floor_z):
+    spec = task.scene.box
+    assert spec is not None  # the task model guarantees a box for placing tasks
+    box = metrics.Box(
+        spec.position, spec.inner_size, spec.wall_height, math.radians(spec.yaw_deg), box_floor_z
+    )
+    radius = metrics.particle_radius_for(flat_nodes)
+    flat_area = metrics.coverage_area(flat_nodes, radius)
+    return metrics.place_success(
+        nodes, box, radius, criterion.min_floor_coverage, criterion.max_height, flat_area=flat_area
+    )
+
+
+# The one place a criterion is judged: its name (task files' `success.criterion`) -> judge. A new
+# criterion is a model in dsl/task_spec.py, its metric in metrics/, and an entry here.
+FOLD_SETTLE_S = 0.5  # folds and flattening: the layers come to rest before they are measured
+JUDGES: dict[str, Judge] = {
+    "flatten": Judge(_judge_flatten, lambda c: FOLD_SETTLE_S),
+    "fold": Judge(_judge_fold, lambda c: FOLD_SETTLE_S),
+    "hang": Judge(_judge_hang, lambda c: c.settle_time),
+    "place": Judge(_judge_place, lambda c: c.settle_time),
+}
+
+
+def settle_time(task: TaskSpec) -> float:
+    """Seconds the cloth settles after the last step before the task's criterion is judged."""
+    return JUDGES[task.success.criterion].settle_time(task.success)
+
+
 def evaluate(
     task: TaskSpec,
     nodes: np.ndarray,
@@ -72,31 +125,7 @@ def evaluate(
     coverage and the source of fold targets); never derived from the plan that was executed.
     """
     criterion = task.success
-    if isinstance(criterion, FlattenCriterion):
-        radius = metrics.particle_radius_for(flat_nodes)
-        return metrics.flatten_success(nodes, flat_nodes, radius, threshold=criterion.threshold)
-    if isinstance(criterion, FoldCriterion):
-        target = metrics.fold_target(flat_nodes, fold_lines(criterion, flat_keypoints))
-        symmetries = _symmetries(flat_nodes) if criterion.symmetric else []
-        return metrics.fold_success(
-            nodes, target, metrics.garment_size(flat_nodes), criterion.threshold, symmetries=symmetries
-        )
-    if isinstance(criterion, HangCriterion):
-        hanger = task.scene.hanger
-        assert hanger is not None  # the task model guarantees a hanger for hanging tasks
-        bar = metrics.Hanger.from_yaw(
-            hanger.position, math.radians(hanger.yaw_deg), hanger.length, hanger.radius
-        )
-        return metrics.hang_success(nodes, bar, clearance=criterion.clearance)
-    if isinstance(criterion, PlaceCriterion):
-        spec = task.scene.box
-        assert spec is not None  # the task model guarantees a box for placing tasks
-        box = metrics.Box(
-            spec.position, spec.inner_size, spec.wall_height, math.radians(spec.yaw_deg), box_floor_z
-        )
-        radius = metrics.particle_radius_for(flat_nodes)
-        flat_area = metrics.coverage_area(flat_nodes, radius)
-        return metrics.place_success(
-            nodes, box, radius, criterion.min_floor_coverage, criterion.max_height, flat_area=flat_area
-        )
-    raise TypeError(f"no evaluation for criterion {criterion!r}")
+    judge = JUDGES.get(criterion.criterion)
+    if judge is None:
+        raise TypeError(f"no evaluation for criterion {criterion.criterion!r}")
+    return judge.evaluate(criterion, task, nodes, flat_nodes, flat_keypoints, box_floor_z)

@@ -203,8 +203,7 @@ class ClaspEnv(gym.Env):
     def _judge(self) -> tuple[bool, str]:
         from clasp_cli import evaluation
 
-        settle = getattr(self.task.success, "settle_time", 0.5)
-        self._scene.settle(settle)
+        self._scene.settle(evaluation.settle_time(self.task))
         if not self._scene.status.ok:
             return False, f"simulation failed while settling: {self._scene.status.reason}"
         flat = self._mesh.vertices.copy()

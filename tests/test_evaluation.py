@@ -67,3 +67,18 @@ def test_margin_fold_line_is_shifted_toward_the_moving_side():
     _, kps = towel_grid()
     (line,) = fold_lines(task.success, kps)
     assert line.p[1] == line.q[1] == 0.025  # 5 cm margin: the line moves 2.5 cm toward the top
+
+
+def test_every_criterion_a_task_file_may_declare_has_a_judge():
+    from typing import get_args
+
+    from clasp_cli.dsl.task_spec import SuccessCriterion
+    from clasp_cli.evaluation import JUDGES, settle_time
+
+    declared = {model.model_fields["criterion"].default for model in get_args(get_args(SuccessCriterion)[0])}
+    assert declared == set(JUDGES)
+    from clasp_cli.dsl.task_library import default_tasks
+
+    tasks = default_tasks()
+    assert settle_time(tasks["hang-towel"].task) == tasks["hang-towel"].task.success.settle_time
+    assert settle_time(tasks["fold-towel"].task) == 0.5

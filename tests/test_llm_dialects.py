@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import json
 
+import openai
 import pytest
-from test_llm_server import FakeLLM, Status
+from llm_fakes import FakeLLM, Status
 
 from clasp_cli.planning import PlanningError, make_planner
 from clasp_cli.planning.llm import retry_after_s
@@ -181,3 +182,14 @@ def test_cli_plan_prints_the_warning_and_fails_strict(tmp_path):
     assert ok.exit_code == 0 and "Ollama has no grammar support" in ok.output
     assert strict.exit_code == 1 and "cannot be applied" in strict.output
     assert bad.exit_code == 2 and "llamacpp" in bad.output
+
+
+def test_fake_server_answers_the_openai_client():
+    with FakeLLM(["hello", Status(503, "busy")]) as fake:
+        client = openai.OpenAI(api_key="k", base_url=fake.url, max_retries=0)
+        reply = client.chat.completions.create(model="m", messages=[{"role": "user", "content": "hi"}])
+        assert reply.choices[0].message.content == "hello"
+        with pytest.raises(openai.InternalServerError):
+            client.chat.completions.create(model="m", messages=[{"role": "user", "content": "hi"}])
+    assert fake.requests[0]["path"] == "/v1/chat/completions"
+    assert fake.requests[0]["body"]["messages"][0]["content"] == "hi"

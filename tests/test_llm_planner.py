@@ -6,7 +6,7 @@ import json
 import re
 
 import pytest
-from test_llm_server import FakeLLM, Slow, Status, Trickle, last_user
+from llm_fakes import FakeLLM, Slow, Status, Trickle, last_user
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.dsl.plan_text import plan_to_text

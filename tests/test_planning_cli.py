@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from test_llm_server import FakeLLM
+from llm_fakes import FakeLLM
 from typer.testing import CliRunner
 
 from clasp_cli.cli import app

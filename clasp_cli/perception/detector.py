@@ -69,8 +69,8 @@ class Detector:
         import torch
 
         from clasp_cli.perception.channels import channel_layout
+        from clasp_cli.perception.inference import predict
         from clasp_cli.perception.preprocess import prepare_depth, validate_depth
-        from clasp_cli.perception.train.loop import predict
 
         category = None
         if garment is not None:

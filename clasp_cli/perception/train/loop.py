@@ -21,7 +21,8 @@ from torch.nn import functional as F
 
 from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, load_into, save_checkpoint
 from clasp_cli.perception.dataset.loader import FrameStore
-from clasp_cli.perception.heatmaps import decode_heatmaps, heatmap_to_image, peak_weighted_mse
+from clasp_cli.perception.heatmaps import peak_weighted_mse
+from clasp_cli.perception.inference import predict
 from clasp_cli.perception.metrics import KeypointErrors
 from clasp_cli.perception.model import KeypointModel, MaskedAutoencoder, ModelConfig
 from clasp_cli.perception.train.batches import clip_batch, keypoint_batch, sample_frames
@@ -66,20 +67,6 @@ def keypoint_loss(model: KeypointModel, batch: dict[str, torch.Tensor], cfg: Tra
         squared = ((orientation - batch["orientation"]) ** 2).sum(-1)
         loss = loss + cfg.orientation_weight * (squared * oriented).sum() / oriented.sum().clamp_min(1)
     return loss
-
-
-@torch.no_grad()
-def predict(model: KeypointModel, inputs: torch.Tensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Model-input clips (B, T, S, S) -> uv (B, C, 2) pixels, peak (B, C), visibility prob (B, C)."""
-    heat, vis = model(inputs.to(next(model.parameters()).device))
-    heat, vis = heat.float().cpu(), vis.float().cpu()
-    xy, peak = decode_heatmaps(heat)
-    size = heat.shape[-1]
-    cell = xy.round().long().clamp(0, size - 1)
-    index = (cell[..., 1] * size + cell[..., 0]).unsqueeze(-1)
-    prob = torch.sigmoid(vis.flatten(2).gather(-1, index).squeeze(-1))
-    uv = heatmap_to_image(xy, model.config.stride)
-    return uv.numpy(), peak.numpy(), prob.numpy()
 
 
 def evaluate_store(

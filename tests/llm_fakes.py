@@ -23,9 +23,6 @@ import time
 from dataclasses import dataclass
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
-import openai
-import pytest
-
 
 @dataclass
 class Status:
@@ -207,15 +204,3 @@ class FakeLLM:
 
 def last_user(request: dict) -> str:
     return [m for m in request["body"]["messages"] if m["role"] == "user"][-1]["content"]
-
-
-# --- the fake itself speaks the protocol the official client expects ----------------------------------
-def test_fake_server_answers_the_openai_client():
-    with FakeLLM(["hello", Status(503, "busy")]) as fake:
-        client = openai.OpenAI(api_key="k", base_url=fake.url, max_retries=0)
-        reply = client.chat.completions.create(model="m", messages=[{"role": "user", "content": "hi"}])
-        assert reply.choices[0].message.content == "hello"
-        with pytest.raises(openai.InternalServerError):
-            client.chat.completions.create(model="m", messages=[{"role": "user", "content": "hi"}])
-    assert fake.requests[0]["path"] == "/v1/chat/completions"
-    assert fake.requests[0]["body"]["messages"][0]["content"] == "hi"
