@@ -482,9 +482,11 @@ def parse_instruction(instruction: str, garment: str | None = None) -> Intent:
             hold = held or hold  # "take the towel": not a task; "hold it by the collar": where to hold
             continue
         if unsupported:
+            from clasp_cli.dsl.primitive_spec import default_primitives  # the registry, not a copy
+
+            names = ", ".join(default_primitives().names())
             problems.append(
-                f"cannot {verb}: the planner folds, flattens, hangs and places garments "
-                "(primitives: grasp, moveto, press, pull, release, rotate)"
+                f"cannot {verb}: the planner folds, flattens, hangs and places garments (primitives: {names})"
             )
             continue
         core = strip_garment(piece)
