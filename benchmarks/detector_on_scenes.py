@@ -9,7 +9,8 @@ any yaw). What `clasp run` sees is different: the physics-simulated initial stat
 picked, dropped and settled by the physics, used by the flattening tasks). This script builds those
 scenes for each category's unseen test garments, detects keypoints on the rendered depth, and compares
 them with the oracle (`clasp run --keypoints oracle`) over the keypoints the oracle sees: AKD and AP
-in pixels at 224 x 224, as in Table I.
+in pixels at 224 x 224, as in Table I. Each scene is detected twice, with the detector's pose search
+(the default) and without it (rows marked "no search"), on the same rendered frames.
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
     from clasp_cli.sim import ClothScene
 
     model, oracle = ModelObserver(checkpoint), OracleObserver()
+    plain = ModelObserver(checkpoint)
+    plain.detector.pose_search = False
     errors: dict[tuple[str, str], list[float]] = {}
     jobs = [(c, s, v) for s in states for c in CATEGORIES for v in garment_variants(c, "test")[:variants]]
     with Progress() as progress:
@@ -38,16 +41,17 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
         for category, state, variant in jobs:
             with ClothScene(None, make_garment(category, variant), state, seed=seed + variant) as scene:
                 truth = oracle.observe(scene).keypoints
-                found = model.observe(scene).keypoints
-            for name, kp in truth.keypoints.items():
-                if kp.visible and name in found.keypoints:
-                    guess = found.keypoints[name]
-                    errors.setdefault((category, state), []).append(
-                        float(np.hypot(guess.u - kp.u, guess.v - kp.v))
-                    )
+                found = {"": model.observe(scene).keypoints, " no search": plain.observe(scene).keypoints}
+            for mode, keypoints in found.items():
+                for name, kp in truth.keypoints.items():
+                    if kp.visible and name in keypoints.keypoints:
+                        guess = keypoints.keypoints[name]
+                        errors.setdefault((category, state + mode), []).append(
+                            float(np.hypot(guess.u - kp.u, guess.v - kp.v))
+                        )
             progress.advance(bar)
     rows = {f"{c}/{s}": summarise(np.array(e)) for (c, s), e in sorted(errors.items())}
-    for state in states:
+    for state in [s + mode for s in states for mode in ("", " no search")]:
         rows[f"overall/{state}"] = summarise(
             np.concatenate([np.array(e) for (c, s), e in errors.items() if s == state])
         )

@@ -109,6 +109,12 @@ def register(app: typer.Typer) -> None:
             "one image and one scored annotation).",
         ),
         threads: int = typer.Option(1, help="torch threads."),
+        pose_search: bool = typer.Option(
+            True,
+            "--pose-search/--no-pose-search",
+            help="Try the garment's four axis-aligned turns and keep the one fitting its canonical layout "
+            "(names right in any pose; about 4x the network time).",
+        ),
     ) -> None:
         """Detect semantic keypoints in a depth image (simulated or from a real RGB-D camera).
 
@@ -140,7 +146,7 @@ def register(app: typer.Typer) -> None:
         except ValueError as exc:
             raise fail(str(exc)) from exc
         try:
-            detector = Detector.load(checkpoint, threads=threads)
+            detector = Detector.load(checkpoint, threads=threads, pose_search=pose_search)
         except CheckpointError as exc:
             raise fail(str(exc)) from exc
         camera = type("Intrinsics", (), {"fx": fx})() if fx is not None else None

@@ -34,14 +34,21 @@ class Detection:
 
 
 class Detector:
-    def __init__(self, model, meta: dict[str, Any], path: Path, threads: int | None = None):
+    def __init__(
+        self, model, meta: dict[str, Any], path: Path, threads: int | None = None, pose_search: bool = True
+    ):
         self.model = model
         self.meta = meta
         self.path = path
         self.threads = threads
+        # try the garment's four axis-aligned turns and keep the one that fits its canonical layout
+        # (pose_search.py): names right under any in-plane pose, at one batch of four network passes
+        self.pose_search = pose_search
 
     @classmethod
-    def load(cls, checkpoint: str | Path | None = None, threads: int | None = None) -> Detector:
+    def load(
+        cls, checkpoint: str | Path | None = None, threads: int | None = None, pose_search: bool = True
+    ) -> Detector:
         """Load a keypoint checkpoint (None = the shipped default). Raises CheckpointError."""
         from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, load_into
         from clasp_cli.perception.model import KeypointModel
@@ -53,7 +60,7 @@ class Detector:
         model = KeypointModel(payload["config"])
         load_into(model, payload["state_dict"], path)
         model.eval()
-        return cls(model, payload["meta"], path, threads)
+        return cls(model, payload["meta"], path, threads, pose_search)
 
     @property
     def config(self):
@@ -93,12 +100,19 @@ class Detector:
         clip = torch.from_numpy(np.stack([p.input for p in prepared]))[None]
         if self.threads:
             torch.set_num_threads(self.threads)
-        uv, peak, prob = predict(self.model, clip)
+        from clasp_cli.perception.pose_search import IMAGE_NAMED
+
         layout = channel_layout()
-        scores = {c: float(np.clip(peak[0, layout[c]], 0, 1).mean()) for c in CATEGORIES}
-        if category is None:
-            category = max(scores, key=scores.get)
+        scores: dict[str, float] = {}
+        search = self.pose_search and category not in IMAGE_NAMED
+        if category is None or not search:
+            uv, peak, prob = predict(self.model, clip)
+            scores = {c: float(np.clip(peak[0, layout[c]], 0, 1).mean()) for c in CATEGORIES}
+            if category is None:
+                category = max(scores, key=scores.get)
         sl = layout[category]
+        if self.pose_search and category not in IMAGE_NAMED:
+            uv, peak, prob = self._search_pose(clip[0].numpy(), sl)
         last = prepared[-1]
         source_uv = last.transform.to_source(uv[0, sl])
         height, width = frames.shape[-2:]
@@ -113,3 +127,34 @@ class Detector:
         }
         result = KeypointSet(garment=category, image_size=(int(width), int(height)), keypoints=keypoints)
         return Detection(result, last, scores)
+
+    def _search_pose(self, clip: np.ndarray, channels: slice):
+        """The network on the clip's four axis-aligned turns (one batch); the turn whose keypoints of
+        `channels` fit the canonical layout best, mapped back to the input's pixels (pose_search.py)."""
+        import torch
+
+        from clasp_cli.perception.inference import predict
+        from clasp_cli.perception.orientation import canonical_layout
+        from clasp_cli.perception.pose_search import (
+            apply_affine,
+            layout_residual,
+            principal_angle_deg,
+            turn_clip,
+            turn_matrices,
+        )
+
+        size = clip.shape[-1]
+        identity = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+        # the frame as it lies competes too: on a crumpled pile the axis says little about the garment
+        turns = [(identity, identity), *turn_matrices(principal_angle_deg(clip[-1] > 0), size)]
+        batch = torch.from_numpy(np.stack([turn_clip(clip, forward) for forward, _ in turns]))
+        uv, peak, prob = predict(self.model, batch)
+        reference = canonical_layout()[channels]
+        best, best_residual = 0, float("inf")
+        for k, (_, inverse) in enumerate(turns):
+            uv[k] = apply_affine(uv[k], inverse)
+            residual = layout_residual(reference, uv[k][channels])
+            if residual < best_residual:
+                best, best_residual = k, residual
+        self.last_pose_residual = best_residual
+        return uv[best : best + 1], peak[best : best + 1], prob[best : best + 1]
