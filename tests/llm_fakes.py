@@ -204,3 +204,22 @@ class FakeLLM:
 
 def last_user(request: dict) -> str:
     return [m for m in request["body"]["messages"] if m["role"] == "user"][-1]["content"]
+
+
+GOOD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
+LLM_VARIABLES = ("CLASP_LLM_API_KEY", "OPENAI_API_KEY", "CLASP_LLM_URL", "CLASP_LLM_MODEL")
+
+
+def clear_llm_environment(monkeypatch) -> None:
+    """No key, URL or model from the machine the tests run on."""
+    for name in LLM_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+
+
+def planner(fake: FakeLLM, **options):
+    """The LLM planner against a fake, with a model name and no real sleeping between retries."""
+    from clasp_cli.planning import make_planner
+
+    options.setdefault("model", "fake-model")
+    options.setdefault("sleep", lambda s: None)
+    return make_planner("llm", url=fake.url, **options)

@@ -11,13 +11,12 @@ import json
 
 import openai
 import pytest
-from llm_fakes import FakeLLM, Status
+from llm_fakes import GOOD, FakeLLM, Status, clear_llm_environment, planner
 
-from clasp_cli.planning import PlanningError, make_planner
+from clasp_cli.planning import PlanningError
 from clasp_cli.planning.llm import retry_after_s
 from clasp_cli.planning.servers import ServerInfo, build_constraint, detect_server, root_of, version_tuple
 
-GOOD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
 GOOD_JSON = json.dumps(
     {"garment": "towel", "steps": [{"grasp": ["top left", "bottom left"]},
                                    {"moveto": ["top right", "bottom right"]}, {"release": []}]}
@@ -26,14 +25,7 @@ GOOD_JSON = json.dumps(
 
 @pytest.fixture(autouse=True)
 def _no_ambient_settings(monkeypatch):
-    for name in ("CLASP_LLM_API_KEY", "OPENAI_API_KEY", "CLASP_LLM_URL", "CLASP_LLM_MODEL"):
-        monkeypatch.delenv(name, raising=False)
-
-
-def planner(fake: FakeLLM, **options):
-    options.setdefault("model", "fake-model")
-    options.setdefault("sleep", lambda s: None)
-    return make_planner("llm", url=fake.url, **options)
+    clear_llm_environment(monkeypatch)
 
 
 def plan_body(fake: FakeLLM) -> dict:

@@ -6,7 +6,7 @@ import json
 import re
 
 import pytest
-from llm_fakes import FakeLLM, Slow, Status, Trickle, last_user
+from llm_fakes import GOOD, FakeLLM, Slow, Status, Trickle, clear_llm_environment, last_user, planner
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.dsl.plan_text import plan_to_text
@@ -17,19 +17,11 @@ from clasp_cli.planning.embedded import EmbeddedPlanner
 from clasp_cli.planning.prompt import REASONING_REQUEST
 
 SECRET = "sk-test-secret-0123456789"
-GOOD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
 
 
 @pytest.fixture(autouse=True)
 def _no_ambient_key(monkeypatch):
-    for name in ("CLASP_LLM_API_KEY", "OPENAI_API_KEY", "CLASP_LLM_URL", "CLASP_LLM_MODEL"):
-        monkeypatch.delenv(name, raising=False)
-
-
-def planner(fake: FakeLLM, **options):
-    options.setdefault("model", "fake-model")
-    options.setdefault("sleep", lambda s: None)
-    return make_planner("llm", url=fake.url, **options)
+    clear_llm_environment(monkeypatch)
 
 
 def oracle(request: dict) -> str:
