@@ -66,6 +66,8 @@ def replay_command(record: dict) -> str:
         parts += ["--backend", str(config["backend"])]
     if config.get("open_loop"):
         parts.append("--open-loop")
+    if config.get("initial_state"):
+        parts += ["--initial-state", str(config["initial_state"])]
     if config.get("max_cycles"):
         parts += ["--max-cycles", str(config["max_cycles"])]
     if config.get("planner") and config["planner"] != "embedded":

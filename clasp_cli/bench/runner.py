@@ -25,6 +25,7 @@ class TrialConfig:
     audit_coverage: bool = False  # record the true coverage after each cycle (analysing the estimate)
     backend: str = DEFAULT_BACKEND  # cloth physics engine
     thumbnail_dir: str | None = None  # write each trial's before|after picture here (for the HTML report)
+    initial_state: str | None = None  # every task starts so (e.g. rotated) instead of its file's state
 
     def identity(self) -> dict[str, Any]:
         """What makes two runs' records comparable: stored in every record, checked on --resume. The
@@ -37,6 +38,7 @@ class TrialConfig:
             "open_loop": self.open_loop,
             "max_cycles": self.max_cycles,
             "backend": self.backend,
+            **({"initial_state": self.initial_state} if self.initial_state else {}),
         }
 
 
@@ -61,6 +63,7 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             max_cycles=config.max_cycles,
             audit_coverage=config.audit_coverage,
             backend=config.backend,
+            initial_state=config.initial_state,
         )
         result = run_episode(spec)
         if config.thumbnail_dir is not None:  # a picture for the report; never part of the record

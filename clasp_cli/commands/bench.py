@@ -10,6 +10,7 @@ from clasp_cli.commands._choices import (
     BackendName,
     ConstrainName,
     ExecutorName,
+    InitialState,
     KeypointSource,
     PlannerName,
     ServerName,
@@ -95,6 +96,11 @@ def bench(
         "estimate (analysis only: the loop never decides on it).",
     ),
     backend: BackendName = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    initial_state: InitialState | None = typer.Option(
+        None,
+        "--initial-state",
+        help="Start every task so (flat, rotated: an arbitrary yaw, crumpled) instead of its file's state.",
+    ),
     report: bool = typer.Option(
         False,
         "--report",
@@ -153,6 +159,7 @@ def bench(
         audit_coverage=audit_coverage,
         backend=backend,
         thumbnail_dir=str(outdir / "thumbs") if report else None,
+        initial_state=initial_state,
     )
     from rich.progress import (
         BarColumn,

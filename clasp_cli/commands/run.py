@@ -10,6 +10,7 @@ import typer
 from clasp_cli.commands._choices import (
     BackendName,
     ConstrainName,
+    InitialState,
     KeypointSource,
     PlannerName,
     ServerName,
@@ -158,6 +159,9 @@ def run(
         None, "--max-cycles", min=1, help="Closed loop: most grasp ... release cycles (default: the task's)."
     ),
     backend: BackendName = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
+    initial_state: InitialState | None = typer.Option(
+        None, "--initial-state", help="Start so (flat, rotated, crumpled) instead of the task's state."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the result record as JSON."),
     dry_run: bool = typer.Option(
         False,
@@ -248,6 +252,7 @@ def run(
         open_loop=open_loop,
         max_cycles=max_cycles,
         backend=backend,
+        initial_state=initial_state,
     )
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
