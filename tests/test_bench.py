@@ -199,3 +199,28 @@ def test_bench_cli_says_how_to_go_on_when_the_folder_is_in_use(tmp_path):
     result = CliRunner().invoke(app, ["bench", "--tasks", "fold-towel", "--trials", "1", "-o", str(tmp_path)])
     assert result.exit_code == 2
     assert "already holds 1 finished trial" in result.output and "--resume" in result.output
+
+
+def test_an_initial_state_override_reaches_every_trial_and_the_configuration():
+    from clasp_cli.bench.runner import TrialConfig
+
+    plain, rotated = TrialConfig(), TrialConfig(initial_state="rotated")
+    assert "initial_state" not in plain.identity()  # older benches resume unchanged
+    assert rotated.identity()["initial_state"] == "rotated"
+
+
+def test_run_trial_starts_the_episode_in_the_overridden_state(monkeypatch):
+    import clasp_cli.episode as episode
+    from clasp_cli.bench.runner import TrialConfig, run_trial
+    from clasp_cli.bench.trials import Trial
+
+    seen = {}
+
+    def fake_run_episode(spec, **_):
+        seen["state"] = spec.initial_state
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(episode, "run_episode", fake_run_episode)
+    trial = Trial("fold-towel", 0, 1, "towel", 3, "seen")
+    record = run_trial(trial, TrialConfig(initial_state="rotated"))
+    assert seen == {"state": "rotated"} and record["stage"] == "crash"
