@@ -16,7 +16,8 @@ from typing import Protocol
 
 import numpy as np
 
-from clasp_cli.dsl.keypoints import KeypointSet
+from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
+from clasp_cli.garments.ontology import DESCRIPTORS
 
 # Depth closer than the bare table by more than this is cloth (or a receptacle): the cloth rests 3 mm up,
 # the depth renderer is exact to well under a millimetre, a real camera's noise is a few mm (set it wider).
@@ -85,8 +86,21 @@ class ModelObserver:
         self.detector = Detector.load(checkpoint)
 
     def observe(self, scene) -> Observation:
+        from clasp_cli.perception.preprocess import DepthError
+
         depth = scene.observe()
-        keypoints = self.detector.detect(depth, scene.garment.category, scene.camera)
+        try:
+            keypoints = self.detector.detect(depth, scene.garment.category, scene.camera)
+        except DepthError as exc:
+            # Nothing lies on the table where the detector looks (the garment hangs on the bar, or is in
+            # the box): an observation with no keypoint seen, which the loop reads as "nothing to grasp",
+            # not a crash of the episode.
+            names = DESCRIPTORS[scene.garment.category]
+            unseen = {n: Keypoint(u=0.0, v=0.0, visible=False, score=0.0) for n in names}
+            size = (int(depth.shape[1]), int(depth.shape[0]))
+            keypoints = KeypointSet(garment=scene.garment.category, image_size=size, keypoints=unseen)
+            self.last_error = str(exc)
+            return Observation(depth, keypoints, {}, scene.camera)
         points = {}
         for name, kp in keypoints.keypoints.items():
             v = int(np.clip(round(kp.v), 0, depth.shape[0] - 1))

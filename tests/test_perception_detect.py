@@ -189,3 +189,20 @@ def test_cli_detect_bad_inputs_exit_1(checkpoint, tmp_path) -> None:
     assert result.exit_code == 1 and "corrupt or truncated" in result.output
     assert run(tmp_path / "ok.npy", "--garment", "sockk").exit_code == 2
     assert run(tmp_path / "missing.npy").exit_code == 2
+
+
+def test_the_model_observer_sees_no_keypoint_when_nothing_lies_on_the_table():
+    """A garment on the hanger (or in the box) leaves the table bare: no keypoint seen, not a crash."""
+    from types import SimpleNamespace
+
+    from clasp_cli.observation import ModelObserver
+    from clasp_cli.sim.camera import Camera
+
+    scene = SimpleNamespace(
+        observe=lambda: np.full((224, 224), 1.2, np.float32),
+        garment=SimpleNamespace(category="tshirt"),
+        camera=Camera.top_down(),
+    )
+    observation = ModelObserver().observe(scene)
+    assert observation.keypoints.visible_names() == [] and observation.points == {}
+    assert len(observation.keypoints.keypoints) == 10
