@@ -34,6 +34,11 @@ def keypoints(
     json_path: Path | None = typer.Option(None, "--json-out", help="Also write the results as JSON here."),
     as_json: bool = typer.Option(False, "--json", help="Print the results as JSON instead of the table."),
     threads: int = typer.Option(1, help="torch threads."),
+    pose_search: bool = typer.Option(
+        True,
+        "--pose-search/--no-pose-search",
+        help="Score the detector as `detect` runs it (with its pose search), or the network alone.",
+    ),
 ) -> None:
     """Keypoint accuracy over visible keypoints, per category and overall, at 224 x 224.
 
@@ -62,7 +67,7 @@ def keypoints(
 
     cv2.setNumThreads(threads)  # the RANSAC/inpainting pre-processing, likewise
     try:
-        detector = Detector.load(checkpoint)
+        detector = Detector.load(checkpoint, pose_search=pose_search)
     except CheckpointError as exc:
         raise fail(str(exc)) from exc
     if coco is not None:
@@ -82,7 +87,9 @@ def keypoints(
         except DatasetError as exc:
             raise fail(str(exc)) from exc
         frames = int(detector.meta.get("train_config", {}).get("frames", 1))
-        rows = evaluate_store(detector.model, store, frames=frames).summary()
+        rows = evaluate_store(
+            detector.model, store, frames=frames, detector=detector if pose_search else None
+        ).summary()
         source, count, frames_per = f"{data} [{split}]", len(store), store.frames
     table = Table(title=f"keypoints on {source}: {count} sequences x {frames_per} frames")
     columns = (

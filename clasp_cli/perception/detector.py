@@ -128,6 +128,19 @@ class Detector:
         result = KeypointSet(garment=category, image_size=(int(width), int(height)), keypoints=keypoints)
         return Detection(result, last, scores)
 
+    def clip_keypoints(self, clip: np.ndarray, category: str) -> np.ndarray:
+        """(C, 2) keypoints of a (T, S, S) network-input clip of a known garment, in its pixels, as
+        `detect` names them (with the pose search where it applies)."""
+        import torch
+
+        from clasp_cli.perception.channels import channel_layout
+        from clasp_cli.perception.inference import predict
+        from clasp_cli.perception.pose_search import IMAGE_NAMED
+
+        if self.pose_search and category not in IMAGE_NAMED:
+            return self._search_pose(clip, channel_layout()[category])[0][0]
+        return predict(self.model, torch.from_numpy(clip)[None])[0][0]
+
     def _search_pose(self, clip: np.ndarray, channels: slice):
         """The network on the clip's four axis-aligned turns (one batch); the turn whose keypoints of
         `channels` fit the canonical layout best, mapped back to the input's pixels (pose_search.py)."""

@@ -70,9 +70,17 @@ def keypoint_loss(model: KeypointModel, batch: dict[str, torch.Tensor], cfg: Tra
 
 
 def evaluate_store(
-    model: KeypointModel, store: FrameStore, frames: int = 1, batch: int = 32, limit: int | None = None
+    model: KeypointModel,
+    store: FrameStore,
+    frames: int = 1,
+    batch: int = 32,
+    limit: int | None = None,
+    detector: Any = None,
 ) -> KeypointErrors:
-    """Errors over visible ground-truth keypoints of every frame (or the first ``limit`` frames)."""
+    """Errors over visible ground-truth keypoints of every frame (or the first ``limit`` frames).
+
+    `detector`: a Detector whose `clip_keypoints` (its pose search, where it applies) names each clip's
+    keypoints instead of the network's plain prediction: the score of the detector as `detect` runs it."""
     from clasp_cli.garments.ontology import CATEGORIES
     from clasp_cli.perception.channels import channel_layout
 
@@ -87,11 +95,14 @@ def evaluate_store(
         data = keypoint_batch(
             store, chunk[:, 0], chunk[:, 1], model.config.stride, model.config.heatmap_size, 1.0, 0.0, frames
         )
-        uv, _, _ = predict(model, data["input"])
+        uv = None if detector is not None else predict(model, data["input"])[0]
         for row, (s, t) in enumerate(chunk):
             category = CATEGORIES[int(store.category[s])]
             sl = layout[category]
-            errors.add(category, uv[row, sl], store.uv[s, t, sl], store.visible[s, t, sl])
+            found = (
+                uv[row] if uv is not None else detector.clip_keypoints(data["input"][row].numpy(), category)
+            )
+            errors.add(category, found[sl], store.uv[s, t, sl], store.visible[s, t, sl])
     return errors
 
 
