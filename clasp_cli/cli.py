@@ -15,16 +15,6 @@ import typer
 
 from clasp_cli import __version__
 
-app = typer.Typer(
-    name="clasp",
-    help="CLASP: general-purpose robot clothes manipulation with semantic keypoints.\n\n"
-    "Plan in a declarative language over keypoints, execute in a PyBullet cloth world, measure success.",
-    no_args_is_help=True,
-    add_completion=True,  # --install-completion / --show-completion: task ids, garments, every choice
-    rich_markup_mode="rich",
-    pretty_exceptions_enable=False,
-)
-
 
 def _version(value: bool) -> None:
     if value:
@@ -36,7 +26,6 @@ EXIT_INTERNAL, EXIT_INTERRUPTED = 70, 130
 _debug = {"on": False}
 
 
-@app.callback()
 def _root(
     version: bool = typer.Option(
         False, "--version", callback=_version, is_eager=True, help="Print the version."
@@ -63,14 +52,73 @@ def _root(
     _debug["on"] = debug or verbose
 
 
-def _register() -> None:
+def _new_app() -> typer.Typer:
+    """The root of the command line, with no command yet."""
+    root = typer.Typer(
+        name="clasp",
+        help="CLASP: general-purpose robot clothes manipulation with semantic keypoints.\n\n"
+        "Plan in a declarative language over keypoints, execute in a PyBullet cloth world, measure success.",
+        no_args_is_help=True,
+        add_completion=True,  # --install-completion / --show-completion: task ids, garments, every choice
+        rich_markup_mode="rich",
+        pretty_exceptions_enable=False,
+    )
+    root.callback()(_root)
+    return root
+
+
+def _full_app() -> typer.Typer:
     # Imported here, not at the top, so each command module stays the single place that defines it.
     from clasp_cli.commands import register_all
 
-    register_all(app)
+    root = _new_app()
+    register_all(root)
+    return root
 
 
-_register()
+def __getattr__(name: str) -> typer.Typer:
+    """`clasp_cli.cli.app`, every command registered, built on first use (PEP 562): `main` builds only
+    the command a command line names, and need not pay for the others."""
+    if name == "app":
+        built = globals()["app"] = _full_app()
+        return built
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+# The root options that take no value: a command line of these, then a command name, names its command.
+_ROOT_FLAGS = frozenset({"--debug", "-q", "--quiet", "-v", "--verbose"})
+
+
+def _registered_names(root: typer.Typer) -> set[str]:
+    from typer.main import get_command_name
+
+    names = {c.name or get_command_name(c.callback.__name__) for c in root.registered_commands if c.callback}
+    return names | {g.name for g in root.registered_groups if g.name}
+
+
+def app_for(argv: list[str]) -> typer.Typer:
+    """The app to run `argv` with: when it plainly names a command (root flags, then the name), a root
+    with that command's module alone. Building the click command of every command module took 18 ms and
+    importing them 8 ms, of the 290 ms `clasp validate` took (issue 19); help, usage and errors of
+    the command are the same. Anything else (`clasp --help`, a misspelt command that gets a
+    did-you-mean, shell completion) gets the whole app."""
+    from clasp_cli.commands import COMMAND_MODULES
+
+    if any(key.startswith("_") and key.endswith("_COMPLETE") for key in os.environ):
+        return _full_app()  # typer's completion: it may complete any command
+    for token in argv:
+        if token in _ROOT_FLAGS:
+            continue
+        if token not in COMMAND_MODULES:
+            break
+        import importlib
+
+        root = _new_app()
+        importlib.import_module(f"clasp_cli.commands.{token}").register(root)
+        if _registered_names(root) == {token}:
+            return root
+        break
+    return _full_app()
 
 
 def main() -> None:
@@ -78,7 +126,7 @@ def main() -> None:
     shown as one line (no traceback unless --debug) with its own exit code, so scripts can tell a crash
     from an invalid input."""
     try:
-        app()
+        app_for(sys.argv[1:])()
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         sys.exit(EXIT_INTERRUPTED)
