@@ -209,7 +209,7 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
                 if plan is None or (not spec.open_loop and policy.mode == "until_done"):
                     planner = _make_planner(spec, observation)
                 if plan is None:
-                    first = _first_plan(spec, planner, policy, observation)
+                    first = first_plan(spec, planner, policy, observation)
                     plan, result.planning = first.plan, _planning_summary(first.record)
             except PlanningError as exc:
                 result.stage, result.reason, result.diagnostics = "plan", exc.message, exc.diagnostics
@@ -312,7 +312,7 @@ def _planning_summary(record) -> dict[str, Any]:
     }
 
 
-def _first_plan(spec: EpisodeSpec, planner, policy, observation):
+def first_plan(spec: EpisodeSpec, planner, policy, observation):
     """The plan to start from: the whole plan (open loop, or a family that follows its plan), or the
     first cycle from the observation (a family the closed loop plans cycle by cycle)."""
     from clasp_cli.dsl.task_library import default_tasks

@@ -15,6 +15,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "tasks",
     "plan",
     "run",
+    "execute",
     "bench",
     "report",
     "dataset",

@@ -1,0 +1,251 @@
+"""`clasp execute`'s pipeline: depth frame -> keypoints -> plan -> validate -> primitives -> TOPP-RA ->
+trajectories in the robot's base frame, with no simulator.
+
+Whole-plan mode plans the task on one frame and writes the whole trajectory (the paper's open loop).
+Step mode is the simulated episode's closed loop (clasp_cli/loop/episode_loop.py) on a real robot: it
+writes one grasp ... release cycle, waits for the camera frame taken after the robot played it, and
+measures and decides from that frame exactly as in simulation (the same Observation, measures and
+policy); the loop never reads anything a camera does not see.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
+from clasp_cli.garments.ontology import DESCRIPTORS
+from clasp_cli.observation import Observation
+from clasp_cli.robot.depth_io import load_depth
+from clasp_cli.robot.intrinsics import Intrinsics
+from clasp_cli.robot.reproject import to_top_down
+from clasp_cli.robot.transforms import invert
+from clasp_cli.robot.workspace import Workspace
+
+
+class ExecuteError(ValueError):
+    """The inputs cannot make a trajectory (a frame, the workspace, the plan); the message says why."""
+
+
+class FramesEnded(Exception):
+    """Step mode: no next frame came (end of input): the session stops after the cycle it wrote."""
+
+
+@dataclass
+class CameraSetup:
+    intrinsics: Intrinsics
+    base_from_camera: np.ndarray  # the camera's optical frame in the robot's base frame
+
+
+@dataclass
+class FrameObserver:
+    """Observations from real depth frames: re-projected into the detector's top-down view, detected,
+    and back-projected to the task frame. `observe()` (the closed loop's, after a cycle) first hands the
+    cycle to `on_cycle_end` (which writes its trajectory) and then waits for the next frame."""
+
+    detector: Any  # clasp_cli.perception.detector.Detector (or anything with its detect())
+    category: str
+    camera: CameraSetup
+    workspace: Workspace
+    view: Any  # clasp_cli.sim.camera.Camera: the virtual top-down camera over the task frame's origin
+    next_frames: Iterator[str] = field(default_factory=lambda: iter(()))
+    on_cycle_end: Callable[[], None] | None = None
+    frames_seen: list[str] = field(default_factory=list)
+
+    def table_from_camera(self) -> np.ndarray:
+        return invert(self.workspace.base_from_table()) @ self.camera.base_from_camera
+
+    def observe_frame(self, path: str | Path) -> Observation:
+        from clasp_cli.perception.preprocess import DepthError
+
+        depth = load_depth(path)
+        intr = self.camera.intrinsics
+        if intr.width is not None and (intr.width, intr.height) != (depth.shape[1], depth.shape[0]):
+            raise ExecuteError(
+                f"{path}: a {depth.shape[1]}x{depth.shape[0]} frame, but the camera info is for "
+                f"{intr.width}x{intr.height}: give the intrinsics of the camera that took it"
+            )
+        self.frames_seen.append(str(path))
+        top = to_top_down(depth, intr, self.table_from_camera(), self.view)
+        clearance = self.workspace.clearance_m
+        try:
+            keypoints = self.detector.detect(top, self.category, self.view)
+        except DepthError:
+            # nothing on the table where the detector looks (the garment is on the bar or in the box)
+            unseen = {n: Keypoint(u=0.0, v=0.0, visible=False, score=0.0) for n in DESCRIPTORS[self.category]}
+            size = (int(top.shape[1]), int(top.shape[0]))
+            empty = KeypointSet(garment=self.category, image_size=size, keypoints=unseen)
+            return Observation(top, empty, {}, self.view, clearance=clearance)
+        points = {}
+        for name, kp in keypoints.keypoints.items():
+            v = int(np.clip(round(kp.v), 0, top.shape[0] - 1))
+            u = int(np.clip(round(kp.u), 0, top.shape[1] - 1))
+            points[name] = np.asarray(self.view.backproject(kp.u, kp.v, float(top[v, u])), dtype=float)
+        return Observation(top, keypoints, points, self.view, clearance=clearance)
+
+    def observe(self, scene=None) -> Observation:
+        if self.on_cycle_end is not None:
+            self.on_cycle_end()
+        try:
+            path = next(self.next_frames)
+        except StopIteration:
+            raise FramesEnded() from None
+        return self.observe_frame(path)
+
+
+@dataclass
+class RobotEpisodeSpec:
+    """What the closed loop reads of its episode spec (episode.EpisodeSpec's fields it uses)."""
+
+    task: Any  # LoadedTask, its scene taken from the workspace
+    instruction: str
+    open_loop: bool = False
+    audit_coverage: bool = False  # no particles on a robot: never
+
+
+@dataclass
+class ExecuteResult:
+    task: str
+    instruction: str
+    mode: str  # "plan" (whole plan, open loop) or "step" (closed loop, one cycle per frame)
+    plan_text: str
+    observation: Observation
+    cycles: list[dict[str, Any]] = field(default_factory=list)
+    loop: dict[str, Any] = field(default_factory=dict)
+    stopped: str = ""
+    trajectory: Any = None  # motion.ArmPlan in the task frame: everything written
+    cycle_plans: list[Any] = field(default_factory=list)  # one ArmPlan per written cycle
+    frames: list[str] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+    planning: dict[str, Any] = field(default_factory=dict)
+
+
+def task_in_workspace(loaded, workspace: Workspace):
+    """The task with the workspace's receptacles instead of the task file's (the real cell's poses)."""
+    from dataclasses import replace as dc_replace
+
+    task = loaded.task
+    scene = workspace.scene()
+    missing = [name for name in task.scene.receptacles() if name not in scene.receptacles()]
+    if missing:
+        raise ExecuteError(
+            f"task {task.id} needs a {missing[0]}, and the workspace has none: add `{missing[0]}:` (its "
+            "pose in the task frame) to the workspace file"
+        )
+    return dc_replace(loaded, task=task.model_copy(update={"scene": scene}))
+
+
+def run_execute(
+    loaded,
+    instruction: str,
+    workspace: Workspace,
+    observer: FrameObserver,
+    first_frame: str | Path,
+    planner_name: str = "embedded",
+    planner_options: dict | None = None,
+    plan=None,
+    step_mode: bool = False,
+    max_cycles: int | None = None,
+    on_cycle_written: Callable[[int, Any], None] | None = None,
+    on_cycle: Callable[[dict], None] | None = None,
+) -> ExecuteResult:
+    """Plan and time the task on real frames; `on_cycle_written(n, plan)` gets each cycle's task-frame
+    ArmPlan as soon as it is complete (step mode: before the next frame is waited for)."""
+    from clasp_cli.dsl.checker import CheckContext, check_plan
+    from clasp_cli.dsl.diagnostics import DslError
+    from clasp_cli.dsl.loop_policy import policy_for
+    from clasp_cli.dsl.plan_text import plan_to_text
+    from clasp_cli.episode import _Clock, _planning_summary, first_plan
+    from clasp_cli.execution import Executor
+    from clasp_cli.loop.flat_estimate import FlatEstimate
+    from clasp_cli.motion import ArmPlan, MotionLimits
+    from clasp_cli.robot.recorder import RecordingRobot
+
+    loaded = task_in_workspace(loaded, workspace)
+    task = loaded.task
+    clock = _Clock()
+    with clock.stage("observe"):
+        observation = observer.observe_frame(first_frame)
+    spec = RobotEpisodeSpec(loaded, instruction, open_loop=not step_mode)
+    policy = policy_for(task.family, task.loop, max_cycles=max_cycles)
+    planning: dict[str, Any] = {}
+    with clock.stage("plan"):
+        options = dict(planner_options or {})
+        if planner_name == "embedded":
+            options.setdefault("camera_width_m", observation.table_width_m)
+        from clasp_cli.planning import make_planner
+
+        planner = make_planner(planner_name, **options)
+        if plan is None:
+            first = first_plan(spec, planner, policy, observation)
+            plan, planning = first.plan, _planning_summary(first.record)
+    diagnostics = check_plan(plan, CheckContext(scene=task.scene, keypoints=observation.keypoints))
+    errors = [d for d in diagnostics if d.is_error]
+    if errors:
+        raise DslError(errors)
+
+    dt = 1.0 / workspace.control_rate_hz
+    home, floor = workspace.home(), task.scene.floor_z()
+    robot = RecordingRobot.for_garment(task.garment, dt, observer.view, home, floor)
+    executor = Executor(robot, limits=MotionLimits.uniform(), skip_free_travel=True)
+    estimate = FlatEstimate(task.garment)
+    estimate.update(observation)
+    result = ExecuteResult(task.id, instruction, "step" if step_mode else "plan", plan_to_text(plan),
+                           observation, planning=planning, timings=clock.timings)  # fmt: skip
+    marks = {"cycle_start": 0}
+
+    def close_cycle() -> None:
+        played = executor.record[marks["cycle_start"] :]
+        marks["cycle_start"] = len(executor.record)
+        if not played:
+            return
+        cycle_plan = ArmPlan.concat(played)
+        result.cycle_plans.append(cycle_plan)
+        if on_cycle_written is not None:
+            on_cycle_written(len(result.cycle_plans), cycle_plan)
+
+    started = time.perf_counter()
+    with clock.stage("execute"):
+        if step_mode:
+            from clasp_cli.loop.episode_loop import ClosedLoop
+
+            observer.on_cycle_end = close_cycle
+            loop = ClosedLoop(
+                spec, policy, robot, observer, executor, estimate, clock, planner, None, on_cycle
+            )
+            try:
+                failure = loop.run(plan, observation)
+                result.stopped = failure or loop.stop_reason
+            except FramesEnded:
+                result.stopped = "no next frame: stopped after the cycle written last"
+            result.cycles, result.loop = loop.records, loop.summary()
+        else:
+            result.stopped = _play_whole(plan, observation, task, executor, estimate)
+            close_cycle()
+            result.loop = {"mode": "open"}
+    result.timings["wall"] = time.perf_counter() - started
+    result.frames = list(observer.frames_seen)
+    result.trajectory = ArmPlan.concat(result.cycle_plans) if result.cycle_plans else None
+    return result
+
+
+def _play_whole(plan, observation: Observation, task, executor, estimate) -> str:
+    """Every step of the plan, grounded on the one observation (nothing new can be seen)."""
+    from clasp_cli.dsl.primitive_spec import default_primitives
+    from clasp_cli.execution import ExecutionFailed
+    from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
+
+    library = default_primitives()
+    grounding = Grounding(observation.points, task.scene, flat=estimate.layout())
+    state = ArmState(positions=executor.positions())
+    for index, step in enumerate(plan.steps):
+        try:
+            executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
+        except (PrimitiveError, ExecutionFailed) as exc:
+            raise ExecuteError(f"step {index + 1} ({step.primitive}): {exc}") from None
+    return "the plan is done"

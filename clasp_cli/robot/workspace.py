@@ -1,0 +1,149 @@
+"""The robot's workspace file: where the table, the camera, the arms and the receptacles are.
+
+Validated like task files (pydantic, located errors: `clasp validate workspace.yaml`). Frames:
+- `base`: the robot's base frame (`frame`, e.g. base_link); trajectories are exported in it.
+- `table`: the task frame every plan and primitive works in (metres, z up, table top at z = 0, the robot
+  at -y facing +y: clasp_cli/dsl/scene.py), placed in the base frame by `table`.
+- the camera's optical frame (OpenCV: x right, y down, z forward), placed in the base frame by
+  `camera.to_base`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from clasp_cli.dsl.arms import HOME
+from clasp_cli.dsl.scene import BoxSpec, HangerSpec, SceneSpec
+
+Vec3 = tuple[float, float, float]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Pose(_Strict):
+    """A rigid transform: a translation and one rotation form (a quaternion, roll-pitch-yaw, or a matrix)."""
+
+    translation: Vec3 = Field((0.0, 0.0, 0.0), description="x, y, z in metres.")
+    rotation: tuple[float, float, float, float] | None = Field(
+        None, description="Unit quaternion (x, y, z, w), ROS's order."
+    )
+    rpy_deg: Vec3 | None = Field(None, description="Fixed-axis roll, pitch, yaw in degrees (as URDF).")
+    matrix: list[list[float]] | None = Field(
+        None, description="4x4 row-major homogeneous matrix (then leave translation out)."
+    )
+
+    @model_validator(mode="after")
+    def _one_rotation(self) -> Pose:
+        given = [name for name in ("rotation", "rpy_deg", "matrix") if getattr(self, name) is not None]
+        if len(given) > 1:
+            raise ValueError(f"give one rotation form, not {' and '.join(given)}")
+        if self.matrix is not None and tuple(self.translation) != (0.0, 0.0, 0.0):
+            raise ValueError("a matrix already holds the translation: leave translation out")
+        self.transform()  # a non-rigid matrix or a non-unit quaternion is an error here, located
+        return self
+
+    def transform(self) -> np.ndarray:
+        from clasp_cli.robot.transforms import check_rigid, make_transform, quaternion_matrix, rpy_matrix
+
+        if self.matrix is not None:
+            return check_rigid(np.array(self.matrix, dtype=float), "matrix")
+        if self.rotation is not None:
+            rotation = quaternion_matrix(self.rotation)
+        elif self.rpy_deg is not None:
+            rotation = rpy_matrix(*(math.radians(a) for a in self.rpy_deg))
+        else:
+            rotation = np.eye(3)
+        return make_transform(rotation, self.translation)
+
+
+class TablePlacement(_Strict):
+    """Where the task frame lies in the robot's base frame: the table is level, so a point and a yaw."""
+
+    origin: Vec3 = Field(
+        (0.0, 0.75, 0.0), description="The task frame's origin (the table point under the camera) in base, m."
+    )
+    yaw_deg: float = Field(0.0, description="Rotation of the task frame about base z, degrees.")
+
+    def transform(self) -> np.ndarray:
+        from clasp_cli.robot.transforms import make_transform, yaw_matrix
+
+        return make_transform(yaw_matrix(math.radians(self.yaw_deg)), self.origin)
+
+
+class CameraPlacement(_Strict):
+    """The depth camera (both may also be given on the command line, which wins)."""
+
+    info: str | None = Field(
+        None, description="A ROS CameraInfo YAML (path relative to this file) with the intrinsics."
+    )
+    intrinsics: tuple[float, float, float, float] | None = Field(
+        None, description="fx, fy, cx, cy in pixels."
+    )
+    to_base: Pose | None = Field(None, description="The camera's optical frame in the base frame.")
+
+
+class ArmMount(_Strict):
+    """One arm: its robot description and where its base stands in the robot's base frame."""
+
+    model: Literal["panda"] = Field("panda", description="Robot description (panda: pybullet_data's Franka).")
+    base: Pose = Field(default_factory=Pose, description="The arm's base link in the robot's base frame.")
+    home: Vec3 | None = Field(None, description="Where its gripper waits, in the task frame (m).")
+
+
+def _default_arms() -> dict[str, ArmMount]:
+    return {
+        "left": ArmMount(base=Pose(translation=(-0.32, 0.42, 0.0), rpy_deg=(0, 0, 60))),
+        "right": ArmMount(base=Pose(translation=(0.32, 0.42, 0.0), rpy_deg=(0, 0, 120))),
+    }
+
+
+class Workspace(_Strict):
+    """What `clasp execute` needs to know of the real cell besides the depth frame."""
+
+    frame: str = Field("base_link", description="Name of the robot's base frame (frame_id of the exports).")
+    table: TablePlacement = Field(default_factory=TablePlacement)
+    camera: CameraPlacement = Field(default_factory=CameraPlacement)
+    arms: dict[Literal["left", "right"], ArmMount] = Field(
+        default_factory=_default_arms, description="The two arms, by the name plans use for them."
+    )
+    hanger: HangerSpec | None = Field(None, description="A hanger bar, in the task frame.")
+    box: BoxSpec | None = Field(None, description="An open box, in the task frame.")
+    control_rate_hz: float = Field(120.0, gt=0, le=2000, description="Trajectory samples per second.")
+    clearance_m: float = Field(
+        0.004, gt=0, le=0.05, description="Depth closer than the table by more than this is cloth (mm noise)."
+    )
+
+    @model_validator(mode="after")
+    def _both_arms(self) -> Workspace:
+        missing = [arm for arm in ("left", "right") if arm not in self.arms]
+        if missing:
+            raise ValueError(f"arms: {' and '.join(missing)} missing; plans use both arms by name")
+        return self
+
+    def base_from_table(self) -> np.ndarray:
+        return self.table.transform()
+
+    def scene(self) -> SceneSpec:
+        return SceneSpec(hanger=self.hanger, box=self.box)
+
+    def home(self) -> dict[str, np.ndarray]:
+        return {
+            arm: np.array(mount.home if mount.home is not None else HOME[arm], dtype=float)
+            for arm, mount in self.arms.items()
+        }
+
+
+def load_workspace(path: str | Path | None) -> tuple[Workspace, Path | None]:
+    """The workspace file (DslError with located diagnostics), or the default workspace for None."""
+    if path is None:
+        return Workspace(), None
+    from clasp_cli.dsl.yaml_source import load_yaml_model
+
+    return load_yaml_model(path, Workspace), Path(path)
