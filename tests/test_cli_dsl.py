@@ -116,7 +116,7 @@ def test_fmt_converts_losslessly(tmp_path):
 
 
 def test_schema_commands():
-    for kind in ("plan", "task", "primitive", "keypoints"):
+    for kind in ("plan", "task", "primitive", "keypoints", "workspace", "multidof", "waypoints"):
         result = run("schema", kind)
         assert result.exit_code == 0
         assert json.loads(result.stdout)["type"] == "object"
@@ -128,7 +128,7 @@ def test_schema_commands():
 def test_published_schemas_are_current(repo):
     from clasp_cli.dsl.schema import SCHEMAS
 
-    for kind in ("plan", "task", "primitive", "keypoints"):
+    for kind in ("plan", "task", "primitive", "keypoints", "workspace", "multidof", "waypoints"):
         published = json.loads((repo / "docs" / "schema" / f"{kind}.schema.json").read_text())
         assert published == SCHEMAS[kind](), (
             f"regenerate: clasp schema {kind} > docs/schema/{kind}.schema.json"

@@ -4,6 +4,7 @@ as the simulated episode, in the robot's base frame, with no simulator in the lo
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from clasp_cli.robot.intrinsics import Intrinsics
 from clasp_cli.robot.session import CameraSetup
@@ -76,12 +77,12 @@ def write_inputs(tmp_path, sim_dt: float):
     return workspace
 
 
-def invoke(argv):
+def invoke(argv, stdin=None):
     from typer.testing import CliRunner
 
     from clasp_cli.cli import app
 
-    return CliRunner().invoke(app, argv)
+    return CliRunner().invoke(app, argv, input=stdin)
 
 
 def common_args(tmp_path, frame):
@@ -115,10 +116,16 @@ def test_one_frame_gives_the_simulated_gripper_path_in_the_base_frame(tmp_path):
         assert np.abs(exported[arm] - sim.trajectory.positions(arm)).max() < 1e-3  # within a millimetre
 
 
-def test_step_mode_plays_the_closed_loop_one_cycle_per_frame(tmp_path):
+@pytest.fixture(scope="module")
+def twice(tmp_path_factory):
+    """A closed-loop simulated episode of a two-fold task with the detector, and its camera frames."""
+    return simulated("fold-towel-twice", 4, False, tmp_path_factory.mktemp("twice"))
+
+
+def test_step_mode_plays_the_closed_loop_one_cycle_per_frame(tmp_path, twice):
     import json
 
-    loaded, sim, frames = simulated("fold-towel-twice", 4, False, tmp_path)
+    loaded, sim, frames = twice
     assert len(sim.cycles) >= 2 and not any("error" in c for c in sim.cycles)
     workspace = write_inputs(tmp_path, sim.trajectory.dt)
     after_each_cycle = frames[1 : 1 + len(sim.cycles)]  # the frames the simulated loop decided on
@@ -138,3 +145,24 @@ def test_step_mode_plays_the_closed_loop_one_cycle_per_frame(tmp_path):
     first = multidof_in_table_frame(tmp_path / "out" / "cycles" / "001.multidof.json", workspace)
     n = len(first["left"])
     assert np.abs(first["left"] - sim.trajectory.positions("left")[:n]).max() < 1e-3
+
+
+def test_step_mode_reads_each_next_frame_from_stdin_and_stops_at_its_end(tmp_path, twice):
+    import json
+
+    loaded, sim, frames = twice
+    write_inputs(tmp_path, sim.trajectory.dt)
+    argv = [
+        "execute",
+        "fold the towel twice",
+        *common_args(tmp_path, frames[0]),
+        "--step",
+        "--next-frames",
+        "-",
+    ]
+    run = invoke(argv, stdin=f"{frames[1]}\n")  # one frame after the first cycle, then the end of input
+    assert run.exit_code == 0, run.output
+    lines = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
+    assert [line["cycle"] for line in lines] == [1, 2]  # the second cycle is written, then no frame comes
+    record = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert record["stopped"].startswith("no next frame") and len(record["frames"]) == 2

@@ -20,7 +20,9 @@ FmtForm = Literal["clasp", "yaml"]
 BackendName = Literal["pybullet", "mujoco"]
 InitialState = Literal["flat", "rotated", "crumpled"]
 FamilyName = Literal["fold", "flatten", "hang", "place"]
-SchemaKind = Literal["plan", "task", "primitive", "keypoints", "plan-model"]
+SchemaKind = Literal[
+    "plan", "task", "primitive", "keypoints", "plan-model", "workspace", "multidof", "waypoints"
+]
 SplitName = Literal["train", "val", "test"]
 ListFormat = Literal["table", "plain", "json"]
 KeypointsFormat = Literal["table", "clasp", "coco"]

@@ -1,4 +1,5 @@
-"""`clasp schema`: print the JSON Schema of plans, tasks, primitives or keypoints files."""
+"""`clasp schema`: print the JSON Schema of plans, tasks, primitives, keypoints, workspace or trajectory
+files."""
 
 from __future__ import annotations
 
@@ -10,7 +11,9 @@ from clasp_cli.commands._common import fail, print_json
 
 def schema(
     kind: SchemaKind = typer.Argument(
-        ..., help="plan, task, primitive, keypoints, or plan-model (the internal model)."
+        ...,
+        help="plan, task, primitive, keypoints, plan-model (the internal model), workspace (clasp execute's "
+        "cell), multidof or waypoints (its trajectory files).",
     ),
 ) -> None:
     """Print a JSON Schema generated from the pydantic models, for editors and tools.

@@ -100,4 +100,18 @@ SCHEMAS = {
     "primitive": lambda: primitive_schema(),
     "keypoints": lambda: KeypointSet.model_json_schema(),
     "plan-model": lambda: Plan.model_json_schema(),
+    "workspace": lambda: _robot_schema("workspace"),
+    "multidof": lambda: _robot_schema("multidof"),
+    "waypoints": lambda: _robot_schema("waypoints"),
 }
+
+
+def _robot_schema(kind: str) -> dict:
+    """The robot-side files' schemas (clasp_cli/robot/), imported only when asked for."""
+    if kind == "workspace":
+        from clasp_cli.robot.workspace import Workspace
+
+        return Workspace.model_json_schema()
+    from clasp_cli.robot.formats import SCHEMAS as TRAJECTORY_SCHEMAS
+
+    return TRAJECTORY_SCHEMAS[kind].model_json_schema()

@@ -11,6 +11,8 @@ read as bare table (what the camera could not see: occluded by the cloth's own e
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from clasp_cli.robot.intrinsics import Intrinsics
@@ -68,7 +70,8 @@ def _fill_gaps(image: np.ndarray) -> np.ndarray:
         enough = empty & (landed.sum(axis=0) >= 5)
         if not enough.any():
             break
-        with np.errstate(all="ignore"):
+        with warnings.catch_warnings():  # all-NaN neighbourhoods are expected: not filled (enough)
+            warnings.simplefilter("ignore", RuntimeWarning)
             median = np.nanmedian(np.where(landed, stack, np.nan), axis=0)
         out[enough] = median[enough]
     return out
