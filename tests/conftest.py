@@ -2,11 +2,21 @@
 
 from __future__ import annotations
 
+import atexit
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
+
+# clasp's user cache (clasp_cli/cache.py) for this run: a fresh folder, so that the tests build and then
+# read entries as a first and a later command would, and never write to the user's ~/.cache/clasp.
+if "CLASP_CACHE_DIR" not in os.environ:
+    os.environ["CLASP_CACHE_DIR"] = tempfile.mkdtemp(prefix="clasp-test-cache-")
+    atexit.register(shutil.rmtree, os.environ["CLASP_CACHE_DIR"], True)
 
 
 @pytest.fixture

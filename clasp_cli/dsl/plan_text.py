@@ -41,9 +41,31 @@ _TOKEN_NAMES = {
 }  # fmt: skip
 
 
+_LARK_OPTIONS = {"parser": "lalr", "propagate_positions": True, "maybe_placeholders": False}
+
+
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
-    return Lark(grammar_path().read_text(), parser="lalr", propagate_positions=True, maybe_placeholders=False)
+    """The plan grammar's LALR parser, from the user cache: building it took 16 ms of every start, loading
+    it takes 1 ms (issue 19). Keyed, as Lark's own cache is, on the grammar, the options and the versions
+    of Lark and Python; written atomically to the user's cache folder (clasp_cli/cache.py), where Lark's
+    `cache=True` would write in place to the shared temporary folder."""
+    import io
+    import sys
+
+    import lark
+
+    from clasp_cli.cache import cached, digest
+
+    grammar = grammar_path().read_text()
+    key = digest(grammar, repr(sorted(_LARK_OPTIONS.items())), lark.__version__, sys.version)
+
+    def build() -> bytes:
+        out = io.BytesIO()
+        Lark(grammar, **_LARK_OPTIONS).save(out)
+        return out.getvalue()
+
+    return Lark.load(io.BytesIO(cached("plan-grammar", key, build)))
 
 
 def _span(meta_or_token) -> Span:

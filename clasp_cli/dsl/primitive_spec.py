@@ -19,7 +19,7 @@ ArgumentType = Literal["keypoint", "target", "number", "arm"]
 
 
 class ArgumentSpec(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     type: ArgumentType = Field(
         description="keypoint: a descriptor; target: a descriptor, between(...), across(...) or a "
@@ -43,7 +43,7 @@ class ArgumentSpec(BaseModel):
 
 
 class ParameterSpec(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     default: float
     unit: str = Field(description="SI unit (m, s, deg, 1 for ratios).")
@@ -53,7 +53,7 @@ class ParameterSpec(BaseModel):
 class PrimitiveSpec(BaseModel):
     """One action primitive of the plan language."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     name: str = Field(pattern=r"^[a-z_][a-z0-9_]*$")
     description: str = Field(description="One or two sentences; the LLM prompt shows it.")
@@ -110,6 +110,33 @@ class PrimitiveLibrary:
 
 
 @lru_cache(maxsize=1)
+def reader_stamp() -> str:
+    """The code that turns library files into models: this package's modules and the garment ontology
+    (edited, they may read the same files differently), and the versions of pydantic and PyYAML."""
+    import pydantic_core
+    import yaml
+    from pydantic.version import VERSION
+
+    from clasp_cli.cache import code_stamp
+
+    here = Path(__file__).resolve().parent
+    sources = [*sorted(here.glob("*.py")), here.parent / "garments" / "ontology.py"]
+    return code_stamp(sources, VERSION, pydantic_core.__version__, yaml.__version__)
+
+
+def primitives_key() -> str:
+    """What default_primitives() is a function of: the shipped files and the code reading them."""
+    from clasp_cli.cache import digest, files_key
+
+    return digest(files_key([data_dir("primitives")]), reader_stamp())
+
+
+@lru_cache(maxsize=1)
 def default_primitives() -> PrimitiveLibrary:
-    """The shipped primitive library (primitives/*.yaml)."""
-    return PrimitiveLibrary.from_dir(data_dir("primitives"))
+    """The shipped primitive library (primitives/*.yaml), from the user cache when neither those files
+    nor the code reading them changed: parsing nine YAML files with PyYAML's pure-Python parser and
+    building the specs' validators took 17 ms of every `clasp validate` (issue 19). The models are
+    unpickled as they were validated; their own validators are built only when something validates."""
+    from clasp_cli.cache import cached
+
+    return cached("primitives", primitives_key(), lambda: PrimitiveLibrary.from_dir(data_dir("primitives")))

@@ -70,4 +70,12 @@ class TaskLibrary:
 
 @lru_cache(maxsize=1)
 def default_tasks() -> TaskLibrary:
-    return TaskLibrary.from_dirs(task_dirs())
+    """The tasks of the shipped folder and CLASP_TASK_PATH, from the user cache when no task file, no
+    primitive file and no code reading them changed: parsing 31 task files took 60 ms of every
+    `clasp tasks list` (issue 19). A library with a broken file raises, as it did, and is not kept."""
+    from clasp_cli.cache import cached, digest, files_key
+    from clasp_cli.dsl.primitive_spec import primitives_key
+
+    dirs = task_dirs()
+    key = digest(files_key(dirs), primitives_key())
+    return cached("tasks", key, lambda: TaskLibrary.from_dirs(dirs))
