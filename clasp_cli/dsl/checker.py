@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from clasp_cli.dsl.arms import assign_arms
 from clasp_cli.dsl.diagnostics import Diagnostic, Severity, Source, Span
-from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import (
     ARMS,
     AcrossArg,
@@ -24,8 +24,12 @@ from clasp_cli.dsl.models import (
     Step,
 )
 from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, PrimitiveSpec, default_primitives
-from clasp_cli.dsl.scene import RECEPTACLES, SceneSpec
+from clasp_cli.dsl.scene import RECEPTACLES
 from clasp_cli.garments.ontology import DESCRIPTORS, closest_descriptor
+
+if TYPE_CHECKING:  # the keypoints and scene models come with the objects checked against (issue 19)
+    from clasp_cli.dsl.keypoints import KeypointSet
+    from clasp_cli.dsl.scene import SceneSpec
 
 # Which argument kinds each declared argument type accepts.
 ACCEPTS: dict[str, tuple[type, ...]] = {

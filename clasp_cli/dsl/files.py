@@ -4,19 +4,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pydantic import ValidationError
 
 from clasp_cli.dsl.checker import CheckContext, check_plan
 from clasp_cli.dsl.diagnostics import Diagnostic, DslError, Source, capped
-from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan
 from clasp_cli.dsl.plan_text import parse_plan_text
 from clasp_cli.dsl.plan_yaml import plan_from_yaml_doc, steps_from_yaml
 from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, default_primitives
-from clasp_cli.dsl.task_spec import TaskSpec
 from clasp_cli.dsl.yaml_source import YamlDocument, parse_yaml, read_source, validation_diagnostics
 from clasp_cli.garments.ontology import closest_descriptor
+
+if TYPE_CHECKING:  # the task and keypoints models load where used: validating a plan needs neither (issue 19)
+    from clasp_cli.dsl.keypoints import KeypointSet
+    from clasp_cli.dsl.task_spec import TaskSpec
 
 PLAN_TEXT_SUFFIXES = (".clasp",)
 YAML_SUFFIXES = (".yaml", ".yml")
@@ -71,6 +74,8 @@ def task_from_doc(doc: YamlDocument, path: Path, library: PrimitiveLibrary) -> L
                 )
             ]
         )
+    from clasp_cli.dsl.task_spec import TaskSpec
+
     try:
         task = TaskSpec.model_validate(doc.data)
     except ValidationError as exc:

@@ -19,7 +19,9 @@ MAX_KEYPOINTS_BYTES = 1_000_000  # a keypoints file lists a few dozen descriptor
 
 
 class Keypoint(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # defer_build (every model here): validators are built on first validation, not on import; a command
+    # that reads no keypoints file never builds them (issue 19).
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     # Finite, and within a wide margin of any image (a keypoint may lie a little outside the view): a
     # coordinate such as 1e300 is a broken file, and it made `clasp plan` compute a wrong plan.
@@ -30,7 +32,7 @@ class Keypoint(BaseModel):
 
 
 class KeypointSet(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     garment: GarmentName = Field(description="Garment category (aliases accepted, stored canonical).")
     image_size: tuple[PositiveInt, PositiveInt] = Field(

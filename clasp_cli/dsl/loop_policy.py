@@ -13,7 +13,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 
 class LoopPolicy(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # defer_build: the validator is built on first validation, not on import (issue 19).
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     mode: Literal["follow", "until_done"] = Field(
         "follow",

@@ -21,7 +21,9 @@ from clasp_cli.garments.ontology import canonical_descriptor
 class _Located(BaseModel):
     """A model that remembers where in a source file it came from, without that affecting equality."""
 
-    model_config = ConfigDict(extra="forbid")
+    # defer_build (every model here): validators are built on first validation, not on import; a command
+    # that only unpickles cached tasks never builds them (issue 19).
+    model_config = ConfigDict(extra="forbid", defer_build=True)
     _span: Span | None = PrivateAttr(default=None)
 
     def __eq__(self, other: object) -> bool:
@@ -125,7 +127,7 @@ class Step(_Located):
 class Plan(BaseModel):
     """A plan in the CLASP language."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
     garment: GarmentName = Field(
         description="Garment category: towel, tshirt, trousers or skirt (aliases accepted)."

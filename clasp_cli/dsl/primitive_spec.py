@@ -19,6 +19,8 @@ ArgumentType = Literal["keypoint", "target", "number", "arm"]
 
 
 class ArgumentSpec(BaseModel):
+    # defer_build (every model here): validators are built on first validation, not on import; the
+    # cached library is unpickled without them (issue 19).
     model_config = ConfigDict(extra="forbid", defer_build=True)
 
     type: ArgumentType = Field(

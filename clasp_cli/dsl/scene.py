@@ -14,7 +14,8 @@ from clasp_cli.dsl.arms import BOX_FLOOR_THICKNESS
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # defer_build (every model here): validators are built on first validation, not on import (issue 19).
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
 
 class HangerSpec(_Strict):

@@ -21,7 +21,9 @@ TASK_ID = re.compile(r"^(fold|flatten|hang|place)-(towel|tshirt|trousers|skirt)(
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # defer_build (every model here): validators are built on first validation, not on import; `clasp
+    # validate plan.clasp` and a cached task library never build them (issue 19).
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
 
 class BetweenPoint(_Strict):
