@@ -45,6 +45,12 @@ def test_light_commands_import_nothing_heavy(repo, argv):
     assert heavy == [], f"clasp {' '.join(argv)} imported {heavy}"
 
 
+@pytest.mark.parametrize("argv", [["fmt", "examples/fold_towel.clasp"], ["schema", "plan"]], ids=" ".join)
+def test_commands_that_write_plain_text_do_not_load_rich_console(repo, argv):
+    """Their consoles are made on first use (commands/_common.py): rich.console cost 13 ms to import."""
+    assert "rich.console" not in imported_modules(argv, repo)
+
+
 def test_the_import_parse_sees_a_heavy_import(repo):
     out = subprocess.run(
         [sys.executable, "-X", "importtime", "-c", "import numpy"], capture_output=True, text=True, timeout=60

@@ -5,16 +5,41 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
-from rich.console import Console
 
 from clasp_cli.dsl.diagnostics import Diagnostic, DslError
 
+if TYPE_CHECKING:
+    from rich.console import Console
+
 EXIT_OK, EXIT_INVALID, EXIT_USAGE, EXIT_TASK_FAILED = 0, 1, 2, 3
 
-console = Console(highlight=False)  # results: stdout
-err_console = Console(stderr=True, highlight=False, soft_wrap=True)  # errors, warnings, progress, notes
+# `console` (results: stdout) and `err_console` (errors, warnings, progress, notes), made on first use:
+# importing rich.console took 13 ms, which `clasp fmt` and `clasp schema` (plain stdout writes) need not
+# pay on a successful run (issue 19).
+_CONSOLES = {
+    "console": {"highlight": False},
+    "err_console": {"stderr": True, "highlight": False, "soft_wrap": True},
+}
+
+
+def __getattr__(name: str) -> Console:
+    """PEP 562: `from clasp_cli.commands._common import console` makes the console the first time."""
+    if name in _CONSOLES:
+        from rich.console import Console
+
+        made = globals()[name] = Console(**_CONSOLES[name])
+        return made
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _err_console() -> Console:
+    """`err_console` from inside this module: a bare name does not reach the module's __getattr__."""
+    made = globals().get("err_console")
+    return made if made is not None else __getattr__("err_console")
+
 
 # -q / -v (the root callback sets it): -1 quiet (no progress, notes or cycle lines; errors and warnings
 # still), 0 normal, 1 verbose (notes the planner made, tracebacks of internal errors).
@@ -32,7 +57,7 @@ def verbose() -> bool:
 def note(message: str) -> None:
     """A non-essential line on stderr (suppressed by -q)."""
     if not quiet():
-        err_console.print(message, highlight=False)
+        _err_console().print(message, highlight=False)
 
 
 def steps_column():
@@ -52,7 +77,7 @@ def print_diagnostics(diagnostics: list[Diagnostic]) -> None:
         style = "red" if diag.is_error else "yellow"
         # each line made printable: a descriptor or a reply may carry terminal control sequences
         head, *rest = [printable(line, limit=500) for line in diag.render().split("\n")]
-        err_console.print(f"[{style}]{head}[/]" + "".join("\n" + line for line in rest))
+        _err_console().print(f"[{style}]{head}[/]" + "".join("\n" + line for line in rest))
 
 
 def _escape(text: str) -> str:
@@ -63,9 +88,9 @@ def _escape(text: str) -> str:
 
 def fail(message: str, hint: str | None = None, code: int = EXIT_INVALID) -> typer.Exit:
     """Print an error (and hint) and return the Exit to raise: `raise fail(...)`."""
-    err_console.print(f"[red]error:[/] {printable(message)}")
+    _err_console().print(f"[red]error:[/] {printable(message)}")
     if hint:
-        err_console.print(f"  hint: {printable(hint)}")
+        _err_console().print(f"  hint: {printable(hint)}")
     return typer.Exit(code)
 
 
@@ -114,7 +139,7 @@ def task_library():
     if not _warned["tasks"]:
         _warned["tasks"] = True
         for warning in library.warnings:
-            err_console.print(f"[yellow]warning:[/] {printable(warning)}")
+            _err_console().print(f"[yellow]warning:[/] {printable(warning)}")
     return library
 
 
