@@ -191,3 +191,19 @@ def test_the_grammar_from_the_cache_parses_as_the_one_built(folder, text):
     built = outcome()
     assert (folder / "plan-grammar.pickle").exists()
     assert outcome() == built
+
+
+def test_schemas_from_the_cache_are_the_ones_generated(folder):
+    from clasp_cli.dsl import schema
+
+    generated = {
+        "plan": schema.plan_yaml_schema(),
+        "task": schema.task_schema(),
+        "primitive": schema.primitive_schema(),
+        "keypoints": schema._keypoints_schema(),
+        "plan-model": schema._plan_model_schema(),
+    }
+    for kind, expected in generated.items():
+        assert schema.SCHEMAS[kind]() == expected  # generated and stored
+        assert (folder / f"schema-{kind}.pickle").exists()
+        assert schema.SCHEMAS[kind]() == expected  # read back

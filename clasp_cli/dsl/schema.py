@@ -6,15 +6,13 @@ editor's completion too.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, create_model
 
-from clasp_cli.dsl.keypoints import KeypointSet
-from clasp_cli.dsl.models import Plan
-from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, PrimitiveSpec, default_primitives
+from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, PrimitiveSpec, default_primitives, primitives_key
 from clasp_cli.dsl.scene import RECEPTACLES
-from clasp_cli.dsl.task_spec import TaskSpec
 from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
 
 _ALL_DESCRIPTORS = tuple(dict.fromkeys(d for names in DESCRIPTORS.values() for d in names))
@@ -23,7 +21,8 @@ Receptacle = Literal[RECEPTACLES]  # type: ignore[valid-type]
 
 
 class BetweenYaml(BaseModel):
-    model_config = ConfigDict(extra="forbid", title="Between")
+    # defer_build: its validator is never used, only its JSON schema, built when asked for (issue 19).
+    model_config = ConfigDict(extra="forbid", title="Between", defer_build=True)
     between: tuple[Descriptor, Descriptor, Annotated[float, Field(ge=0, le=1)]]  # type: ignore[valid-type]
 
 
@@ -78,6 +77,8 @@ def plan_yaml_schema(library: PrimitiveLibrary | None = None) -> dict:
 
 
 def task_schema(library: PrimitiveLibrary | None = None) -> dict:
+    from clasp_cli.dsl.task_spec import TaskSpec
+
     library = library or default_primitives()
     step = step_union(library)
     model = create_model(
@@ -94,12 +95,37 @@ def primitive_schema() -> dict:
     return PrimitiveSpec.model_json_schema()
 
 
+def _keypoints_schema() -> dict:
+    from clasp_cli.dsl.keypoints import KeypointSet
+
+    return KeypointSet.model_json_schema()
+
+
+def _plan_model_schema() -> dict:
+    from clasp_cli.dsl.models import Plan
+
+    return Plan.model_json_schema()
+
+
+def _cached(kind: str, make: Callable[[], dict]) -> Callable[[], dict]:
+    """`make`, its result kept in the user cache (clasp_cli/cache.py): generating a schema builds pydantic
+    models, 8 ms of `clasp schema plan`'s start (issue 19). The key, primitives_key(), covers all a
+    schema here depends on: the primitive files, this package's code and pydantic's version."""
+
+    def schema() -> dict:
+        from clasp_cli.cache import cached
+
+        return cached(f"schema-{kind}", primitives_key(), make)
+
+    return schema
+
+
 SCHEMAS = {
-    "plan": plan_yaml_schema,
-    "task": task_schema,
-    "primitive": lambda: primitive_schema(),
-    "keypoints": lambda: KeypointSet.model_json_schema(),
-    "plan-model": lambda: Plan.model_json_schema(),
+    "plan": _cached("plan", plan_yaml_schema),
+    "task": _cached("task", task_schema),
+    "primitive": _cached("primitive", primitive_schema),
+    "keypoints": _cached("keypoints", _keypoints_schema),
+    "plan-model": _cached("plan-model", _plan_model_schema),
     "workspace": lambda: _robot_schema("workspace"),
     "multidof": lambda: _robot_schema("multidof"),
     "waypoints": lambda: _robot_schema("waypoints"),
