@@ -108,7 +108,9 @@ Argument = Annotated[
 
 class Step(_Located):
     primitive: str = Field(min_length=1, description="Primitive name, e.g. grasp (see primitives/).")
-    args: list[Argument] = Field(default_factory=list)
+    # `lambda: []`, not `list`: pydantic reads a default factory's signature, and a builtin's (parsed from
+    # its text signature) compiles the tokenizer's regular expressions: 6 ms of the first build (issue 19).
+    args: list[Argument] = Field(default_factory=lambda: [])
     _path: str | None = PrivateAttr(default=None)
 
     def keypoint_names(self) -> list[str]:
@@ -133,7 +135,7 @@ class Plan(BaseModel):
         description="Garment category: towel, tshirt, trousers or skirt (aliases accepted)."
     )
     instruction: str | None = Field(None, description="The instruction the plan carries out (one line).")
-    steps: list[Step] = Field(default_factory=list)
+    steps: list[Step] = Field(default_factory=lambda: [])  # not `list`: see Step.args
 
     @field_validator("instruction")
     @classmethod
