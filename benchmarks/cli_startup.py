@@ -1,6 +1,6 @@
 """How long do the light commands take to start, against importing their five light libraries? (issue 19)
 
-    python benchmarks/cli_startup.py [--runs 10] [--entry clasp|module] [--cold] [--json PATH]
+    python benchmarks/cli_startup.py [--runs 10] [--entry clasp|module] [--cold] [--no-floor] [--json PATH]
 
 Times, as whole processes, the baseline `python -c 'import yaml, lark, pydantic, typer, rich'` and
 `clasp validate examples/fold_towel.clasp`, `clasp fmt examples/fold_towel.clasp` (fmt has no check
@@ -8,7 +8,9 @@ flag: it prints the YAML form), `clasp schema plan` and `clasp tasks list` (stdo
 form). Each round runs every command once, the order rotated from round to round, so that a slow spell of
 the machine hits all of them alike; one untimed round first warms the page cache and clasp's user cache
 (parsed grammar and library files). Prints the median wall time of each, its ratio to the baseline's
-median and the median of the per-round (paired) ratios. The target is 1.5.
+median and the median of the per-round (paired) ratios. The target is 1.5. A last row, the floor, is a
+typer app with `clasp validate`'s parameters printing one line through rich, no clasp code: what any
+such command costs (--no-floor leaves it out).
 
 --entry clasp (the default) runs the `clasp` console script beside this Python (what users run);
 --entry module runs `python -m clasp_cli`. --cold gives every clasp run an empty cache folder
@@ -31,6 +33,25 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 BASELINE = "import yaml, lark, pydantic, typer, rich"
+# A reference, not a target: the least any typer command with `clasp validate`'s parameters that prints
+# one line through a rich console costs with typer 0.29 (its parameters are coerced by pydantic
+# TypeAdapters, which load pydantic's schema machinery and importlib.metadata; `import rich` does not
+# load rich.console). No clasp code runs.
+FLOOR = """
+from pathlib import Path
+import lark, pydantic, typer, yaml
+from rich.console import Console
+app = typer.Typer(rich_markup_mode="rich", pretty_exceptions_enable=False)
+@app.callback()
+def root(quiet: bool = typer.Option(False, "-q")) -> None: ...
+@app.command()
+def validate(files: list[Path] = typer.Argument(...), task: str | None = typer.Option(None, "--task"),
+             keypoints: Path | None = typer.Option(None, "--keypoints"),
+             as_json: bool = typer.Option(False, "--json")) -> None:
+    for path in files:
+        Console(highlight=False).print(f"[green]ok[/] {path}")
+app(["validate", "examples/fold_towel.clasp"])
+"""
 COMMANDS: dict[str, list[str]] = {
     "validate": ["validate", "examples/fold_towel.clasp"],
     "fmt": ["fmt", "examples/fold_towel.clasp"],
@@ -63,16 +84,22 @@ def main() -> int:
     parser.add_argument("--runs", type=int, default=10, help="timed rounds (each runs every command once)")
     parser.add_argument("--entry", choices=("clasp", "module"), default="clasp")
     parser.add_argument("--cold", action="store_true", help="an empty clasp cache folder for every run")
+    parser.add_argument("--no-floor", action="store_true", help="leave out the typer+rich reference row")
     parser.add_argument("--json", type=Path, default=None, help="also write the results here")
     args = parser.parse_args()
 
     prefix = clasp_prefix(args.entry)
     commands = {"baseline (5 imports)": [sys.executable, "-c", BASELINE]}
     commands |= {name: prefix + argv for name, argv in COMMANDS.items()}
+    if not args.no_floor:
+        commands["floor (typer+rich app)"] = [sys.executable, "-c", FLOOR]
     names = list(commands)
     walls: dict[str, list[float]] = {name: [] for name in names}
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, CLASP_CACHE_DIR=str(Path(tmp) / "cache"))
+        # An installed package has its bytecode; with PYTHONDONTWRITEBYTECODE set (as on these machines)
+        # every module edited since its last .pyc would be compiled again on every run.
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
         for name in names:  # warm-up, untimed
             timed(commands[name], env)
         for round_ in range(args.runs):
