@@ -115,8 +115,12 @@ def test_fmt_converts_losslessly(tmp_path):
     )
 
 
+PUBLISHED_SCHEMAS = ("plan", "task", "primitive", "keypoints", "workspace", "multidof", "waypoints",
+                     "joint-trajectory")  # fmt: skip
+
+
 def test_schema_commands():
-    for kind in ("plan", "task", "primitive", "keypoints", "workspace", "multidof", "waypoints"):
+    for kind in PUBLISHED_SCHEMAS:
         result = run("schema", kind)
         assert result.exit_code == 0
         assert json.loads(result.stdout)["type"] == "object"
@@ -128,7 +132,7 @@ def test_schema_commands():
 def test_published_schemas_are_current(repo):
     from clasp_cli.dsl.schema import SCHEMAS
 
-    for kind in ("plan", "task", "primitive", "keypoints", "workspace", "multidof", "waypoints"):
+    for kind in PUBLISHED_SCHEMAS:
         published = json.loads((repo / "docs" / "schema" / f"{kind}.schema.json").read_text())
         assert published == SCHEMAS[kind](), (
             f"regenerate: clasp schema {kind} > docs/schema/{kind}.schema.json"

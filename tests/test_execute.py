@@ -64,7 +64,12 @@ def write_inputs(tmp_path, sim_dt: float):
     from clasp_cli.sim.camera import Camera
 
     view = Camera()
-    workspace_doc = {"table": {"origin": [0.1, 0.8, -0.05], "yaw_deg": 7.0}, "control_rate_hz": 1 / sim_dt}
+    table = {"origin": [0.1, 0.8, -0.05], "yaw_deg": 7.0}
+    base_from_table = Workspace.model_validate({"table": table}).base_from_table()
+    # the built-in cell's arms, standing where they do beside this table
+    arms = {arm: {"base": {"matrix": (base_from_table @ mount.base.transform()).tolist()}}
+            for arm, mount in Workspace().arms.items()}  # fmt: skip
+    workspace_doc = {"table": table, "arms": arms, "control_rate_hz": 1 / sim_dt}
     workspace = Workspace.model_validate(workspace_doc)
     setup = sim_camera_setup(view, workspace)
     k = [view.fx, 0, view.cx, 0, view.fy, view.cy, 0, 0, 1]
@@ -88,7 +93,7 @@ def invoke(argv, stdin=None):
 def common_args(tmp_path, frame):
     return ["--depth", str(frame), "--camera-info", str(tmp_path / "camera_info.yaml"),
             "--camera-to-base", str(tmp_path / "camera.yaml"), "--workspace", str(tmp_path / "cell.yaml"),
-            "-o", str(tmp_path / "out")]  # fmt: skip
+            "-o", str(tmp_path / "out"), "--no-joints"]  # fmt: skip (arms: tests/test_robot_joints.py)
 
 
 def multidof_in_table_frame(path, workspace: Workspace) -> dict[str, np.ndarray]:

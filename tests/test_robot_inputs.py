@@ -104,7 +104,8 @@ def test_inputs_that_cannot_work_say_what_to_give(tmp_path):
     assert no_camera.exit_code == 2 and "--camera-info" in no_camera.output
     bad_pose = invoke([*base, "--intrinsics", "298.7,298.7,111.5,111.5", "--camera-to-base", "0,0,1,0,0,0,3"])
     assert bad_pose.exit_code == 2 and "length 1" in bad_pose.output
+    (tmp_path / "bare.yaml").write_text("hanger: null\nbox: null\n")  # a cell with no receptacles
     hang = invoke(["execute", "hang the towel on the hanger", "-d", str(tmp_path / "f.npy"), "-o",
-                   str(tmp_path / "out"), "--intrinsics", "298.7,298.7,111.5,111.5",
-                   "--camera-to-base", "0,0.75,1.2,1,0,0,0"])  # fmt: skip
+                   str(tmp_path / "out"), "--intrinsics", "298.7,298.7,111.5,111.5", "-w",
+                   str(tmp_path / "bare.yaml"), "--camera-to-base", "0,0.75,1.2,1,0,0,0"])  # fmt: skip
     assert hang.exit_code == 1 and "add `hanger:`" in hang.output

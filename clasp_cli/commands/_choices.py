@@ -21,7 +21,15 @@ BackendName = Literal["pybullet", "mujoco"]
 InitialState = Literal["flat", "rotated", "crumpled"]
 FamilyName = Literal["fold", "flatten", "hang", "place"]
 SchemaKind = Literal[
-    "plan", "task", "primitive", "keypoints", "plan-model", "workspace", "multidof", "waypoints"
+    "plan",
+    "task",
+    "primitive",
+    "keypoints",
+    "plan-model",
+    "workspace",
+    "multidof",
+    "waypoints",
+    "joint-trajectory",
 ]
 SplitName = Literal["train", "val", "test"]
 ListFormat = Literal["table", "plain", "json"]

@@ -87,6 +87,12 @@ def execute(
         None, "--next-frames", help="--step: '-' reads each next frame's path as a line on stdin."
     ),
     max_cycles: int | None = typer.Option(None, "--max-cycles", min=1, help="--step: most cycles."),
+    joints: bool = typer.Option(
+        True,
+        "--joints/--no-joints",
+        help="Solve the workspace's arms in joint space (IK, joint limits, clearance) and write "
+        "*.joints.json; a step the arms cannot do fails before anything is written for it.",
+    ),
     checkpoint: Path | None = typer.Option(
         None, "--checkpoint", help="Detector checkpoint (default: shipped)."
     ),
@@ -181,10 +187,10 @@ def execute(
     cycles_dir = outdir / CYCLE_DIR
     written: list[dict] = []
 
-    def on_cycle_written(n: int, cycle_plan) -> None:
+    def on_cycle_written(n: int, cycle_plan, joint_plan) -> None:
         if not step:
             return  # the whole plan is one trajectory: written below
-        files = _write_trajectories(cycle_plan, workspace, cycles_dir, f"{n:03d}")
+        files = _write_trajectories(cycle_plan, workspace, cycles_dir, f"{n:03d}", joint_plan)
         entry = {"event": "cycle", "cycle": n, "duration_s": round(cycle_plan.duration, 4),
                  "files": {k: str(v) for k, v in files.items()}, "awaiting": "the next frame"}  # fmt: skip
         written.append(entry)
@@ -198,14 +204,25 @@ def execute(
 
     from clasp_cli.garments import GarmentError
     from clasp_cli.planning import PlanningError
+    from clasp_cli.robot.joint_space import RobotMotionError
 
     if step:
         cycles_dir.mkdir(parents=True, exist_ok=True)
+    arms = None
+    if joints:
+        from clasp_cli.robot.kinematics import DualArm
+
+        arms = DualArm(workspace.mounts())
     try:
         result = run_execute(
             loaded, instruction, workspace, observer, depth, planner, options, plan, step, max_cycles,
-            on_cycle_written, on_cycle,
+            on_cycle_written, on_cycle, arms,
         )  # fmt: skip
+    except RobotMotionError as exc:
+        raise fail(
+            f"the workspace's arms cannot play the plan: {exc}",
+            "move the garment or the arms (the workspace file), or pass --no-joints for Cartesian files only",
+        ) from None
     except DslError as exc:
         raise fail_dsl(exc) from None
     except PlanningError as exc:
@@ -216,6 +233,9 @@ def execute(
         raise fail(exc.message) from None
     except (DepthFrameError, ExecuteError, GarmentError) as exc:
         raise fail(str(exc)) from None
+    finally:
+        if arms is not None:
+            arms.close()
     files = _write_outputs(result, workspace, outdir)
     record = _record(result, workspace, files, written)
     from clasp_cli.io_utils import write_text_atomic
@@ -302,11 +322,14 @@ def _parse_pose(text: str):
         raise fail(f"--camera-to-base: {exc.errors()[0]['msg']}", code=EXIT_USAGE) from None
 
 
-def _write_trajectories(plan, workspace, folder: Path, stem: str = "trajectory") -> dict[str, Path]:
-    """`stem`.multidof.json and .waypoints.json (base frame), .task-frame.json (clasp-trajectory/1)."""
+def _write_trajectories(
+    plan, workspace, folder: Path, stem: str = "trajectory", joint_plan=None
+) -> dict[str, Path]:
+    """`stem`.multidof.json and .waypoints.json (base frame), .task-frame.json (clasp-trajectory/1),
+    and .joints.json (one JointTrajectory per arm) when the arms were solved."""
     from clasp_cli.io_utils import write_text_atomic
     from clasp_cli.motion import export_trajectory
-    from clasp_cli.robot.formats import ToolPath, multidof_document, waypoint_document
+    from clasp_cli.robot.formats import ToolPath, joint_document, multidof_document, waypoint_document
 
     folder.mkdir(parents=True, exist_ok=True)
     path = ToolPath(plan, workspace.base_from_table())
@@ -314,6 +337,11 @@ def _write_trajectories(plan, workspace, folder: Path, stem: str = "trajectory")
     write_text_atomic(files["multidof"], multidof_document(path, workspace.frame).model_dump_json(indent=1))
     write_text_atomic(files["waypoints"], waypoint_document(path, workspace.frame).model_dump_json(indent=1))
     export_trajectory(plan, files["task-frame"])
+    if joint_plan is not None:
+        files["joints"] = folder / f"{stem}.joints.json"
+        robot = "+".join(sorted({m.model for m in workspace.arms.values()}))
+        doc = joint_document(joint_plan, workspace.frame, robot)
+        write_text_atomic(files["joints"], doc.model_dump_json(indent=1))
     return files
 
 
@@ -331,8 +359,29 @@ def _write_outputs(result, workspace, outdir: Path) -> dict[str, Path]:
                             text=f"{result.task}: the first frame, seen from above")  # fmt: skip
     write_bytes_atomic(files["topdown"], _png_bytes(picture))
     if result.trajectory is not None:
-        files.update(_write_trajectories(result.trajectory, workspace, outdir))
+        whole = _joined(result.joint_plans)
+        files.update(_write_trajectories(result.trajectory, workspace, outdir, joint_plan=whole))
     return files
+
+
+def _joined(plans):
+    """The cycles' joint plans one after the other (each starts where the last ended)."""
+    if not plans:
+        return None
+    if len(plans) == 1:
+        return plans[0]
+    from dataclasses import replace
+
+    from clasp_cli.motion import Trajectory
+
+    offset, events = 0.0, []
+    for p in plans:
+        events += [e.shifted(offset) for e in p.events]
+        offset += p.duration
+    arms = {arm: Trajectory.concat([p.trajectories[arm] for p in plans]) for arm in plans[0].trajectories}
+    return replace(plans[0], trajectories=arms, events=tuple(events),
+                   tracking_error_m=max(p.tracking_error_m for p in plans),
+                   min_clearance_m=min(p.min_clearance_m for p in plans))  # fmt: skip
 
 
 def _record(result, workspace, files, written) -> dict:
@@ -352,6 +401,7 @@ def _record(result, workspace, files, written) -> dict:
         "loop": result.loop,
         "planning": result.planning,
         "timings": {k: round(v, 4) for k, v in result.timings.items()},
+        "joint_space": _joint_summary(result.joint_plans),
         "files": {k: str(v) for k, v in files.items()},
         "versions": provenance(),
     }
@@ -359,3 +409,13 @@ def _record(result, workspace, files, written) -> dict:
 
 def register(app: typer.Typer) -> None:
     app.command(rich_help_panel="Episodes")(execute)
+
+
+def _joint_summary(plans) -> dict:
+    if not plans:
+        return {}
+    return {
+        "tracking_error_mm": round(max(p.tracking_error_m for p in plans) * 1000, 3),
+        "min_clearance_cm": round(min(p.min_clearance_m for p in plans) * 100, 2),
+        "duration_s": round(sum(p.duration for p in plans), 4),
+    }

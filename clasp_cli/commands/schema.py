@@ -13,7 +13,7 @@ def schema(
     kind: SchemaKind = typer.Argument(
         ...,
         help="plan, task, primitive, keypoints, plan-model (the internal model), workspace (clasp execute's "
-        "cell), multidof or waypoints (its trajectory files).",
+        "cell), multidof, waypoints or joint-trajectory (its trajectory files).",
     ),
 ) -> None:
     """Print a JSON Schema generated from the pydantic models, for editors and tools.

@@ -129,6 +129,7 @@ SCHEMAS = {
     "workspace": lambda: _robot_schema("workspace"),
     "multidof": lambda: _robot_schema("multidof"),
     "waypoints": lambda: _robot_schema("waypoints"),
+    "joint-trajectory": lambda: _robot_schema("joint-trajectory"),
 }
 
 

@@ -3,6 +3,7 @@
 - `clasp-multidof/1`: shaped like ROS `trajectory_msgs/MultiDOFJointTrajectory`: one transform (position
   and orientation) per gripper per sample, with twists, `time_from_start` as {sec, nanosec}, and the
   gripper commands on the same clock.
+- `clasp-joint-trajectory/1`: one ROS `trajectory_msgs/JointTrajectory` per arm (robot/joint_space.py).
 - `clasp-waypoints/1`: MoveIt-style pose waypoints: per arm, the motion between gripper commands as a
   short list of poses (the sampled path simplified to 1 mm), what `computeCartesianPath` takes.
 
@@ -24,6 +25,7 @@ from clasp_cli.robot.transforms import matrix_quaternion, rpy_matrix
 
 MULTIDOF_FORMAT = "clasp-multidof/1"
 WAYPOINTS_FORMAT = "clasp-waypoints/1"
+JOINT_FORMAT = "clasp-joint-trajectory/1"
 SIMPLIFY_TOLERANCE_M = 0.001  # waypoints keep the sampled path to within a millimetre
 FINGER_GAP = {"open": 0.08, "close": 0.0}  # metres between the fingers (a Franka hand's range)
 
@@ -326,4 +328,64 @@ def _simplify(points: np.ndarray, yaws: np.ndarray, tol: float = SIMPLIFY_TOLERA
     return sorted(keep)
 
 
-SCHEMAS = {"multidof": MultiDOFTrajectory, "waypoints": WaypointPlan}
+class JointTrajectoryPoint(_Doc):
+    """trajectory_msgs/JointTrajectoryPoint."""
+
+    positions: list[float]
+    velocities: list[float]
+    accelerations: list[float]
+    time_from_start: Duration
+
+
+class ArmJointTrajectory(_Doc):
+    """trajectory_msgs/JointTrajectory for one arm (what a joint trajectory controller takes)."""
+
+    joint_names: list[str]
+    points: list[JointTrajectoryPoint]
+
+
+class JointTrajectoryDocument(_Doc):
+    format: Literal["clasp-joint-trajectory/1"] = JOINT_FORMAT
+    header: Header
+    robot: str = Field(description="The arm model (robot description) the joint names belong to.")
+    arms: dict[str, ArmJointTrajectory] = Field(description="One JointTrajectory per arm, on one clock.")
+    gripper_commands: list[GripperCommand]
+    tracking_error_m: float = Field(description="Largest tool distance (by FK) from the Cartesian path.")
+    min_clearance_m: float = Field(description="Closest the two arms' links come.")
+
+
+def joint_document(plan, frame_id: str, robot: str) -> JointTrajectoryDocument:
+    """`plan` (robot/joint_space.py JointPlan) as one JointTrajectory per arm."""
+    arms = {}
+    for arm, traj in plan.trajectories.items():
+        acc = traj.accelerations if traj.accelerations is not None else np.zeros_like(traj.positions)
+        points = [
+            JointTrajectoryPoint(
+                positions=(traj.positions[k] + 0.0).tolist(),
+                velocities=(traj.velocities[k] + 0.0).tolist(),
+                accelerations=(acc[k] + 0.0).tolist(),
+                time_from_start=Duration.of(t),
+            )  # fmt: skip
+            for k, t in enumerate(traj.times)
+        ]
+        arms[arm] = ArmJointTrajectory(joint_names=plan.joint_names[arm], points=points)
+    commands = [
+        GripperCommand(
+            time_from_start=Duration.of(e.time),
+            joint_name=f"{e.arm}_gripper",
+            command=e.action,
+            position=FINGER_GAP[e.action],
+        )  # fmt: skip
+        for e in plan.events
+    ]
+    return JointTrajectoryDocument(
+        header=Header(frame_id=frame_id), robot=robot, arms=arms, gripper_commands=commands,
+        tracking_error_m=plan.tracking_error_m, min_clearance_m=plan.min_clearance_m,
+    )  # fmt: skip
+
+
+SCHEMAS = {
+    "multidof": MultiDOFTrajectory,
+    "waypoints": WaypointPlan,
+    "joint-trajectory": JointTrajectoryDocument,
+}

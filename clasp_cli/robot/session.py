@@ -120,6 +120,7 @@ class ExecuteResult:
     stopped: str = ""
     trajectory: Any = None  # motion.ArmPlan in the task frame: everything written
     cycle_plans: list[Any] = field(default_factory=list)  # one ArmPlan per written cycle
+    joint_plans: list[Any] = field(default_factory=list)  # robot/joint_space.py JointPlan per cycle
     frames: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
     planning: dict[str, Any] = field(default_factory=dict)
@@ -151,11 +152,14 @@ def run_execute(
     plan=None,
     step_mode: bool = False,
     max_cycles: int | None = None,
-    on_cycle_written: Callable[[int, Any], None] | None = None,
+    on_cycle_written: Callable[[int, Any, Any], None] | None = None,
     on_cycle: Callable[[dict], None] | None = None,
+    kinematics=None,
 ) -> ExecuteResult:
-    """Plan and time the task on real frames; `on_cycle_written(n, plan)` gets each cycle's task-frame
-    ArmPlan as soon as it is complete (step mode: before the next frame is waited for)."""
+    """Plan and time the task on real frames; `on_cycle_written(n, plan, joints)` gets each cycle's
+    task-frame ArmPlan (and its JointPlan when `kinematics`, a robot/kinematics.py DualArm, is given)
+    as soon as it is complete: in step mode, before the next frame is waited for. A cycle the arms
+    cannot play raises RobotMotionError before it is handed on."""
     from clasp_cli.dsl.checker import CheckContext, check_plan
     from clasp_cli.dsl.diagnostics import DslError
     from clasp_cli.dsl.loop_policy import policy_for
@@ -198,16 +202,35 @@ def run_execute(
     result = ExecuteResult(task.id, instruction, "step" if step_mode else "plan", plan_to_text(plan),
                            observation, planning=planning, timings=clock.timings)  # fmt: skip
     marks = {"cycle_start": 0}
+    labels: list[str] = []  # the plan step each recorded chunk belongs to (for located errors)
+    now = {"step": "setup"}
+
+    def on_step(index: int, total: int, step) -> None:
+        from clasp_cli.dsl.plan_text import step_text
+
+        where = f"cycle {len(result.cycle_plans) + 1}, " if step_mode else ""
+        now["step"] = f"{where}step {index + 1}/{total} ({step_text(step)})"
 
     def close_cycle() -> None:
-        played = executor.record[marks["cycle_start"] :]
+        labels.extend([now["step"]] * (len(executor.record) - len(labels)))
+        start = marks["cycle_start"]
+        played = executor.record[start:]
         marks["cycle_start"] = len(executor.record)
         if not played:
             return
         cycle_plan = ArmPlan.concat(played)
+        joints = None
+        if kinematics is not None:
+            from clasp_cli.robot.joint_space import to_joint_space
+
+            last = result.joint_plans[-1] if result.joint_plans else None
+            begin = {arm: t.positions[-1] for arm, t in last.trajectories.items()} if last else None
+            joints = to_joint_space(played, labels[start:], kinematics, workspace.base_from_table(),
+                                    executor.limits, begin)  # fmt: skip
+            result.joint_plans.append(joints)
         result.cycle_plans.append(cycle_plan)
         if on_cycle_written is not None:
-            on_cycle_written(len(result.cycle_plans), cycle_plan)
+            on_cycle_written(len(result.cycle_plans), cycle_plan, joints)
 
     started = time.perf_counter()
     with clock.stage("execute"):
@@ -216,7 +239,7 @@ def run_execute(
 
             observer.on_cycle_end = close_cycle
             loop = ClosedLoop(
-                spec, policy, robot, observer, executor, estimate, clock, planner, None, on_cycle
+                spec, policy, robot, observer, executor, estimate, clock, planner, on_step, on_cycle
             )
             try:
                 failure = loop.run(plan, observation)
@@ -225,7 +248,7 @@ def run_execute(
                 result.stopped = "no next frame: stopped after the cycle written last"
             result.cycles, result.loop = loop.records, loop.summary()
         else:
-            result.stopped = _play_whole(plan, observation, task, executor, estimate)
+            result.stopped = _play_whole(plan, observation, task, executor, estimate, labels)
             close_cycle()
             result.loop = {"mode": "open"}
     result.timings["wall"] = time.perf_counter() - started
@@ -234,7 +257,7 @@ def run_execute(
     return result
 
 
-def _play_whole(plan, observation: Observation, task, executor, estimate) -> str:
+def _play_whole(plan, observation: Observation, task, executor, estimate, labels: list[str]) -> str:
     """Every step of the plan, grounded on the one observation (nothing new can be seen)."""
     from clasp_cli.dsl.primitive_spec import default_primitives
     from clasp_cli.execution import ExecutionFailed
@@ -243,9 +266,15 @@ def _play_whole(plan, observation: Observation, task, executor, estimate) -> str
     library = default_primitives()
     grounding = Grounding(observation.points, task.scene, flat=estimate.layout())
     state = ArmState(positions=executor.positions())
+    from clasp_cli.dsl.plan_text import step_text
+
     for index, step in enumerate(plan.steps):
         try:
             executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
         except (PrimitiveError, ExecutionFailed) as exc:
             raise ExecuteError(f"step {index + 1} ({step.primitive}): {exc}") from None
+        # plan.clasp (plan_to_text) has the instruction (if any) and the garment line before the steps
+        line = index + 1 + (2 if plan.instruction else 1)
+        label = f"step {index + 1} (plan.clasp line {line}: {step_text(step)})"
+        labels.extend([label] * (len(executor.record) - len(labels)))
     return "the plan is done"

@@ -67,7 +67,7 @@ class TablePlacement(_Strict):
     """Where the task frame lies in the robot's base frame: the table is level, so a point and a yaw."""
 
     origin: Vec3 = Field(
-        (0.0, 0.75, 0.0), description="The task frame's origin (the table point under the camera) in base, m."
+        (0.0, 0.0, 0.0), description="The task frame's origin (the table point under the camera) in base, m."
     )
     yaw_deg: float = Field(0.0, description="Rotation of the task frame about base z, degrees.")
 
@@ -98,9 +98,12 @@ class ArmMount(_Strict):
 
 
 def _default_arms() -> dict[str, ArmMount]:
+    """Two Pandas on 20 cm pedestals at the table's sides, 0.5 m either side of the garment's centre,
+    turned toward it: the mounting that reached the most of the shipped tasks' example plans among
+    those tried (benchmarks/robot_reach.py; docs/robot.md)."""
     return {
-        "left": ArmMount(base=Pose(translation=(-0.32, 0.42, 0.0), rpy_deg=(0, 0, 60))),
-        "right": ArmMount(base=Pose(translation=(0.32, 0.42, 0.0), rpy_deg=(0, 0, 120))),
+        "left": ArmMount(base=Pose(translation=(-0.5, 0.05, 0.2), rpy_deg=(0, 0, -5.71))),
+        "right": ArmMount(base=Pose(translation=(0.5, 0.05, 0.2), rpy_deg=(0, 0, -174.29))),
     }
 
 
@@ -113,8 +116,14 @@ class Workspace(_Strict):
     arms: dict[Literal["left", "right"], ArmMount] = Field(
         default_factory=_default_arms, description="The two arms, by the name plans use for them."
     )
-    hanger: HangerSpec | None = Field(None, description="A hanger bar, in the task frame.")
-    box: BoxSpec | None = Field(None, description="An open box, in the task frame.")
+    hanger: HangerSpec | None = Field(
+        default_factory=lambda: HangerSpec(position=(0.0, 0.42, 0.55), length=0.8),
+        description="A hanger bar, in the task frame (null: the cell has none).",
+    )
+    box: BoxSpec | None = Field(
+        default_factory=lambda: BoxSpec(position=(0.0, 0.58), inner_size=(0.62, 0.58), wall_height=0.10),
+        description="An open box, in the task frame (null: the cell has none).",
+    )
     control_rate_hz: float = Field(120.0, gt=0, le=2000, description="Trajectory samples per second.")
     clearance_m: float = Field(
         0.004, gt=0, le=0.05, description="Depth closer than the table by more than this is cloth (mm noise)."
@@ -126,6 +135,12 @@ class Workspace(_Strict):
         if missing:
             raise ValueError(f"arms: {' and '.join(missing)} missing; plans use both arms by name")
         return self
+
+    def mounts(self):
+        """Per arm: (robot description, its base's pose in the base frame), for robot/kinematics.py."""
+        from clasp_cli.robot.kinematics import ARM_MODELS
+
+        return {arm: (ARM_MODELS[m.model], m.base.transform()) for arm, m in self.arms.items()}
 
     def base_from_table(self) -> np.ndarray:
         return self.table.transform()

@@ -1,0 +1,198 @@
+"""The grippers' timed Cartesian paths as joint trajectories of two real arms, timed by TOPP-RA in joint
+space (docs/robot.md).
+
+Each rest-to-rest piece of the Cartesian plan (the primitives' straight moves) is solved by inverse
+kinematics at knots a centimetre apart, each seeded with the last solution so the arm keeps its
+posture, and the knots become one path through the 20 numbers [left joints (7), right joints (7), left
+tool xyz, right tool xyz]. One TOPP-RA run over that path meets the arms' joint velocity and
+acceleration limits and the cloth's Cartesian limits at once, and both arms stay on one clock, as
+the cloth between them needs. Before anything is written: a knot out of reach, outside the joint
+limits, or with the arms closer than `MIN_CLEARANCE_M` fails with the plan step it belongs to.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from clasp_cli.motion import ArmPlan, GripperEvent, MotionLimits, Trajectory
+from clasp_cli.robot.formats import gripper_yaws, held_masks, tool_rotation
+from clasp_cli.robot.transforms import apply
+
+KNOT_SPACING_M = 0.01  # IK knots along a move; the joint spline between them stays within ~0.1 mm
+MAX_TRACKING_ERROR_M = 0.002  # the tool may leave the Cartesian path by this between knots
+MIN_CLEARANCE_M = 0.01  # the arms' links never closer than this
+LIMIT_MARGIN = 0.95  # TOPP-RA gets 95% of each joint limit: round-off never lands on the limit itself
+REST_SPEED = 1e-9  # m/s: a sample this slow is a stop between two straight moves
+
+
+class RobotMotionError(ValueError):
+    """A step the arms cannot do (out of reach, past a joint limit, a collision): where and why."""
+
+
+@dataclass(frozen=True)
+class JointPlan:
+    """Joint positions of every arm sampled every `dt` on one clock, plus the gripper events."""
+
+    dt: float
+    joint_names: dict[str, list[str]]
+    trajectories: dict[str, Trajectory]
+    events: tuple[GripperEvent, ...]
+    tracking_error_m: float  # largest distance of the tool (by FK) from the Cartesian path it follows
+    min_clearance_m: float  # closest the two arms came, at the knots
+
+    @property
+    def duration(self) -> float:
+        return float(next(iter(self.trajectories.values())).times[-1])
+
+
+def _rest_cuts(plan: ArmPlan) -> list[int]:
+    """Sample indices where every gripper is at rest: the ends of straight moves."""
+    speed = np.max([np.linalg.norm(plan.trajectories[a].velocities, axis=1) for a in plan.arms], axis=0)
+    rest = np.flatnonzero(speed <= REST_SPEED)
+    cuts = sorted({0, len(plan.times) - 1, *rest.tolist()})
+    return cuts
+
+
+def to_joint_space(
+    chunks: list[ArmPlan],
+    labels: list[str],
+    kinematics,
+    base_from_table: np.ndarray,
+    cartesian: MotionLimits,
+    start: dict[str, np.ndarray] | None = None,
+) -> JointPlan:
+    """Joint trajectories for the played chunks (one ArmPlan per primitive phase, `labels` saying which
+    plan step each belongs to), from the joint positions `start` (where the arms are: the end of the
+    last cycle; None: IK from the arms' rest posture). Raises RobotMotionError at the first step the
+    arms cannot do."""
+    whole = ArmPlan.concat(chunks)
+    yaws = gripper_yaws(whole)
+    arms = list(whole.arms)
+    descs = {arm: kinematics.arms[arm] for arm in arms}
+    v_joint = [v * LIMIT_MARGIN for arm in arms for v in descs[arm].v_max]
+    a_joint = [a * LIMIT_MARGIN for arm in arms for a in descs[arm].a_max]
+    limits = MotionLimits(v_max=(*v_joint, *(cartesian.v_max * len(arms))),
+                          a_max=(*a_joint, *(cartesian.a_max * len(arms))))  # fmt: skip
+    seeds = {arm: np.array(descs[arm].rest, dtype=float) for arm in arms}
+    last_knot: list[np.ndarray] = []  # the last knot solved: the next move starts from it exactly
+    if start is not None:
+        seeds = {arm: np.asarray(start[arm], dtype=float) for arm in arms}
+        at = [apply(base_from_table, whole.positions(arm)[0]) for arm in arms]
+        last_knot.append(np.concatenate([*(seeds[arm] for arm in arms), *at]))
+    flips = {arm: 0 for arm in arms}  # 1: this gripper works turned half round (robot/formats.py yaw + pi)
+    pieces: list[Trajectory] = []
+    events: list[GripperEvent] = []
+    offset_in, offset_out = 0, 0.0
+    tracking, clearance = 0.0, np.inf
+    for chunk, label in zip(chunks, labels, strict=True):
+        cuts = _rest_cuts(chunk)
+        chunk_out = 0.0
+        for a, b in zip(cuts[:-1], cuts[1:], strict=True) if len(cuts) > 1 else []:
+            piece, err, gap = _piece(chunk, a, b, offset_in, yaws, arms, kinematics, base_from_table, seeds,
+                                     flips, limits, label, last_knot)  # fmt: skip
+            tracking, clearance = max(tracking, err), min(clearance, gap)
+            pieces.append(piece)
+            chunk_out += piece.duration
+        for event in chunk.events:
+            share = event.time / chunk.duration if chunk.duration > 0 else 1.0
+            events.append(GripperEvent(offset_out + share * chunk_out, event.arm, event.action, event.point))
+        offset_in += len(chunk.times) - 1
+        offset_out += chunk_out
+    if not pieces:  # nothing moves: stand where the seeds put the arms
+        q = np.concatenate([seeds[arm] for arm in arms])
+        pieces.append(Trajectory.still(np.concatenate([q, np.zeros(3 * len(arms))])))
+    joint = Trajectory.concat(pieces).sample(whole.dt)
+    n = sum(descs[arm].dof for arm in arms)
+    trajectories, start = {}, 0
+    for arm in arms:
+        dof = descs[arm].dof
+        cols = slice(start, start + dof)
+        acc = None if joint.accelerations is None else joint.accelerations[:, cols]
+        trajectories[arm] = Trajectory(joint.times, joint.positions[:, cols], joint.velocities[:, cols], acc)
+        start += dof
+    assert start == n
+    names = {arm: [f"{arm}_{descs[arm].name}_joint{j + 1}" for j in range(descs[arm].dof)] for arm in arms}
+    return JointPlan(whole.dt, names, trajectories, tuple(events), tracking, float(clearance))
+
+
+def _piece(chunk, a, b, offset, yaws, arms, kinematics, base_from_table, seeds, flips, limits, label,
+           last_knot):  # fmt: skip
+    """One rest-to-rest move: IK at the knots, one TOPP-RA run over [joints..., tool xyz...]."""
+    from clasp_cli.motion import make_path, time_parameterize
+
+    positions = {arm: apply(base_from_table, chunk.positions(arm)[a : b + 1]) for arm in arms}
+    holding = held_masks(chunk)
+    held = {arm: bool(holding[arm][a:b].any()) for arm in arms}  # carrying cloth during this move
+    travel = max(float(np.linalg.norm(np.diff(positions[arm], axis=0), axis=1).sum()) for arm in arms)
+    count = max(2, int(np.ceil(travel / KNOT_SPACING_M)) + 1)
+    index = np.unique(np.linspace(0, b - a, count).round().astype(int))
+    up = base_from_table[:3, :3]
+    knots, gap = [], np.inf
+    for k in index:
+        if k == 0 and last_knot:  # where the previous move ended: the same joints, bit for bit
+            knots.append(last_knot[0])
+            continue
+        q_all, cart = [], []
+        for arm in arms:
+            target = positions[arm][k]
+            yaw = float(yaws[arm][offset + a + k]) + flips[arm] * np.pi
+            # along the move: keep the posture (the seed alone); the gripper is the same turned half
+            # round, so that is tried next; a free arm may then change posture (anything else jumps)
+            solution = kinematics.ik(arm, target, up @ tool_rotation(yaw), seeds[arm], restarts=False)
+            if not solution.ok:
+                other = kinematics.ik(
+                    arm, target, up @ tool_rotation(yaw + np.pi), seeds[arm], restarts=False
+                )
+                if other.ok:
+                    solution, flips[arm] = other, 1 - flips[arm]
+            if not solution.ok and (not held[arm] or k == 0):
+                for turn in (0, 1):
+                    other = kinematics.ik(arm, target, up @ tool_rotation(yaw + turn * np.pi), seeds[arm])
+                    if other.ok:
+                        solution, flips[arm] = other, (flips[arm] + turn) % 2
+                        break
+            if not solution.ok:
+                why = ("past a joint limit" if not solution.within_limits else
+                       f"out of reach ({solution.position_error * 100:.1f} cm short)")  # fmt: skip
+                where = ", ".join(f"{c:.3f}" for c in target)
+                raise RobotMotionError(
+                    f"{label}: the {arm} arm cannot reach ({where}) in the base frame: {why}"
+                )
+            seeds[arm] = solution.q
+            q_all.append(solution.q)
+            cart.append(target)
+        gap = min(gap, kinematics.clearance({arm: seeds[arm] for arm in arms}))
+        if gap < MIN_CLEARANCE_M:
+            raise RobotMotionError(f"{label}: the arms would collide (links {gap * 100:.1f} cm apart)")
+        knots.append(np.concatenate([*q_all, *cart]))
+    last_knot[:] = [knots[-1]]
+    knots = np.array(knots)
+    if len(knots) < 2 or np.allclose(knots[0], knots[-1]):
+        last_knot[:] = [knots[0]]  # standing still: where it stands, exactly
+        still = Trajectory.still(knots[0], chunk.times[b] - chunk.times[a])
+        return still, 0.0, gap
+    path = make_path(knots, "spline") if len(knots) > 2 else make_path(knots, "linear")
+    timed = time_parameterize(path, limits)
+    tracking = _tracking_error(timed, arms, kinematics, [arm for arm in arms if held[arm]])
+    if tracking > MAX_TRACKING_ERROR_M:
+        raise RobotMotionError(
+            f"{label}: the arms would leave the path by {tracking * 1000:.1f} mm (a change of posture "
+            "mid-move: the target is at the edge of what the arm can reach in one posture)"
+        )
+    return timed, tracking, gap
+
+
+def _tracking_error(timed: Trajectory, arms, kinematics, checked) -> float:
+    """Largest distance between the tool by forward kinematics and the Cartesian path, between knots,
+    of the `checked` arms (those holding cloth: a free arm's way between two poses is its own)."""
+    probe = timed.sample(max(timed.duration / 50.0, 1e-3))
+    worst, start, n_joints = 0.0, 0, sum(kinematics.arms[a].dof for a in arms)
+    for i, arm in enumerate(arms):
+        dof = kinematics.arms[arm].dof
+        for row in probe.positions if arm in checked else ():
+            at, _ = kinematics.fk(arm, row[start : start + dof])
+            worst = max(worst, float(np.linalg.norm(at - row[n_joints + 3 * i : n_joints + 3 * i + 3])))
+        start += dof
+    return worst

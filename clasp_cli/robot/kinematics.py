@@ -1,0 +1,247 @@
+"""Two real arms: their robot description, inverse and forward kinematics, and the arms' clearance.
+
+The description is the Franka Emika Panda that ships inside the `pybullet` wheel (pybullet_data), so
+nothing is downloaded. PyBullet runs here only as a kinematics library (a private DIRECT client, no
+cloth, no stepping): its damped-least-squares IK, refined from the previous solution and checked by
+forward kinematics, and its closest-point query between the two arms.
+
+The tool frame is `panda_grasptarget` (between the fingertips): z along the fingers, the fingers
+closing along y. CLASP's tool poses (robot/formats.py) point z down and x along the held edge, so the
+fingers close across the edge.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from clasp_cli.robot.transforms import matrix_quaternion, quaternion_matrix
+
+
+@dataclass(frozen=True)
+class ArmDescription:
+    """What the planner needs of an arm model: where its URDF is, its joints, limits and tool link."""
+
+    name: str
+    urdf: str  # relative to pybullet_data
+    joints: tuple[int, ...]  # the arm's revolute joint indices, base to tip
+    tool_link: int
+    v_max: tuple[float, ...]  # rad/s
+    a_max: tuple[float, ...]  # rad/s^2
+    rest: tuple[float, ...]  # the null-space posture IK leans toward (elbow up, wrist down)
+    finger_joints: tuple[int, ...] = ()
+    finger_open: float = 0.04  # m per finger
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+
+# Franka's published limits (frankaemika.github.io, "Robot and interface specifications"): joint
+# velocities 2.175 rad/s (joints 1-4) and 2.61 (5-7); accelerations 15, 7.5, 10, 12.5, 15, 20, 20 rad/s^2.
+PANDA = ArmDescription(
+    name="panda",
+    urdf="franka_panda/panda.urdf",
+    joints=(0, 1, 2, 3, 4, 5, 6),
+    tool_link=11,
+    v_max=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
+    a_max=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),
+    rest=(0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785),
+    finger_joints=(9, 10),
+)
+ARM_MODELS = {"panda": PANDA}
+
+POSITION_TOLERANCE_M = 5e-4  # an IK solution must put the tool this close to its target
+ORIENTATION_TOLERANCE_RAD = 0.01
+RANDOM_RESTARTS = 12  # random postures tried after the seeds (only when they miss)
+REFINE_ITERATIONS = 30  # damped Newton steps after PyBullet's IK (they converge in 3-6 where reachable)
+FD_STEP = 1e-6  # rad: finite-difference step of the Jacobian
+DAMPING = 1e-3  # damped least squares: keeps steps bounded near singular postures
+
+
+@dataclass(frozen=True)
+class IKSolution:
+    q: np.ndarray  # (dof,) joint positions
+    position_error: float  # m, by forward kinematics
+    orientation_error: float  # rad
+    within_limits: bool
+
+    @property
+    def ok(self) -> bool:
+        return (
+            self.within_limits
+            and self.position_error <= POSITION_TOLERANCE_M
+            and self.orientation_error <= ORIENTATION_TOLERANCE_RAD
+        )
+
+
+class DualArm:
+    """Both arms in one kinematic world whose frame is the robot's base frame."""
+
+    def __init__(self, mounts: dict[str, tuple[ArmDescription, np.ndarray]]):
+        import pybullet as p
+        import pybullet_data
+
+        self._p = p
+        self.client = p.connect(p.DIRECT)
+        # restarts for targets the posture seeds miss (near the base, at the edge of reach): seeded, so
+        # the same plan always gets the same joint path
+        self._rng = np.random.default_rng(0)
+        self.arms: dict[str, ArmDescription] = {}
+        self.bodies: dict[str, int] = {}
+        self.lower: dict[str, np.ndarray] = {}
+        self.upper: dict[str, np.ndarray] = {}
+        for arm, (desc, base) in mounts.items():
+            quat = matrix_quaternion(base[:3, :3])
+            body = p.loadURDF(
+                f"{pybullet_data.getDataPath()}/{desc.urdf}", base[:3, 3].tolist(), list(quat),
+                useFixedBase=True, physicsClientId=self.client,
+            )  # fmt: skip
+            self.arms[arm], self.bodies[arm] = desc, body
+            info = [p.getJointInfo(body, j, physicsClientId=self.client) for j in desc.joints]
+            self.lower[arm] = np.array([i[8] for i in info])
+            self.upper[arm] = np.array([i[9] for i in info])
+            for j in desc.finger_joints:
+                p.resetJointState(body, j, desc.finger_open, physicsClientId=self.client)
+            self.set(arm, np.array(desc.rest))
+
+    def close(self) -> None:
+        if self.client is not None:
+            self._p.disconnect(self.client)
+            self.client = None
+
+    def __enter__(self) -> DualArm:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # ----- kinematics ------------------------------------------------------------------------------
+    def set(self, arm: str, q: np.ndarray) -> None:
+        body = self.bodies[arm]
+        for j, value in zip(self.arms[arm].joints, q, strict=True):
+            self._p.resetJointState(body, j, float(value), physicsClientId=self.client)
+
+    def fk(self, arm: str, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The tool's position (3,) and rotation (3, 3) in the base frame (at q, or where the arm is)."""
+        if q is not None:
+            self.set(arm, q)
+        state = self._p.getLinkState(
+            self.bodies[arm],
+            self.arms[arm].tool_link,
+            computeForwardKinematics=True,
+            physicsClientId=self.client,
+        )
+        return np.array(state[4]), quaternion_matrix(state[5])
+
+    def ik(
+        self,
+        arm: str,
+        position: np.ndarray,
+        rotation: np.ndarray,
+        seed: np.ndarray | None = None,
+        restarts: bool = True,
+    ) -> IKSolution:
+        """Joint positions putting the tool at (position, rotation), from `seed` (default: the rest pose);
+        `restarts=False` tries the seed alone (keeping its posture along a path)."""
+        desc, body = self.arms[arm], self.bodies[arm]
+        p = self._p
+        q = np.array(desc.rest if seed is None else seed, dtype=float)
+        quat = list(matrix_quaternion(rotation))
+        n_movable = len(self._movable(arm))
+        lower = [*self.lower[arm], *([0.0] * (n_movable - desc.dof))]
+        upper = [*self.upper[arm], *([desc.finger_open] * (n_movable - desc.dof))]
+        ranges = [u - lo for lo, u in zip(lower, upper, strict=True)]
+        rest = [*desc.rest, *([desc.finger_open] * (n_movable - desc.dof))]
+        best = None
+        starts = self._seeds(arm, q, np.asarray(position, float)) if restarts else [q]
+        for start in starts:
+            self.set(arm, start)
+            solution = p.calculateInverseKinematics(
+                body, desc.tool_link, list(map(float, position)), quat, lowerLimits=lower, upperLimits=upper,
+                jointRanges=ranges, restPoses=rest, maxNumIterations=200, residualThreshold=1e-7,
+                physicsClientId=self.client,
+            )  # fmt: skip
+            q = np.clip(np.array(solution[: desc.dof]), self.lower[arm], self.upper[arm])
+            refined = self._refine(arm, q, np.asarray(position, float), np.asarray(rotation, float))
+            found = self._checked(arm, refined, position, rotation)
+            if found.ok:
+                return found
+            if best is None or found.position_error < best.position_error:
+                best = found
+        return best
+
+    def _seeds(self, arm: str, seed: np.ndarray, position: np.ndarray) -> list[np.ndarray]:
+        """Where IK starts: the given seed (the last solution: keeps the posture along a path), then the
+        rest posture turned toward the target, then the rest posture itself."""
+        base = self._p.getBasePositionAndOrientation(self.bodies[arm], physicsClientId=self.client)
+        local = quaternion_matrix(base[1]).T @ (position - np.array(base[0]))
+        turned = np.array(self.arms[arm].rest, dtype=float)
+        turned[0] = np.clip(np.arctan2(local[1], local[0]), self.lower[arm][0], self.upper[arm][0])
+        restarts = [self._rng.uniform(self.lower[arm], self.upper[arm]) for _ in range(RANDOM_RESTARTS)]
+        return [seed, turned, np.array(self.arms[arm].rest, dtype=float), *restarts]
+
+    def _refine(self, arm: str, q: np.ndarray, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+        """Damped least-squares Newton steps on the full pose error, within the joint limits: PyBullet's
+        IK alone stops 0.3-4 mm short of the target; a few steps from there reach 1e-6 m. The Jacobian
+        is taken by finite differences of forward kinematics (PyBullet's calculateJacobian is expressed
+        about the link's centre of mass and in the base's axes, not the tool frame's)."""
+        best, best_error = q, np.inf
+        for _ in range(REFINE_ITERATIONS):
+            at, rot = self.fk(arm, q)
+            error = np.concatenate([position - at, _rotation_error(rot, rotation)])
+            size = float(np.linalg.norm(error))
+            if size < best_error:
+                best, best_error = q, size
+            if np.linalg.norm(error[:3]) < 1e-7 and np.linalg.norm(error[3:]) < 1e-6:
+                break
+            jac = np.empty((6, len(q)))
+            for j in range(len(q)):
+                dq = q.copy()
+                dq[j] += FD_STEP
+                at_j, rot_j = self.fk(arm, dq)
+                jac[:3, j] = (at_j - at) / FD_STEP
+                jac[3:, j] = _rotation_error(rot, rot_j) / FD_STEP
+            step = jac.T @ np.linalg.solve(jac @ jac.T + DAMPING**2 * np.eye(6), error)
+            q = np.clip(q + step, self.lower[arm], self.upper[arm])
+        return best  # out of reach, the steps wander: the closest pose tried
+
+    def _movable(self, arm: str) -> list[int]:
+        p, body = self._p, self.bodies[arm]
+        count = p.getNumJoints(body, physicsClientId=self.client)
+        return [
+            j
+            for j in range(count)
+            if p.getJointInfo(body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED
+        ]
+
+    def _checked(self, arm, q, position, rotation) -> IKSolution:
+        at, rot = self.fk(arm, q)
+        position_error = float(np.linalg.norm(at - np.asarray(position)))
+        cos = (np.trace(rot.T @ np.asarray(rotation)) - 1.0) / 2.0
+        orientation_error = float(np.arccos(np.clip(cos, -1.0, 1.0)))
+        within = bool(np.all(q >= self.lower[arm] - 1e-6) and np.all(q <= self.upper[arm] + 1e-6))
+        return IKSolution(q, position_error, orientation_error, within)
+
+    def clearance(self, q: dict[str, np.ndarray], within: float = 0.05) -> float:
+        """The smallest distance between the two arms at joint positions `q` (capped at `within`)."""
+        for arm, value in q.items():
+            self.set(arm, value)
+        a, b = (self.bodies[arm] for arm in ("left", "right"))
+        points = self._p.getClosestPoints(a, b, within, physicsClientId=self.client)
+        return min((pt[8] for pt in points), default=within)
+
+
+def _rotation_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """The rotation vector (axis * angle, base frame) turning `current` into `target`."""
+    r = target @ current.T
+    cos = np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0)
+    angle = float(np.arccos(cos))
+    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    if angle < 1e-9:
+        return 0.5 * axis
+    if np.pi - angle < 1e-6:  # a half turn: the axis from the symmetric part
+        w, v = np.linalg.eigh((r + np.eye(3)) / 2.0)
+        return v[:, -1] * angle
+    return axis * (angle / (2.0 * np.sin(angle)))

@@ -1,0 +1,33 @@
+"""Whether a workspace's arms can play a task: its example plan on a flat garment instance, expanded
+and timed as `clasp execute` does, then solved in joint space (benchmarks/robot_reach.py, the tests)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def example_chunks(loaded, workspace, variant: int):
+    """The example plan of a task on a flat instance, played on the recording robot: (chunks, labels)."""
+    from clasp_cli.dsl.plan_text import step_text
+    from clasp_cli.dsl.primitive_spec import default_primitives
+    from clasp_cli.execution import Executor
+    from clasp_cli.garments import make_garment
+    from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
+    from clasp_cli.robot.recorder import RecordingRobot
+    from clasp_cli.robot.session import task_in_workspace
+    from clasp_cli.sim.camera import Camera
+
+    task = task_in_workspace(loaded, workspace).task
+    mesh = make_garment(task.garment, variant)
+    points = {n: np.array([*mesh.vertices[i][:2], 0.003]) for n, i in mesh.keypoint_vertices.items()}
+    dt = 1 / workspace.control_rate_hz
+    robot = RecordingRobot.for_garment(task.garment, dt, Camera(), workspace.home(), task.scene.floor_z())
+    executor = Executor(robot)
+    grounding = Grounding(points, task.scene, flat={k: p[:2] for k, p in points.items()})
+    state = ArmState(positions=robot.gripper_positions())
+    library, labels = default_primitives(), []
+    for index, step in enumerate(loaded.example.steps):
+        before = len(executor.record)
+        executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
+        labels += [f"step {index + 1} ({step_text(step)})"] * (len(executor.record) - before)
+    return executor.record, labels

@@ -1,0 +1,120 @@
+"""Two real arms (pybullet_data's Franka Panda) in joint space: reach, joint limits at every sample,
+the tool on the Cartesian path, and located refusals of what the arms cannot do."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clasp_cli.motion import MotionLimits
+from clasp_cli.robot.joint_space import RobotMotionError, to_joint_space
+from clasp_cli.robot.kinematics import DualArm
+from clasp_cli.robot.reach import example_chunks
+from clasp_cli.robot.transforms import apply
+from clasp_cli.robot.workspace import Workspace
+
+# What the built-in workspace's arms reach (docs/robot.md, `python benchmarks/robot_reach.py`); the
+# rest of the shipped tasks need more reach than two Pandas beside the table have.
+REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel")
+REACHABLE = ("flatten-skirt", "flatten-towel", "flatten-trousers", "flatten-tshirt", "fold-towel",
+             "fold-towel-bottom-to-top", "fold-towel-diagonal", "fold-towel-diagonal-other",
+             "fold-towel-margin", "fold-towel-quarter", "fold-towel-quarters", "fold-towel-right-to-left",
+             "fold-towel-third", "fold-towel-top-to-bottom", "fold-tshirt", "hang-skirt",
+             "hang-towel")  # fmt: skip
+
+
+def solve(task_id: str, variant: int, workspace: Workspace | None = None):
+    from clasp_cli.dsl.task_library import default_tasks
+
+    workspace = workspace or Workspace()
+    chunks, labels = example_chunks(default_tasks()[task_id], workspace, variant)
+    with DualArm(workspace.mounts()) as arms:
+        plan = to_joint_space(chunks, labels, arms, workspace.base_from_table(), MotionLimits.uniform())
+        return chunks, plan, arms.arms
+
+
+def _check_reach(task_ids):
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.garments import variants
+
+    library = default_tasks()
+    for task_id in task_ids:
+        variant = int(variants(library[task_id].task.garment, "train")[0])
+        _, plan, _ = solve(task_id, variant)
+        assert plan.tracking_error_m < 2e-3 and plan.min_clearance_m >= 0.01
+
+
+def test_the_built_in_arms_play_a_fold_a_flattening_and_a_hanging():
+    _check_reach(REACHABLE_FAST)
+
+
+@pytest.mark.slow
+def test_the_built_in_arms_play_every_task_docs_robot_md_lists_as_reachable():
+    _check_reach(REACHABLE)
+
+
+def test_joint_velocities_and_accelerations_stay_within_the_limits_at_every_sample():
+    chunks, plan, descs = solve("fold-towel-bottom-to-top", 0)
+    for arm, traj in plan.trajectories.items():
+        v_max, a_max = np.array(descs[arm].v_max), np.array(descs[arm].a_max)
+        assert np.all(np.abs(traj.velocities) <= v_max + 1e-9)
+        # finite differences of the 1/120 s samples a controller gets, not just the solver's own numbers
+        v = np.diff(traj.positions, axis=0) / plan.dt
+        a = np.diff(v, axis=0) / plan.dt
+        assert np.all(np.abs(v) <= v_max * 1.001)
+        assert np.all(np.abs(a) <= a_max * 1.02)
+
+
+def test_the_tool_is_where_the_cartesian_plan_puts_it_at_every_gripper_command():
+    from clasp_cli.motion import ArmPlan
+
+    chunks, plan, _ = solve("fold-towel-bottom-to-top", 0)
+    cartesian = ArmPlan.concat(chunks)
+    workspace = Workspace()
+    assert [(e.arm, e.action) for e in plan.events] == [(e.arm, e.action) for e in cartesian.events]
+    with DualArm(workspace.mounts()) as arms:
+        for joint_event, event in zip(plan.events, cartesian.events, strict=True):
+            traj = plan.trajectories[event.arm]
+            k = int(round(joint_event.time / plan.dt))
+            at, rotation = arms.fk(event.arm, traj.positions[min(k, len(traj.times) - 1)])
+            expected = apply(workspace.base_from_table(), np.array(event.point))
+            assert np.linalg.norm(at - expected) < 2e-3
+            assert rotation[2, 2] < -0.999  # pointing straight down
+
+
+def test_a_step_the_arms_cannot_reach_is_refused_with_its_place_in_the_plan():
+    far = Workspace.model_validate(
+        {
+            "arms": {
+                "left": {"base": {"translation": [-1.6, 0, 0]}},
+                "right": {"base": {"translation": [1.6, 0, 0]}},
+            }
+        }
+    )
+    with pytest.raises(
+        RobotMotionError, match=r'step 1 \(grasp\("top left", "bottom left"\)\).*cannot reach'
+    ):
+        solve("fold-towel", 0, far)
+
+
+def test_arms_that_would_collide_are_refused():
+    # the two grippers 3 cm apart: the hands cannot both be there
+    from clasp_cli.dsl.plan_text import parse_plan_text
+    from clasp_cli.dsl.primitive_spec import default_primitives
+    from clasp_cli.execution import Executor
+    from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
+    from clasp_cli.robot.recorder import RecordingRobot
+    from clasp_cli.sim.camera import Camera
+
+    workspace = Workspace()
+    points = {"top left": np.array([-0.015, 0.0, 0.003]), "top right": np.array([0.015, 0.0, 0.003])}
+    robot = RecordingRobot.for_garment("towel", 1 / 120, Camera())
+    executor = Executor(robot)
+    grounding = Grounding(points, workspace.scene())
+    state = ArmState(positions=robot.gripper_positions())
+    step = parse_plan_text('garment towel\ngrasp("top left", "top right")\n').steps[0]
+    executor.play(expand_step(step, ExpandContext(default_primitives()["grasp"], grounding, state)))
+    with DualArm(workspace.mounts()) as arms, pytest.raises(RobotMotionError, match="collide"):
+        to_joint_space(
+            executor.record, ["step 1"] * len(executor.record), arms, np.eye(4), MotionLimits.uniform()
+        )
