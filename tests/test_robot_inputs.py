@@ -109,3 +109,22 @@ def test_inputs_that_cannot_work_say_what_to_give(tmp_path):
                    str(tmp_path / "out"), "--intrinsics", "298.7,298.7,111.5,111.5", "-w",
                    str(tmp_path / "bare.yaml"), "--camera-to-base", "0,0.75,1.2,1,0,0,0"])  # fmt: skip
     assert hang.exit_code == 1 and "add `hanger:`" in hang.output
+
+
+def test_clasp_validate_knows_a_workspace_file(repo, tmp_path):
+    assert invoke(["validate", str(repo / "examples" / "robot" / "workspace.yaml")]).exit_code == 0
+    (tmp_path / "cell.yaml").write_text("arms:\n  left:\n    model: ur5\n")
+    run = invoke(["validate", str(tmp_path / "cell.yaml")])
+    assert run.exit_code == 1 and "cell.yaml:3:12" in run.output and "panda" in run.output
+
+
+def test_the_shipped_example_runs_end_to_end(repo, tmp_path):
+    import json
+
+    example = repo / "examples" / "robot"
+    run = invoke(["execute", "fold the towel", "-d", str(example / "towel-depth.png"), "-w",
+                  str(example / "workspace.yaml"), "-o", str(tmp_path / "out"), "--json"])  # fmt: skip
+    assert run.exit_code == 0, run.output
+    record = json.loads(run.stdout)
+    assert record["joint_space"]["min_clearance_cm"] >= 1.0
+    assert {"multidof", "waypoints", "joints", "task-frame"} <= set(record["files"])

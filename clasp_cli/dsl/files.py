@@ -144,8 +144,8 @@ def validate_path(
     keypoints: KeypointSet | None = None,
     library: PrimitiveLibrary | None = None,
 ) -> list[Diagnostic]:
-    """Every diagnostic for one plan or task file (the first hundred: DslError caps its own); never raises
-    for bad content."""
+    """Every diagnostic for one plan, task or workspace file (the first hundred: DslError caps its own);
+    never raises for bad content."""
     library = library or default_primitives()
     path = Path(path)
     try:
@@ -154,6 +154,10 @@ def validate_path(
             doc = parse_yaml(source.text, source.name)
             if is_task_document(doc):
                 return capped(check_task(task_from_doc(doc, path, library), library))
+            from clasp_cli.robot.workspace import is_workspace_data, workspace_diagnostics
+
+            if is_workspace_data(doc.data):  # a robot cell for `clasp execute`
+                return capped(workspace_diagnostics(doc))
             plan = plan_from_yaml_doc(doc, library)
         else:
             plan = parse_plan_text(source.text, source.name)

@@ -155,6 +155,27 @@ class Workspace(_Strict):
         }
 
 
+# Keys only a workspace file has (plans and task files have none of them): how `clasp validate` knows one.
+WORKSPACE_KEYS = frozenset({"frame", "table", "camera", "arms", "control_rate_hz", "clearance_m"})
+
+
+def is_workspace_data(data) -> bool:
+    return isinstance(data, dict) and bool(WORKSPACE_KEYS & set(data)) and not {"steps", "family"} & set(data)
+
+
+def workspace_diagnostics(doc) -> list:
+    """Located diagnostics of a parsed workspace document (clasp_cli/dsl/yaml_source.YamlDocument)."""
+    from pydantic import ValidationError
+
+    from clasp_cli.dsl.yaml_source import validation_diagnostics
+
+    try:
+        Workspace.model_validate(doc.data)
+    except ValidationError as exc:
+        return validation_diagnostics(doc, exc)
+    return []
+
+
 def load_workspace(path: str | Path | None) -> tuple[Workspace, Path | None]:
     """The workspace file (DslError with located diagnostics), or the default workspace for None."""
     if path is None:

@@ -1,0 +1,23 @@
+# A robot cell for `clasp execute` (schema: clasp schema workspace; check it: clasp validate).
+# Frames: poses here are in the robot's base frame (`frame`), except the receptacles, which are in the
+# task frame (z up, the table top at z = 0, the robot's side of the table toward -y).
+frame: base_link
+table:                     # where the task frame lies in the base frame (the table is level)
+  origin: [0.0, 0.0, 0.0]
+  yaw_deg: 0.0
+camera:
+  info: camera_info.yaml   # relative to this file; or intrinsics: [fx, fy, cx, cy]
+  to_base:                 # the camera's optical frame (x right, y down, z forward) in base_link
+    translation: [0.0, 0.0, 1.2]
+    rotation: [1.0, 0.0, 0.0, 0.0]   # (x, y, z, w): looking straight down
+arms:                      # pybullet_data's Franka Panda on 20 cm pedestals beside the table
+  left:
+    model: panda
+    base: {translation: [-0.5, 0.05, 0.2], rpy_deg: [0, 0, -5.71]}
+  right:
+    model: panda
+    base: {translation: [0.5, 0.05, 0.2], rpy_deg: [0, 0, -174.29]}
+hanger: {position: [0.0, 0.42, 0.55], yaw_deg: 0, length: 0.8, radius: 0.01}
+box: {position: [0.0, 0.58], inner_size: [0.62, 0.58], wall_height: 0.10, wall_thickness: 0.04}
+control_rate_hz: 120       # trajectory samples per second
+clearance_m: 0.0015        # depth this much above the table is cloth (raise it for a noisy camera)
