@@ -45,6 +45,18 @@ def test_light_commands_import_nothing_heavy(repo, argv):
     assert heavy == [], f"clasp {' '.join(argv)} imported {heavy}"
 
 
+def test_validating_a_yaml_plan_imports_nothing_heavy(repo, tmp_path):
+    plan = tmp_path / "plan.yaml"
+    assert (
+        subprocess.run(
+            [sys.executable, "-m", "clasp_cli", "fmt", "examples/fold_towel.clasp", "-o", str(plan)], cwd=repo
+        ).returncode
+        == 0
+    )
+    heavy = sorted(m for m in imported_modules(["validate", str(plan)], repo) if m.split(".")[0] in HEAVY)
+    assert heavy == []
+
+
 @pytest.mark.parametrize("argv", [["fmt", "examples/fold_towel.clasp"], ["schema", "plan"]], ids=" ".join)
 def test_commands_that_write_plain_text_do_not_load_rich_console(repo, argv):
     """Their consoles are made on first use (commands/_common.py): rich.console cost 13 ms to import."""

@@ -154,10 +154,14 @@ def validate_path(
             doc = parse_yaml(source.text, source.name)
             if is_task_document(doc):
                 return capped(check_task(task_from_doc(doc, path, library), library))
-            from clasp_cli.robot.workspace import is_workspace_data, workspace_diagnostics
+            # A plan has steps, a workspace never: only a document without them may be a robot cell, and
+            # only then is the workspace module (numpy) imported, so `clasp validate plan.yaml` stays
+            # light (issue 19).
+            if isinstance(doc.data, dict) and "steps" not in doc.data:
+                from clasp_cli.robot.workspace import is_workspace_data, workspace_diagnostics
 
-            if is_workspace_data(doc.data):  # a robot cell for `clasp execute`
-                return capped(workspace_diagnostics(doc))
+                if is_workspace_data(doc.data):  # a robot cell for `clasp execute`
+                    return capped(workspace_diagnostics(doc))
             plan = plan_from_yaml_doc(doc, library)
         else:
             plan = parse_plan_text(source.text, source.name)
