@@ -15,12 +15,12 @@ from clasp_cli.robot.workspace import Workspace
 
 # What the built-in workspace's arms reach (docs/robot.md, `python benchmarks/robot_reach.py`); the
 # rest of the shipped tasks need more reach than two Pandas beside the table have.
-REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel")
+REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel")
 REACHABLE = ("flatten-skirt", "flatten-towel", "flatten-trousers", "flatten-tshirt", "fold-towel",
              "fold-towel-bottom-to-top", "fold-towel-diagonal", "fold-towel-diagonal-other",
              "fold-towel-margin", "fold-towel-quarter", "fold-towel-quarters", "fold-towel-right-to-left",
-             "fold-towel-third", "fold-towel-top-to-bottom", "fold-tshirt", "hang-skirt",
-             "hang-towel")  # fmt: skip
+             "fold-towel-third", "fold-towel-top-to-bottom", "fold-tshirt", "fold-tshirt-left-to-right",
+             "fold-tshirt-right-to-left")  # fmt: skip
 
 
 def solve(task_id: str, variant: int, workspace: Workspace | None = None):
@@ -44,7 +44,7 @@ def _check_reach(task_ids):
         assert plan.tracking_error_m < 2e-3 and plan.min_clearance_m >= 0.01
 
 
-def test_the_built_in_arms_play_a_fold_a_flattening_and_a_hanging():
+def test_the_built_in_arms_play_a_fold_and_a_flattening():
     _check_reach(REACHABLE_FAST)
 
 

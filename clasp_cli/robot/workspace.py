@@ -98,12 +98,12 @@ class ArmMount(_Strict):
 
 
 def _default_arms() -> dict[str, ArmMount]:
-    """Two Pandas on 20 cm pedestals at the table's sides, 0.5 m either side of the garment's centre,
-    turned toward it: the mounting that reached the most of the shipped tasks' example plans among
-    those tried (benchmarks/robot_reach.py; docs/robot.md)."""
+    """Two Pandas on the table 0.5 m either side of the garment's centre, facing each other: the
+    mounting that played the most of the shipped tasks' example plans of the 14 tried
+    (benchmarks/robot_reach.py; docs/robot.md)."""
     return {
-        "left": ArmMount(base=Pose(translation=(-0.5, 0.05, 0.2), rpy_deg=(0, 0, -5.71))),
-        "right": ArmMount(base=Pose(translation=(0.5, 0.05, 0.2), rpy_deg=(0, 0, -174.29))),
+        "left": ArmMount(base=Pose(translation=(-0.5, 0.0, 0.0), rpy_deg=(0, 0, 0.0))),
+        "right": ArmMount(base=Pose(translation=(0.5, 0.0, 0.0), rpy_deg=(0, 0, 180.0))),
     }
 
 

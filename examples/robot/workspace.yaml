@@ -10,13 +10,13 @@ camera:
   to_base:                 # the camera's optical frame (x right, y down, z forward) in base_link
     translation: [0.0, 0.0, 1.2]
     rotation: [1.0, 0.0, 0.0, 0.0]   # (x, y, z, w): looking straight down
-arms:                      # pybullet_data's Franka Panda on 20 cm pedestals beside the table
+arms:                      # pybullet_data's Franka Panda on the table, either side of the garment, facing each other
   left:
     model: panda
-    base: {translation: [-0.5, 0.05, 0.2], rpy_deg: [0, 0, -5.71]}
+    base: {translation: [-0.5, 0.0, 0.0], rpy_deg: [0, 0, 0]}
   right:
     model: panda
-    base: {translation: [0.5, 0.05, 0.2], rpy_deg: [0, 0, -174.29]}
+    base: {translation: [0.5, 0.0, 0.0], rpy_deg: [0, 0, 180]}
 hanger: {position: [0.0, 0.42, 0.55], yaw_deg: 0, length: 0.8, radius: 0.01}
 box: {position: [0.0, 0.58], inner_size: [0.62, 0.58], wall_height: 0.10, wall_thickness: 0.04}
 control_rate_hz: 120       # trajectory samples per second
