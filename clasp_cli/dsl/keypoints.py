@@ -38,7 +38,7 @@ class KeypointSet(BaseModel):
     image_size: tuple[PositiveInt, PositiveInt] = Field(
         (224, 224), description="[width, height] of the image in pixels."
     )
-    # not `dict`: a builtin factory's signature costs the first model build 6 ms (models.Step.args)
+    # not `dict`: a builtin factory's signature costs the first model build 2.5 ms (models.Step.args)
     keypoints: dict[str, Keypoint] = Field(default_factory=lambda: {})
 
     @model_validator(mode="after")

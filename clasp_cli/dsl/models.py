@@ -109,7 +109,7 @@ Argument = Annotated[
 class Step(_Located):
     primitive: str = Field(min_length=1, description="Primitive name, e.g. grasp (see primitives/).")
     # `lambda: []`, not `list`: pydantic reads a default factory's signature, and a builtin's (parsed from
-    # its text signature) compiles the tokenizer's regular expressions: 6 ms of the first build (issue 19).
+    # its text signature) compiles the tokenizer's regular expressions: 2.5 ms of the first build (issue 19).
     args: list[Argument] = Field(default_factory=lambda: [])
     _path: str | None = PrivateAttr(default=None)
 

@@ -69,7 +69,7 @@ class PrimitiveSpec(BaseModel):
         "keep", description="acquire: the arguments become held; release: let go; keep: no change."
     )
     example: str = Field(description='A call in the text form, e.g. grasp("top left").')
-    # not `dict`: a builtin factory's signature costs the first model build 6 ms (models.Step.args)
+    # not `dict`: a builtin factory's signature costs the first model build 2.5 ms (models.Step.args)
     parameters: dict[str, ParameterSpec] = Field(default_factory=lambda: {})
 
     def param(self, name: str) -> float:
