@@ -19,8 +19,7 @@ REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel")
 REACHABLE = ("flatten-skirt", "flatten-towel", "flatten-trousers", "flatten-tshirt", "fold-towel",
              "fold-towel-bottom-to-top", "fold-towel-diagonal", "fold-towel-diagonal-other",
              "fold-towel-margin", "fold-towel-quarter", "fold-towel-quarters", "fold-towel-right-to-left",
-             "fold-towel-third", "fold-towel-top-to-bottom", "fold-tshirt", "fold-tshirt-left-to-right",
-             "fold-tshirt-right-to-left")  # fmt: skip
+             "fold-towel-third", "fold-towel-top-to-bottom", "fold-tshirt-left-to-right")  # fmt: skip
 
 
 def solve(task_id: str, variant: int, workspace: Workspace | None = None):

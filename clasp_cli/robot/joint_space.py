@@ -68,7 +68,7 @@ def to_joint_space(
     last cycle; None: IK from the arms' rest posture). Raises RobotMotionError at the first step the
     arms cannot do."""
     whole = ArmPlan.concat(chunks)
-    yaws = gripper_yaws(whole)
+    yaws, holding = gripper_yaws(whole), held_masks(whole)
     arms = list(whole.arms)
     descs = {arm: kinematics.arms[arm] for arm in arms}
     v_joint = [v * LIMIT_MARGIN for arm in arms for v in descs[arm].v_max]
@@ -90,8 +90,8 @@ def to_joint_space(
         cuts = _rest_cuts(chunk)
         chunk_out = 0.0
         for a, b in zip(cuts[:-1], cuts[1:], strict=True) if len(cuts) > 1 else []:
-            piece, err, gap = _piece(chunk, a, b, offset_in, yaws, arms, kinematics, base_from_table, seeds,
-                                     flips, limits, label, last_knot)  # fmt: skip
+            piece, err, gap = _piece(chunk, a, b, offset_in, yaws, holding, arms, kinematics,
+                                     base_from_table, seeds, flips, limits, label, last_knot)  # fmt: skip
             tracking, clearance = max(tracking, err), min(clearance, gap)
             pieces.append(piece)
             chunk_out += piece.duration
@@ -117,14 +117,14 @@ def to_joint_space(
     return JointPlan(whole.dt, names, trajectories, tuple(events), tracking, float(clearance))
 
 
-def _piece(chunk, a, b, offset, yaws, arms, kinematics, base_from_table, seeds, flips, limits, label,
-           last_knot):  # fmt: skip
+def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips, limits,
+           label, last_knot):  # fmt: skip
     """One rest-to-rest move: IK at the knots, one TOPP-RA run over [joints..., tool xyz...]."""
     from clasp_cli.motion import make_path, time_parameterize
 
     positions = {arm: apply(base_from_table, chunk.positions(arm)[a : b + 1]) for arm in arms}
-    holding = held_masks(chunk)
-    held = {arm: bool(holding[arm][a:b].any()) for arm in arms}  # carrying cloth during this move
+    # carrying cloth during this move (the masks of the whole plan: a grasp closes in an earlier chunk)
+    held = {arm: bool(holding[arm][offset + a : offset + b].any()) for arm in arms}
     travel = max(float(np.linalg.norm(np.diff(positions[arm], axis=0), axis=1).sum()) for arm in arms)
     count = max(2, int(np.ceil(travel / KNOT_SPACING_M)) + 1)
     index = np.unique(np.linspace(0, b - a, count).round().astype(int))

@@ -155,8 +155,15 @@ class DualArm:
         ranges = [u - lo for lo, u in zip(lower, upper, strict=True)]
         rest = [*desc.rest, *([desc.finger_open] * (n_movable - desc.dof))]
         best = None
-        starts = self._seeds(arm, q, np.asarray(position, float)) if restarts else [q]
-        for start in starts:
+        if not restarts:
+            # along a path: Newton steps from the last knot's solution first (PyBullet's IK leans toward
+            # its rest poses and can jump to another posture between knots a centimetre apart), then
+            # PyBullet's from that solution
+            refined = self._refine(arm, q, np.asarray(position, float), np.asarray(rotation, float))
+            found = self._checked(arm, refined, position, rotation)
+            if found.ok:
+                return found
+        for start in self._seeds(arm, q, np.asarray(position, float))[: None if restarts else 1]:
             self.set(arm, start)
             solution = p.calculateInverseKinematics(
                 body, desc.tool_link, list(map(float, position)), quat, lowerLimits=lower, upperLimits=upper,
