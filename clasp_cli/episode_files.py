@@ -9,15 +9,7 @@ import numpy as np
 
 from clasp_cli.episode import EpisodeResult
 from clasp_cli.io_utils import write_bytes_atomic, write_text_atomic
-
-
-def _png_bytes(rgb: np.ndarray) -> bytes:
-    import cv2
-
-    ok, buf = cv2.imencode(".png", np.ascontiguousarray(rgb[:, :, ::-1]))
-    if not ok:  # pragma: no cover - cv2 encodes any uint8 image
-        raise RuntimeError("PNG encoding failed")
-    return buf.tobytes()
+from clasp_cli.pictures import png_bytes
 
 
 def write_gif(
@@ -95,7 +87,7 @@ def write_episode(result: EpisodeResult, outdir: Path, export: Path | None = Non
             write_text_atomic(staged["keypoints"], result.keypoints.to_json())
         for name, picture in episode_pictures(result).items():
             staged[name] = stage / f"{name}.png"
-            write_bytes_atomic(staged[name], _png_bytes(picture))
+            write_bytes_atomic(staged[name], png_bytes(picture))
         if len(result.frames) > 1:
             staged["gif"] = stage / "episode.gif"
             write_gif(result.frames, staged["gif"], captions=result.frame_captions)

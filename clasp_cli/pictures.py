@@ -45,6 +45,16 @@ class DepthScale:
         return cls(far, max(min_span_m, tallest))
 
 
+def png_bytes(rgb: np.ndarray) -> bytes:
+    """An (H, W, 3) RGB picture as PNG file bytes."""
+    import cv2
+
+    ok, buf = cv2.imencode(".png", np.ascontiguousarray(rgb[:, :, ::-1]))
+    if not ok:  # pragma: no cover - cv2 encodes any uint8 image
+        raise RuntimeError("PNG encoding failed")
+    return buf.tobytes()
+
+
 def colour_depth(depth: np.ndarray, scale: DepthScale | None = None) -> np.ndarray:
     """(H, W) metres -> (H, W, 3) uint8 RGB in the house style (missing pixels are background)."""
     import cv2

@@ -91,9 +91,19 @@ def invoke(argv, stdin=None):
 
 
 def common_args(tmp_path, frame):
-    return ["--depth", str(frame), "--camera-info", str(tmp_path / "camera_info.yaml"),
-            "--camera-to-base", str(tmp_path / "camera.yaml"), "--workspace", str(tmp_path / "cell.yaml"),
-            "-o", str(tmp_path / "out"), "--no-joints"]  # fmt: skip (arms: tests/test_robot_joints.py)
+    return [
+        "--depth",
+        str(frame),
+        "--camera-info",
+        str(tmp_path / "camera_info.yaml"),
+        "--camera-to-base",
+        str(tmp_path / "camera.yaml"),
+        "--workspace",
+        str(tmp_path / "cell.yaml"),
+        "-o",
+        str(tmp_path / "out"),
+        "--no-joints",
+    ]  # fmt: skip (arms: tests/test_robot_joints.py)
 
 
 def multidof_in_table_frame(path, workspace: Workspace) -> dict[str, np.ndarray]:

@@ -74,3 +74,17 @@ def test_primitives_and_planning_never_import_the_simulator():
 
 def test_the_graph_test_sees_imports():
     assert "clasp_cli.dsl.models" in imports(MODULES["clasp_cli.dsl.checker"], True)
+
+
+SIMULATOR = ("clasp_cli.sim.scene", "clasp_cli.sim.worker", "clasp_cli.sim.physics",
+             "clasp_cli.sim.backends", "clasp_cli.sim.pybullet_physics", "clasp_cli.sim.mujoco_physics",
+             "clasp_cli.sim.render")  # fmt: skip
+
+
+def test_the_robot_path_never_imports_the_cloth_simulator():
+    """`clasp execute` runs with no simulator: nothing in clasp_cli/robot/ (or the command) imports the
+    cloth world, not even inside a function (the camera model, sim/camera.py, is plain geometry)."""
+    robot = [m for m in MODULES if m.startswith("clasp_cli.robot")] + ["clasp_cli.commands.execute"]
+    for module in robot:
+        reached = {resolve(i) for i in imports(MODULES[module], top_level_only=False)}
+        assert not reached & set(SIMULATOR), f"{module} imports {sorted(reached & set(SIMULATOR))}"

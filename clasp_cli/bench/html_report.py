@@ -202,9 +202,8 @@ def write_thumbnail(result, path: Path, size: int = 112) -> None:
     import cv2
     import numpy as np
 
-    from clasp_cli.episode_files import _png_bytes
     from clasp_cli.io_utils import write_bytes_atomic
-    from clasp_cli.pictures import DepthScale, colour_depth, draw_keypoints
+    from clasp_cli.pictures import DepthScale, colour_depth, draw_keypoints, png_bytes
 
     panels = []
     pairs = ((result.depth_before, result.keypoints), (result.depth_after, result.keypoints_after))
@@ -216,4 +215,4 @@ def write_thumbnail(result, path: Path, size: int = 112) -> None:
         rgb = cv2.resize(colour_depth(depth, scale), (size, size), interpolation=cv2.INTER_AREA)
         panels.append(draw_keypoints(rgb, kps, labels=False) if kps is not None else rgb)
     gap = np.full((size, 2, 3), 255, np.uint8)
-    write_bytes_atomic(path, _png_bytes(np.hstack([panels[0], gap, panels[1]])))
+    write_bytes_atomic(path, png_bytes(np.hstack([panels[0], gap, panels[1]])))

@@ -352,12 +352,12 @@ def _write_outputs(result, workspace, outdir: Path) -> dict[str, Path]:
     files = {"plan": outdir / "plan.clasp", "keypoints": outdir / "keypoints.json"}
     write_text_atomic(files["plan"], result.plan_text)
     write_text_atomic(files["keypoints"], result.observation.keypoints.to_json())
-    from clasp_cli.episode_files import _png_bytes
+    from clasp_cli.pictures import png_bytes
 
     files["topdown"] = outdir / "topdown.png"
     picture = depth_picture(result.observation.depth, result.observation.keypoints,
                             text=f"{result.task}: the first frame, seen from above")  # fmt: skip
-    write_bytes_atomic(files["topdown"], _png_bytes(picture))
+    write_bytes_atomic(files["topdown"], png_bytes(picture))
     if result.trajectory is not None:
         whole = _joined(result.joint_plans)
         files.update(_write_trajectories(result.trajectory, workspace, outdir, joint_plan=whole))
