@@ -73,6 +73,21 @@ class GenerateConfig:
             del out["physics_backend"]
         return out
 
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> GenerateConfig:
+        """The config a manifest (or a checkpoint's `dataset_config`) records: `to_dict`'s inverse, so a
+        dataset can be made again from its spec alone. Unknown keys are refused (a spec from a newer
+        version would otherwise make other data silently)."""
+        from dataclasses import fields
+
+        values = {k: v for k, v in data.items() if k != "metres_per_pixel"}  # derived, not a setting
+        unknown = set(values) - {f.name for f in fields(cls)}
+        if unknown:
+            raise DatasetError(f"unknown dataset settings: {', '.join(sorted(unknown))}")
+        if "categories" in values:
+            values["categories"] = tuple(values["categories"])
+        return cls(**values)
+
 
 def split_variants(category: str) -> dict[str, list[int]]:
     from clasp_cli.garments.mesh import variants

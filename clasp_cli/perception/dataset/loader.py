@@ -45,6 +45,32 @@ class FrameStore:
         )
 
 
+def _cache_key(specs: list) -> str:
+    return hashlib.sha1(
+        json.dumps([CACHE_VERSION, [(s.file, s.sequences) for s in specs]]).encode()
+    ).hexdigest()[:12]
+
+
+def split_cache_ready(root: str | Path, split: str) -> bool:
+    """Whether `load_split(root, split)` would read the cache alone: the dataset is complete and its
+    cache is the current one. Distributed training's other ranks wait for this while rank 0 makes the
+    data and the cache, so that only one process writes them (and the others do not redo the fits)."""
+    root = Path(root)
+    try:
+        manifest = read_manifest(root)
+    except DatasetError:
+        return False
+    specs = manifest_specs(manifest, split)
+    cache = root / f"cache-{split}.npz"
+    if not manifest.get("stats", {}).get("complete", False) or not specs or not cache.is_file():
+        return False
+    try:
+        with np.load(cache, allow_pickle=False) as data:  # lazy: reads the key member only
+            return str(data["key"]) == _cache_key(specs)
+    except Exception:  # a cache being replaced or damaged: not ready (yet)
+        return False
+
+
 def load_split(
     root: str | Path, split: str, limit: int | None = None, progress=None, use_cache: bool = True
 ) -> FrameStore:
@@ -53,9 +79,7 @@ def load_split(
     specs = manifest_specs(manifest, split)
     if not specs:
         raise DatasetError(f"{root}: no shards of split {split!r}")
-    key = hashlib.sha1(
-        json.dumps([CACHE_VERSION, [(s.file, s.sequences) for s in specs]]).encode()
-    ).hexdigest()[:12]
+    key = _cache_key(specs)
     cache = root / f"cache-{split}.npz"
     if use_cache and cache.is_file():
         with np.load(cache, allow_pickle=False) as data:

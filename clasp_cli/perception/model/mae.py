@@ -14,17 +14,24 @@ from clasp_cli.perception.model.vit import Block, ViTEncoder, _init_weights, spa
 
 
 def random_masking(
-    batch: int, tokens: int, ratio: float, generator: torch.Generator | None = None
+    batch: int,
+    tokens: int,
+    ratio: float,
+    generator: torch.Generator | None = None,
+    shard: tuple[int, int] = (0, 1),
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """Uniform random masking: kept indices (B, n_keep), sorted, and the mask (B, tokens), True = masked.
 
     n_keep = round(tokens x (1 - ratio)), at least one, so every sample keeps the same number of
-    tokens and the batch stays rectangular.
+    tokens and the batch stays rectangular. ``shard`` = (rank, world) of distributed training: the
+    noise of the whole global batch is drawn and this rank's rows kept, so every rank's generator
+    stays in the same state (one saved state resumes them all) and no two ranks share a mask.
     """
     if not 0.0 <= ratio < 1.0:
         raise ValueError(f"masking ratio must be in [0, 1), got {ratio}")
     keep_count = max(1, int(round(tokens * (1.0 - ratio))))
-    noise = torch.rand(batch, tokens, generator=generator)
+    rank, world = shard
+    noise = torch.rand(batch * world, tokens, generator=generator)[rank * batch : (rank + 1) * batch]
     keep = torch.argsort(noise, dim=1)[:, :keep_count].sort(dim=1).values
     mask = torch.ones(batch, tokens, dtype=torch.bool)
     mask.scatter_(1, keep, False)
@@ -51,12 +58,18 @@ class MaskedAutoencoder(nn.Module):
         nn.init.normal_(self.mask_token, std=0.02)
 
     def forward(
-        self, clip: torch.Tensor, ratio: float = 0.75, generator: torch.Generator | None = None
+        self,
+        clip: torch.Tensor,
+        ratio: float = 0.75,
+        generator: torch.Generator | None = None,
+        shard: tuple[int, int] = (0, 1),
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Returns (loss, reconstruction (B, N, p*p) in target units, mask (B, N))."""
+        """Returns (loss, reconstruction (B, N, p*p) in target units, mask (B, N)). ``shard``: see
+        `random_masking`."""
         target = self.encoder.patchify(clip)
         batch, tokens, _ = target.shape
-        keep, mask = random_masking(batch, tokens, ratio, generator)  # drawn on the CPU: device-independent
+        # drawn on the CPU: device-independent
+        keep, mask = random_masking(batch, tokens, ratio, generator, shard)
         keep, mask = keep.to(clip.device), mask.to(clip.device)
         latent = self.encoder(clip, keep)
         x = self.decoder_embed(latent)

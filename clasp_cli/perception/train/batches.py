@@ -9,17 +9,36 @@ from clasp_cli.perception.dataset.loader import FrameStore
 from clasp_cli.perception.heatmaps import gaussian_targets, image_to_heatmap
 from clasp_cli.perception.orientation import orientation_targets
 
+# Distributed training (DDP) draws the samples of the whole global batch, world x batch, from one
+# generator that every rank holds in the same state, and each rank keeps its own slice of them: the
+# ranks' samples differ (what a DistributedSampler gives), N ranks of batch B see exactly the batches
+# of one process with batch N x B, and rank 0's saved generator state resumes all of them.
+Shard = tuple[int, int]  # (rank, world); (0, 1) for one process
 
-def clip_batch(store: FrameStore, rng: np.random.Generator, batch: int, frames: int) -> torch.Tensor:
+
+def _rows(shard: Shard, batch: int) -> slice:
+    rank, _ = shard
+    return slice(rank * batch, (rank + 1) * batch)
+
+
+def clip_batch(
+    store: FrameStore, rng: np.random.Generator, batch: int, frames: int, shard: Shard = (0, 1)
+) -> torch.Tensor:
     """(B, frames, S, S): consecutive frames from random sequences at random start frames."""
-    seq = rng.integers(0, len(store), size=batch)
-    start = rng.integers(0, store.frames - frames + 1, size=batch)
+    total = batch * shard[1]
+    seq = rng.integers(0, len(store), size=total)[_rows(shard, batch)]
+    start = rng.integers(0, store.frames - frames + 1, size=total)[_rows(shard, batch)]
     clips = np.stack([store.inputs[s, t : t + frames] for s, t in zip(seq, start, strict=True)])
     return torch.from_numpy(clips.astype(np.float32))
 
 
-def sample_frames(store: FrameStore, rng: np.random.Generator, batch: int) -> tuple[np.ndarray, np.ndarray]:
-    return rng.integers(0, len(store), size=batch), rng.integers(0, store.frames, size=batch)
+def sample_frames(
+    store: FrameStore, rng: np.random.Generator, batch: int, shard: Shard = (0, 1)
+) -> tuple[np.ndarray, np.ndarray]:
+    total = batch * shard[1]
+    seq = rng.integers(0, len(store), size=total)
+    frame = rng.integers(0, store.frames, size=total)
+    return seq[_rows(shard, batch)], frame[_rows(shard, batch)]
 
 
 def keypoint_batch(

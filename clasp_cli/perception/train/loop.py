@@ -1,15 +1,22 @@
 """One training loop for both stages, resumable: `state.pt` in the work folder holds the weights,
 optimizer, step, elapsed time and every random generator's state, saved atomically every
-``save_every`` steps and when a time budget (``minutes``) runs out, so separate runs add up to one.
+``save_every`` steps, when a time budget (``minutes``) runs out and when SIGINT/SIGTERM arrives (at
+the end of the step under way), so separate runs add up to one. A run killed outright loses the steps
+since the last save, no more; the resumed run redoes them from the saved generators' states, and the
+log's lines past that step are dropped so that no step is counted twice.
 
 Deterministic for a given seed and thread count: batches come from a numpy Generator, masks from a
-torch Generator, both restored on resume.
+torch Generator, both restored on resume. `resume_from` continues another file (resume.py): a work
+state exactly, a released checkpoint as fine-tuning with a fresh optimizer. Under torchrun the same
+function runs on every rank (distributed.py): DDP averages the gradients, rank 0 alone writes.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import signal
+import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -27,6 +34,14 @@ from clasp_cli.perception.metrics import KeypointErrors
 from clasp_cli.perception.model import KeypointModel, MaskedAutoencoder, ModelConfig
 from clasp_cli.perception.train.batches import clip_batch, keypoint_batch, sample_frames
 from clasp_cli.perception.train.config import TrainConfig
+from clasp_cli.perception.train.distributed import Rank, agree_max, mean_over_ranks
+from clasp_cli.perception.train.resume import (
+    architecture_mismatch,
+    checkpoint_kind,
+    file_sha256,
+    load_source,
+    settings_mismatch,
+)
 
 STATE = "state.pt"
 LOG = "log.jsonl"
@@ -40,11 +55,15 @@ def exported_name(stage: str) -> str:
     return "mae.pt" if stage == "pretrain" else "keypoints.pt"
 
 
-def learning_rate(cfg: TrainConfig, step: int) -> float:
-    warm = max(1, int(cfg.warmup * cfg.steps))
+def learning_rate(cfg: TrainConfig, step: int, origin: int = 0) -> float:
+    """Linear warm-up, then cosine to 0 at ``cfg.steps``, over the steps from ``origin`` on (0, or the
+    step of a released checkpoint that fine-tuning continues with a fresh optimizer)."""
+    span = max(1, cfg.steps - origin)
+    step -= origin
+    warm = max(1, int(cfg.warmup * span))
     if step < warm:
         return cfg.lr * (step + 1) / warm
-    progress = (step - warm) / max(1, cfg.steps - warm)
+    progress = (step - warm) / max(1, span - warm)
     return cfg.lr * 0.5 * (1.0 + math.cos(math.pi * min(1.0, progress)))
 
 
@@ -114,6 +133,80 @@ def _set_rng_state(rng: np.random.Generator, text: str) -> None:
     rng.bit_generator.state = json.loads(text)
 
 
+TIME_BUDGET = 1  # the stop code of a spent --minutes budget; a signal's code is its number (2, 15)
+
+
+class _StopSignals:
+    """SIGINT (Ctrl-C) and SIGTERM (`kill`, torchrun passing one on) ask for a stop: the step under way
+    ends, the state is saved, the run returns as interrupted. A second SIGINT stops at once
+    (KeyboardInterrupt), losing only the steps since the last save. Handlers can only be set from the
+    main thread; elsewhere (a training thread of some host program) signals keep their old meaning."""
+
+    def __init__(self) -> None:
+        self.caught = 0
+        self._previous: dict[int, Any] = {}
+
+    def __enter__(self) -> _StopSignals:
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def _handle(self, signum: int, _frame: Any) -> None:
+        if signum == signal.SIGINT and self.caught == signal.SIGINT:
+            raise KeyboardInterrupt
+        self.caught = self.caught or signum
+
+    def __exit__(self, *_exc: object) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
+
+
+class _LossModule(torch.nn.Module):
+    """The model with its loss as `forward`: DDP synchronises gradients only for what runs through the
+    wrapped module's forward, and the keypoint loss reads `forward_all`, not `forward`."""
+
+    def __init__(
+        self, model: torch.nn.Module, cfg: TrainConfig, mask_gen: torch.Generator, shard: tuple[int, int]
+    ) -> None:
+        super().__init__()
+        self.model, self.cfg, self.mask_gen, self.shard = model, cfg, mask_gen, shard
+
+    def forward(self, batch: Any) -> torch.Tensor:
+        if self.cfg.stage == "pretrain":
+            loss, _, _ = self.model(batch, self.cfg.mask_ratio, self.mask_gen, self.shard)
+            return loss
+        return keypoint_loss(self.model, batch, self.cfg)
+
+
+def _trim_log(path: Path, step: int) -> None:
+    """Drop the log lines past ``step``: they were written after the last save, and the resumed run
+    writes them again."""
+    if not path.is_file():
+        return
+    from clasp_cli.io_utils import write_bytes_atomic
+
+    lines = path.read_text().splitlines()
+    kept = []
+    for line in lines:
+        try:
+            if int(json.loads(line).get("step", 0)) <= step:
+                kept.append(line)
+        except (ValueError, AttributeError, TypeError):
+            continue  # a line cut short by a kill: nothing to keep
+    if len(kept) != len(lines):
+        write_bytes_atomic(path, "".join(line + "\n" for line in kept).encode())
+
+
+def _fresh_generators(seed: int, origin: int) -> tuple[np.random.Generator, torch.Generator]:
+    """Batch and mask generators. Fine-tuning continued from a released checkpoint at step ``origin``
+    takes generators of its own, so it does not replay the batches the checkpoint began with."""
+    if origin == 0:
+        return np.random.default_rng(seed), torch.Generator().manual_seed(seed + 1)
+    words = np.random.SeedSequence([seed, origin]).generate_state(2)
+    return np.random.default_rng(int(words[0])), torch.Generator().manual_seed(int(words[1]))
+
+
 def train(
     cfg: TrainConfig,
     model_cfg: ModelConfig,
@@ -126,149 +219,234 @@ def train(
     meta: dict[str, Any] | None = None,
     report: Callable[[dict[str, Any]], None] | None = None,
     device: str = "cpu",
+    resume_from: str | Path | None = None,
+    notify: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
-    """Train until ``cfg.steps`` (or the time budget) and export the model; returns the summary."""
+    """Train until ``cfg.steps`` (or the time budget, or a stop signal) and export the model; returns
+    the summary. ``resume_from``: a checkpoint file to continue into ``work_dir`` (module docstring);
+    re-running with the same arguments continues the run in ``work_dir``. ``notify`` receives one-line
+    notes (what was continued, and how). Under an initialised process group (torchrun) every rank
+    calls this; ``cfg.batch_size`` is per rank, rank 0 alone writes files and reports."""
+    rank = Rank.current()
     work_dir = Path(work_dir)
-    work_dir.mkdir(parents=True, exist_ok=True)
     state_path = work_dir / STATE
+    kind = checkpoint_kind(cfg.stage)
+
+    def say(message: str) -> None:
+        if notify is not None and rank.main:
+            notify(message)
+
     if cfg.stage == "keypoints" and model_cfg.max_frames < cfg.frames:
         raise TrainingError("frames exceeds the model's max_frames")
     if cfg.stage == "pretrain" and train_store.frames < cfg.frames:
         raise TrainingError(f"clips of {cfg.frames} frames asked, the dataset has {train_store.frames}")
+    if resume_from is not None and init is not None:
+        raise TrainingError("--init and --resume-from exclude each other (the checkpoint holds the model)")
+    if resume_from is not None and Path(resume_from).resolve() == state_path.resolve():
+        resume, resume_from = True, None  # the run's own state: a plain --resume
+    if rank.main:
+        work_dir.mkdir(parents=True, exist_ok=True)
 
     torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    mask_gen = torch.Generator().manual_seed(cfg.seed + 1)
-    step, elapsed, init_meta = 0, 0.0, None
+    rng, mask_gen = _fresh_generators(cfg.seed, 0)
+    step, elapsed, origin, last_eval = 0, 0.0, 0, None
+    lineage: dict[str, Any] = {}  # where the weights came from: init (an MAE encoder), resumed_from
+    weights: tuple[dict[str, torch.Tensor], Path] | None = None
+    restored: dict[str, Any] | None = None  # the `extra` of a work state to continue exactly
+    restored_from = state_path
 
     if state_path.exists():
-        if not resume:
+        if not resume and resume_from is None:
             raise TrainingError(f"{work_dir} holds a run already: pass --resume, or choose another --out")
-        state = load_checkpoint(state_path)
-        extra = state.get("extra", {})
-        old = TrainConfig.from_dict(json.loads(extra["train_config"]))
-        if old.schedule_free_dict() != cfg.schedule_free_dict():
-            raise TrainingError(f"{work_dir}: --resume with other settings than the run it continues")
-        model_cfg = state["config"]
-        model = build_model(cfg, model_cfg)
-        load_into(model, state["state_dict"], state_path)
-        step, elapsed = int(extra["step"]), float(extra["elapsed"])
-        init_meta = state["meta"].get("init")
-    else:
-        model = build_model(cfg, model_cfg)
-        if init is not None:
-            if cfg.stage != "keypoints":
-                raise TrainingError("--init (a pre-trained encoder) applies to keypoint training")
-            pre = load_checkpoint(init, kind="mae")
-            encoder = {
-                k[len("encoder.") :]: v for k, v in pre["state_dict"].items() if k.startswith("encoder.")
+        state = load_checkpoint(state_path, kind=kind)
+        if resume_from is not None:
+            recorded = state["meta"].get("resumed_from") or {}
+            if recorded.get("sha256") != file_sha256(resume_from):
+                raise TrainingError(
+                    f"{work_dir} holds a run that did not continue from {resume_from}: choose another "
+                    "--out (or continue that run with --resume and no --resume-from)"
+                )
+        model_cfg, restored = state["config"], state.get("extra") or {}
+        if "optimizer" not in restored:
+            raise TrainingError(f"{state_path}: holds no training state to resume (not a work checkpoint)")
+        weights = (state["state_dict"], state_path)
+        lineage = {k: state["meta"][k] for k in ("init", "resumed_from") if state["meta"].get(k)}
+    elif resume_from is not None:
+        source = load_source(resume_from, cfg.stage)
+        diff = architecture_mismatch(source.config, model_cfg)
+        if diff:
+            text = ", ".join(f"{name}: {old!r} in the checkpoint, {new!r} asked" for name, old, new in diff)
+            raise TrainingError(f"{resume_from}: architecture mismatch ({text})")
+        model_cfg = source.config
+        weights = (source.state_dict, source.path)
+        lineage = {
+            "resumed_from": {
+                "path": str(resume_from),
+                "sha256": source.sha256,
+                "step": source.step,
+                "full_state": source.full_state,
             }
-            enc_cfg = pre["config"]
-            model_cfg = ModelConfig.from_dict(
-                enc_cfg.to_dict()
-                | {
-                    k: getattr(model_cfg, k)
-                    for k in (
-                        "heatmap_size",
-                        "head_channels",
-                        "stem_channels",
-                        "num_keypoints",
-                        "orientation_head",
-                    )
-                }
+        } | ({"init": source.meta["init"]} if source.meta.get("init") else {})
+        if source.full_state:
+            restored, restored_from = source.extra, source.path
+        else:
+            step = origin = source.step
+            if cfg.steps <= step:
+                raise TrainingError(
+                    f"{resume_from} is at step {step} already: --steps is the total, "
+                    f"e.g. --steps {step + 2000} for 2000 more"
+                )
+            rng, mask_gen = _fresh_generators(cfg.seed, origin)
+            say(
+                f"{resume_from}: weights and metadata only (no optimizer state): fine-tuning continues "
+                f"from step {step} with a fresh AdamW and a fresh warm-up + cosine over steps "
+                f"{step}-{cfg.steps}"
             )
-            model = build_model(cfg, model_cfg)
-            load_into(model.encoder, encoder, init)
-            init_meta = {"path": str(init), "meta": pre["meta"]}
+    if restored is not None:
+        old = TrainConfig.from_dict(json.loads(restored["train_config"]))
+        changed = settings_mismatch(old.schedule_free_dict(), cfg.schedule_free_dict())
+        if changed:
+            raise TrainingError(
+                f"{restored_from}: --resume with other settings than the run it continues "
+                f"({', '.join(f'{k}: {old.to_dict()[k]!r} then, {cfg.to_dict()[k]!r} now' for k in changed)})"
+            )
+        step, elapsed = int(restored["step"]), float(restored["elapsed"])
+        origin = int(restored.get("origin", 0))
+        last_eval = json.loads(restored.get("last_eval", "null"))
+        if int(restored.get("world", 1)) != rank.world:
+            say(
+                f"continuing with {rank.world} process(es), the run had {restored.get('world', 1)}: the "
+                "global batch changes, so it no longer repeats an uninterrupted run bit for bit"
+            )
+        say(f"continuing {restored_from} at step {step}/{cfg.steps}")
+
+    model = build_model(cfg, model_cfg)
+    if weights is not None:
+        load_into(model, weights[0], weights[1])
+    elif init is not None:
+        if cfg.stage != "keypoints":
+            raise TrainingError("--init (a pre-trained encoder) applies to keypoint training")
+        pre = load_checkpoint(init, kind="mae")
+        encoder = {k[len("encoder.") :]: v for k, v in pre["state_dict"].items() if k.startswith("encoder.")}
+        enc_cfg = pre["config"]
+        model_cfg = ModelConfig.from_dict(
+            enc_cfg.to_dict()
+            | {
+                k: getattr(model_cfg, k)
+                for k in (
+                    "heatmap_size",
+                    "head_channels",
+                    "stem_channels",
+                    "num_keypoints",
+                    "orientation_head",
+                )
+            }
+        )
+        model = build_model(cfg, model_cfg)
+        load_into(model.encoder, encoder, init)
+        lineage = {"init": {"path": str(init), "meta": pre["meta"]}}
     model.to(device)
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    if state_path.exists() and resume:
-        optimizer.load_state_dict(state["extra"]["optimizer"])
-        torch.set_rng_state(state["extra"]["torch_rng"])
-        mask_gen.set_state(state["extra"]["mask_rng"])
-        _set_rng_state(rng, state["extra"]["numpy_rng"])
+    if restored is not None:
+        optimizer.load_state_dict(restored["optimizer"])
+        torch.set_rng_state(restored["torch_rng"])
+        mask_gen.set_state(restored["mask_rng"])
+        _set_rng_state(rng, restored["numpy_rng"])
+    log_path = work_dir / LOG
+    if rank.main:
+        _trim_log(log_path, step)
+
+    runner: torch.nn.Module = _LossModule(model, cfg, mask_gen, rank.shard)
+    if rank.distributed:
+        from torch.nn.parallel import DistributedDataParallel
+
+        unused = cfg.stage == "keypoints" and model_cfg.orientation_head and cfg.orientation_weight <= 0
+        runner = DistributedDataParallel(
+            runner,
+            device_ids=[torch.device(device).index] if device.startswith("cuda") else None,
+            find_unused_parameters=unused,  # an orientation head without its loss gets no gradient
+        )
 
     def save() -> None:
+        if not rank.main:
+            return
         extra = {
             "optimizer": optimizer.state_dict(),
             "step": step,
             "elapsed": elapsed,
+            "origin": origin,
+            "world": rank.world,
+            "last_eval": json.dumps(last_eval),
             "train_config": json.dumps(cfg.to_dict()),
             "torch_rng": torch.get_rng_state(),
             "mask_rng": mask_gen.get_state(),
             "numpy_rng": _rng_state(rng),
         }
-        save_checkpoint(
-            state_path,
-            "mae" if cfg.stage == "pretrain" else "keypoints",
-            model_cfg,
-            model.state_dict(),
-            {"init": init_meta} if init_meta else {},
-            extra=extra,
-        )
+        save_checkpoint(state_path, kind, model_cfg, model.state_dict(), (meta or {}) | lineage, extra=extra)
 
-    log_path = work_dir / LOG
     deadline = None if minutes is None else time.monotonic() + 60.0 * minutes
-    last_eval: dict[str, Any] | None = None
+    stopped = 0
     model.train()
     running, count = 0.0, 0
-    while step < cfg.steps:
-        if deadline is not None and time.monotonic() > deadline:
-            break
-        started = time.monotonic()
-        for group in optimizer.param_groups:
-            group["lr"] = learning_rate(cfg, step)
-        if cfg.stage == "pretrain":
-            clip = clip_batch(train_store, rng, cfg.batch_size, cfg.frames).to(device)
-            loss, _, _ = model(clip, cfg.mask_ratio, mask_gen)
-        else:
-            seq, frame = sample_frames(train_store, rng, cfg.batch_size)
-            batch = keypoint_batch(
-                train_store,
-                seq,
-                frame,
-                model_cfg.stride,
-                model_cfg.heatmap_size,
-                cfg.sigma,
-                cfg.occluded_weight,
-                cfg.frames,
-            )
-            batch = {k: v.to(device) for k, v in batch.items()}
-            loss = keypoint_loss(model, batch, cfg)
-        optimizer.zero_grad(set_to_none=True)
-        loss.backward()
-        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
-        optimizer.step()
-        step += 1
-        elapsed += time.monotonic() - started
-        running, count = running + float(loss.detach()), count + 1
-        record: dict[str, Any] | None = None
-        if step % 20 == 0 or step == cfg.steps:
-            record = {
-                "step": step,
-                "loss": running / count,
-                "lr": learning_rate(cfg, step - 1),
-                "elapsed_s": round(elapsed, 1),
-            }
-            running, count = 0.0, 0
-        if (
-            cfg.stage == "keypoints"
-            and val_store is not None
-            and (step % cfg.eval_every == 0 or step == cfg.steps)
-        ):
-            last_eval = evaluate_store(model, val_store, cfg.frames, limit=cfg.eval_frames).summary()[
-                "overall"
-            ]
-            model.train()
-            record = (record or {"step": step}) | {"val": last_eval}
-        if record is not None:
-            with log_path.open("a") as handle:
-                handle.write(json.dumps(record) + "\n")
-            if report is not None:
-                report(record)
-        if step % cfg.save_every == 0:
-            save()
-    save()
+    with _StopSignals() as signals:
+        while step < cfg.steps:
+            out_of_time = deadline is not None and time.monotonic() > deadline
+            stopped = agree_max(signals.caught or (TIME_BUDGET if out_of_time else 0), device)
+            if stopped:
+                break
+            started = time.monotonic()
+            for group in optimizer.param_groups:
+                group["lr"] = learning_rate(cfg, step, origin)
+            if cfg.stage == "pretrain":
+                loss = runner(clip_batch(train_store, rng, cfg.batch_size, cfg.frames, rank.shard).to(device))
+            else:
+                seq, frame = sample_frames(train_store, rng, cfg.batch_size, rank.shard)
+                batch = keypoint_batch(
+                    train_store,
+                    seq,
+                    frame,
+                    model_cfg.stride,
+                    model_cfg.heatmap_size,
+                    cfg.sigma,
+                    cfg.occluded_weight,
+                    cfg.frames,
+                )
+                loss = runner({k: v.to(device) for k, v in batch.items()})
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            optimizer.step()
+            step += 1
+            elapsed += time.monotonic() - started
+            running, count = running + float(loss.detach()), count + 1
+            record: dict[str, Any] | None = None
+            if step % 20 == 0 or step == cfg.steps:
+                record = {
+                    "step": step,
+                    "loss": mean_over_ranks(running / count, device),  # every rank's share of the batch
+                    "lr": learning_rate(cfg, step - 1, origin),
+                    "elapsed_s": round(elapsed, 1),
+                }
+                running, count = 0.0, 0
+            if (
+                rank.main
+                and cfg.stage == "keypoints"
+                and val_store is not None
+                and (step % cfg.eval_every == 0 or step == cfg.steps)
+            ):
+                last_eval = evaluate_store(model, val_store, cfg.frames, limit=cfg.eval_frames).summary()[
+                    "overall"
+                ]
+                model.train()
+                record = (record or {"step": step}) | {"val": last_eval}
+            if record is not None and rank.main:
+                with log_path.open("a") as handle:
+                    handle.write(json.dumps(record) + "\n")
+                if report is not None:
+                    report(record)
+            if step % cfg.save_every == 0:
+                save()
+        save()
     summary = (
         {
             "stage": cfg.stage,
@@ -277,20 +455,17 @@ def train(
             "finished": step >= cfg.steps,
             "train_seconds": round(elapsed, 1),
             "train_config": cfg.to_dict(),
+            "processes": rank.world,
+            "global_batch": cfg.batch_size * rank.world,
             "val": last_eval,
         }
-        | ({"init": init_meta} if init_meta else {})
+        | ({"interrupted": signal.Signals(stopped).name} if stopped > TIME_BUDGET else {})
         | (meta or {})
+        | lineage
     )
     export = work_dir / exported_name(cfg.stage)
-    save_checkpoint(
-        export,
-        "mae" if cfg.stage == "pretrain" else "keypoints",
-        model_cfg,
-        model.state_dict(),
-        summary,
-        half=cfg.stage == "keypoints",
-    )
+    if rank.main:
+        save_checkpoint(export, kind, model_cfg, model.state_dict(), summary, half=cfg.stage == "keypoints")
     summary["checkpoint"] = str(export)
     return summary
 
