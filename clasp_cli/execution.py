@@ -90,7 +90,7 @@ class Executor:
 
     def gripper(self, op: GripperOp) -> None:
         if op.action == "close":
-            result = self.scene.grasp(op.arm, op.point, op.radius)
+            result = self.scene.grasp(op.arm, op.point, op.radius, op.stack_radius)
             if not result.ok:
                 if self.scene.status.ok:
                     raise GraspFailed(f"grasp with the {op.arm} arm failed: {result.reason}")

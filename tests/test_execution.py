@@ -55,7 +55,7 @@ class KinematicScene:
                 self.pos[arm] = np.array(s[k])
             self.trace.append({a: p.copy() for a, p in self.pos.items()})
 
-    def grasp(self, arm, point, radius):
+    def grasp(self, arm, point, radius, stack_radius=0.0):
         self.events.append(("close", arm, np.array(point)))
         if self.grasp_ok:
             self.held.add(arm)

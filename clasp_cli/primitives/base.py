@@ -33,6 +33,7 @@ class GripperOp:
     action: Literal["close", "open"]
     point: np.ndarray  # where the gripper closes (the contact point) or opens
     radius: float = 0.0  # close: cloth nodes within this distance are held
+    stack_radius: float = 0.0  # close: > 0 holds every layer under the point within this (horizontal)
 
 
 @dataclass

@@ -25,8 +25,8 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
         travel = lifted(start, max(start[2], above[2]))
         down[arm] = np.array([start, travel, above, contact])
     phases: list[Phase] = [Motion(down, "approach")]
-    radius = ctx.param("grasp_radius")
-    phases += [GripperOp(arm, "close", contacts[arm], radius) for arm in arms]
+    radius, stack = ctx.param("grasp_radius"), ctx.param("stack_radius")
+    phases += [GripperOp(arm, "close", contacts[arm], radius, stack) for arm in arms]
     lift = ctx.param("lift_height")
     phases.append(Motion({arm: np.array([c, lifted(c, c[2] + lift)]) for arm, c in contacts.items()}, "lift"))
     for arm, contact, arg in zip(arms, contacts.values(), step.args, strict=True):

@@ -58,7 +58,7 @@ class RecordingRobot:
                 self.positions[arm] = np.array(s[-1], dtype=float)
         return self.status
 
-    def grasp(self, arm: str, point, radius: float = 0.02) -> RobotStatus:
+    def grasp(self, arm: str, point, radius: float = 0.02, stack_radius: float = 0.0) -> RobotStatus:
         self.held.add(arm)
         return RobotStatus(True, "", (0,))  # the robot's own grasp check (if any) is its driver's job
 

@@ -87,8 +87,16 @@ class Grippers:
         self.positions[arm] = point
         self._hands.place(arm, point)
 
-    def grasp(self, arm: str, point: np.ndarray, radius: float, nodes: np.ndarray) -> GraspResult:
-        """Anchor the nodes (current positions `nodes`, (N, 3)) within `radius` of `point` to `arm`."""
+    def grasp(
+        self, arm: str, point: np.ndarray, radius: float, nodes: np.ndarray, stack_radius: float = 0.0
+    ) -> GraspResult:
+        """Anchor the nodes (current positions `nodes`, (N, 3)) within `radius` of `point` to `arm`.
+
+        `stack_radius` > 0: the fingers pinch the whole stack under the point, every layer whose nodes lie
+        within `stack_radius` of it horizontally (what a parallel gripper closing at the table takes from
+        a folded garment), instead of the one patch connected to the nearest node: holding only the layer
+        the keypoint lies in left the other layers of a folded towel behind, and the third fold of
+        "fold the towel three times" 10-17 cm short (docs/sim.md, "Grasping a stack")."""
         self.check_arm(arm)
         point = np.asarray(point, dtype=float).reshape(3)
         if self.held[arm]:
@@ -108,11 +116,18 @@ class Grippers:
                 f"no cloth within {radius * 100:.1f} cm of ({point[0]:.3f}, {point[1]:.3f}, {point[2]:.3f}); "
                 f"the nearest node is {distance[order[0]] * 100:.1f} cm away",
             )
-        reach = distance <= radius
+        if stack_radius > 0:
+            reach = np.linalg.norm(nodes[:, :2] - point[:2], axis=1) <= stack_radius
+            reach[order[0]] = True  # the nearest node is always in the fingers
+        else:
+            reach = distance <= radius
         reach[self.held[_other(arm)]] = False  # a node held by the other arm stays with it
         free = order[reach[order]]  # reachable nodes, nearest first
-        patch = _patch(int(free[0]), reach, self._edges) if len(free) else reach
-        within = [int(i) for i in free if patch[i]]
+        if stack_radius > 0:
+            within = [int(i) for i in free]
+        else:
+            patch = _patch(int(free[0]), reach, self._edges) if len(free) else reach
+            within = [int(i) for i in free if patch[i]]
         if not within:
             return GraspResult(False, f"all cloth within reach is already held by the {_other(arm)} gripper")
         self.move(arm, point)

@@ -174,10 +174,12 @@ class ClothPhysics:
         return (self.steps - start) * self.dt, self.snapshot()
 
     # ----- grippers and nodes ---------------------------------------------------------------------
-    def grasp(self, arm: str, point: np.ndarray, radius: float) -> tuple[GraspResult, Snapshot]:
+    def grasp(
+        self, arm: str, point: np.ndarray, radius: float, stack_radius: float = 0.0
+    ) -> tuple[GraspResult, Snapshot]:
         if not self.status.ok:
             return GraspResult(False, f"the simulation has failed: {self.status.reason}"), self.snapshot()
-        return self._grippers.grasp(arm, point, radius, self._nodes), self.snapshot()
+        return self._grippers.grasp(arm, point, radius, self._nodes, stack_radius), self.snapshot()
 
     def release(self, arm: str) -> tuple[list[int], Snapshot]:
         return self._grippers.release(arm), self.snapshot()

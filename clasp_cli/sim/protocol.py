@@ -34,8 +34,9 @@ class ExecutionBackend(Protocol):
     def follow(self, samples: dict[str, np.ndarray]) -> Any:
         """Play (T, 3) gripper positions per arm, one per time step; returns the status."""
 
-    def grasp(self, arm: str, point: Any, radius: float = 0.02) -> Any:
-        """Close the arm at `point`; `.ok`, `.reason` and `.nodes` held."""
+    def grasp(self, arm: str, point: Any, radius: float = 0.02, stack_radius: float = 0.0) -> Any:
+        """Close the arm at `point`; `.ok`, `.reason` and `.nodes` held. `stack_radius` > 0: hold every
+        layer of a stack under the point within that horizontal distance (a backend may ignore it)."""
 
     def release(self, arm: str) -> list[int]:
         """Open the arm; returns what it let go."""

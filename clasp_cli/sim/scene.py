@@ -201,12 +201,14 @@ class ClothScene:
         return (self.steps - start) * self.dt
 
     # ----- grippers -------------------------------------------------------------------------------
-    def grasp(self, arm: str, point, radius: float = 0.02) -> GraspResult:
-        """Close `arm` at `point`: anchor the nodes within `radius` (m) of the nearest node's patch."""
+    def grasp(self, arm: str, point, radius: float = 0.02, stack_radius: float = 0.0) -> GraspResult:
+        """Close `arm` at `point`: anchor the nodes within `radius` (m) of the nearest node's patch, or
+        (`stack_radius` > 0) every layer of the stack under the point (sim/grippers.py)."""
         _check_arm(arm)
         if not self._alive():
             return GraspResult(False, f"the simulation has failed: {self.status.reason}")
-        result = self._call("grasp", arm, np.asarray(point, dtype=float).reshape(3), float(radius))
+        point = np.asarray(point, dtype=float).reshape(3)
+        result = self._call("grasp", arm, point, float(radius), float(stack_radius))
         return result if result is not None else GraspResult(False, self.status.reason)
 
     def release(self, arm: str) -> list[int]:
