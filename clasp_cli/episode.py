@@ -352,7 +352,7 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
             targets = Grounding(planned, task.scene, flat=estimate.layout())
         try:
             use = targets if step.primitive == "moveto" else grounding
-            phases = expand_step(step, ExpandContext(library[step.primitive], use, state))
+            phases = expand_step(step, ExpandContext(library[step.primitive], use, state, task.family))
             executor.play(phases)
         except (PrimitiveError, ExecutionFailed) as exc:
             return f"step {index + 1} ({step.primitive}): {exc}"

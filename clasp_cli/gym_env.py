@@ -168,7 +168,8 @@ class ClaspEnv(gym.Env):
             return self._obs(), INVALID_REWARD, False, truncated, self._info(invalid=str(exc))
         grounding = Grounding(self._observation.points, self.task.scene, flat=self._estimate.layout())
         try:
-            phases = expand_step(step, ExpandContext(self.primitives[step.primitive], grounding, self._state))
+            spec = self.primitives[step.primitive]
+            phases = expand_step(step, ExpandContext(spec, grounding, self._state, self.task.family))
         except PrimitiveError as exc:
             return self._obs(), INVALID_REWARD, False, truncated, self._info(invalid=str(exc))
         try:

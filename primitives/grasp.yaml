@@ -14,4 +14,12 @@ parameters:
   lift_height: {default: 0.10, unit: m, description: Height the held points are lifted to after closing.}
   grasp_radius: {default: 0.025, unit: m, description: Cloth nodes within this distance of the point are held.}
   grasp_depth: {default: 0.002, unit: m, description: Height above the table at which the gripper closes.}
-  stack_radius: {default: 0.015, unit: m, description: "The fingers pinch every layer of the stack within this horizontal distance of the point, as a gripper closing at the table does (0: only the layer the point lies in; fold the towel three times: 0/10 -> 7/10 on MuJoCo, docs/sim.md)."}
+  stack_radius:
+    default: 0.015
+    unit: m
+    description: >-
+      The fingers pinch every layer of the stack within this horizontal distance of the point, as a
+      gripper closing at the table does; 0: only the layer the point lies in. Folds take the stack
+      (MuJoCo, 10 trials a task: folding 180 -> 203 of 210, the towel three times 0 -> 7); flattening
+      takes one layer (the stack lowered MuJoCo's flattening 34 -> 29 of 40; docs/sim.md).
+    by_family: {flatten: 0.0}

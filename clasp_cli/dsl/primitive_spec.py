@@ -50,6 +50,11 @@ class ParameterSpec(BaseModel):
     default: float
     unit: str = Field(description="SI unit (m, s, deg, 1 for ratios).")
     description: str
+    by_family: dict[Literal["fold", "flatten", "hang", "place"], float] = Field(
+        default_factory=lambda: {},
+        description="Values that differ from the default in a task family (the family's tasks, derived "
+        "ones included, use them), e.g. flattening grasps one layer where folds take the stack.",
+    )
 
 
 class PrimitiveSpec(BaseModel):
@@ -72,8 +77,10 @@ class PrimitiveSpec(BaseModel):
     # not `dict`: a builtin factory's signature costs the first model build 2.5 ms (models.Step.args)
     parameters: dict[str, ParameterSpec] = Field(default_factory=lambda: {})
 
-    def param(self, name: str) -> float:
-        return self.parameters[name].default
+    def param(self, name: str, family: str | None = None) -> float:
+        """The parameter's value; in a task `family` that sets its own (`by_family`), that one."""
+        spec = self.parameters[name]
+        return spec.by_family.get(family, spec.default) if family is not None else spec.default
 
     def arity_text(self) -> str:
         a = self.arguments

@@ -153,7 +153,8 @@ class ClosedLoop:
                     if isinstance(arg, KeypointArg | BetweenArg | AcrossArg):
                         targets[label] = use.point(arg)
             held_before, over_bar_before = dict(arm_state.held), arm_state.over_bar
-            phases = expand_step(step, ExpandContext(self.library[step.primitive], use, arm_state))
+            context = ExpandContext(self.library[step.primitive], use, arm_state, self.task.family)
+            phases = expand_step(step, context)
             for arm, label in held_before.items():
                 if arm not in arm_state.held:
                     opened[label] = arm_state.positions[arm].copy()

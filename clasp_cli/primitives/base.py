@@ -79,9 +79,10 @@ class ExpandContext:
     spec: PrimitiveSpec
     grounding: Grounding
     state: ArmState
+    family: str | None = None  # the task's family: parameters may differ by family (by_family)
 
     def param(self, name: str) -> float:
-        return self.spec.param(name)
+        return self.spec.param(name, self.family)
 
 
 def lifted(point: np.ndarray, height: float) -> np.ndarray:

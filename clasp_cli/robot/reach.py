@@ -28,6 +28,7 @@ def example_chunks(loaded, workspace, variant: int):
     library, labels = default_primitives(), []
     for index, step in enumerate(loaded.example.steps):
         before = len(executor.record)
-        executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
+        context = ExpandContext(library[step.primitive], grounding, state, task.family)
+        executor.play(expand_step(step, context))
         labels += [f"step {index + 1} ({step_text(step)})"] * (len(executor.record) - before)
     return executor.record, labels

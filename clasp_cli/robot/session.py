@@ -270,7 +270,8 @@ def _play_whole(plan, observation: Observation, task, executor, estimate, labels
 
     for index, step in enumerate(plan.steps):
         try:
-            executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
+            context = ExpandContext(library[step.primitive], grounding, state, task.family)
+            executor.play(expand_step(step, context))
         except (PrimitiveError, ExecutionFailed) as exc:
             raise ExecuteError(f"step {index + 1} ({step.primitive}): {exc}") from None
         # plan.clasp (plan_to_text) has the instruction (if any) and the garment line before the steps
