@@ -15,11 +15,13 @@ parameters:
   grasp_radius: {default: 0.025, unit: m, description: Cloth nodes within this distance of the point are held.}
   grasp_depth: {default: 0.002, unit: m, description: Height above the table at which the gripper closes.}
   stack_radius:
-    default: 0.015
+    default: 0.0
     unit: m
     description: >-
       The fingers pinch every layer of the stack within this horizontal distance of the point, as a
-      gripper closing at the table does; 0: only the layer the point lies in. Folds take the stack
-      (MuJoCo, 10 trials a task: folding 180 -> 203 of 210, the towel three times 0 -> 7); flattening
-      takes one layer (the stack lowered MuJoCo's flattening 34 -> 29 of 40; docs/sim.md).
-    by_family: {flatten: 0.0}
+      gripper closing at the table does; 0: the patch around the point in the layer it lies in. Folds
+      take the stack (10 trials a task, the same seeds: folding 180 -> 203 of 210 on MuJoCo, 189 -> 192
+      on PyBullet; the towel three times 0 -> 7 and 2 -> 4); flattening, hanging and placing keep the
+      patch (with the stack MuJoCo's flattening fell 34 -> 29 of 40, PyBullet's placing 37 -> 35,
+      hanging 40 -> 39 on both; docs/sim.md).
+    by_family: {fold: 0.015}

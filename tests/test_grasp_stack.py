@@ -51,13 +51,13 @@ def test_the_stack_grasp_leaves_what_the_other_gripper_holds():
     assert set(held.nodes) == {0}
 
 
-def test_the_grasp_primitive_asks_for_the_stack():
+def test_the_grasp_primitive_asks_for_the_stack_in_folds():
     from clasp_cli.dsl.primitive_spec import default_primitives
 
-    assert default_primitives()["grasp"].parameters["stack_radius"].default > 0
+    assert default_primitives()["grasp"].param("stack_radius", "fold") > 0
 
 
-def test_flattening_grasps_one_layer_where_folds_take_the_stack():
+def test_folds_take_the_stack_and_the_other_families_one_layer():
     from clasp_cli.dsl.models import KeypointArg, Step
     from clasp_cli.dsl.primitive_spec import default_primitives
     from clasp_cli.dsl.scene import SceneSpec
@@ -67,7 +67,7 @@ def test_flattening_grasps_one_layer_where_folds_take_the_stack():
     step = Step(primitive="grasp", args=[KeypointArg(name="top left")])
     spec = default_primitives()["grasp"]
     radii = {}
-    for family in ("fold", "flatten"):
+    for family in ("fold", "flatten", "hang", "place"):
         phases = expand_step(step, ExpandContext(spec, grounding, ArmState(), family))
         radii[family] = next(p.stack_radius for p in phases if isinstance(p, GripperOp))
-    assert radii["fold"] == 0.015 and radii["flatten"] == 0.0
+    assert radii == {"fold": 0.015, "flatten": 0.0, "hang": 0.0, "place": 0.0}
