@@ -17,6 +17,7 @@ from clasp_cli.commands._common import (
     fail_dsl,
     note,
     print_json,
+    quiet,
     require_file,
     require_writable_dir,
 )
@@ -213,11 +214,21 @@ def execute(
         from clasp_cli.robot.kinematics import DualArm
 
         arms = DualArm(workspace.mounts())
+    import contextlib
+
+    # whole-plan mode is one long computation (detection, planning, IK at every centimetre): say what it
+    # is doing on stderr; step mode talks on stdout and waits on stdin, so it stays quiet there
+    busy = (
+        err_console.status(f"{loaded.task.id}: detecting, planning, timing and solving the arms")
+        if not (step or as_json or quiet())
+        else contextlib.nullcontext()
+    )
     try:
-        result = run_execute(
-            loaded, instruction, workspace, observer, depth, planner, options, plan, step, max_cycles,
-            on_cycle_written, on_cycle, arms,
-        )  # fmt: skip
+        with busy:
+            result = run_execute(
+                loaded, instruction, workspace, observer, depth, planner, options, plan, step, max_cycles,
+                on_cycle_written, on_cycle, arms,
+            )  # fmt: skip
     except RobotMotionError as exc:
         raise fail(
             f"the workspace's arms cannot play the plan: {exc}",
