@@ -209,3 +209,17 @@ def printable(text: str, limit: int = 2000) -> str:
     if len(out) > limit:
         out = out[:limit] + f"... ({len(out) - limit} more characters)"
     return _escape(out)
+
+
+def load_plan_file(path: Path | None):
+    """The plan in `path` (None: no plan), or a clean exit with its located diagnostics."""
+    if path is None:
+        return None
+    require_file(path)
+    from clasp_cli.dsl.files import load_plan
+
+    try:
+        plan, _ = load_plan(path)
+    except DslError as exc:
+        raise fail_dsl(exc) from None
+    return plan

@@ -15,6 +15,7 @@ from clasp_cli.commands._common import (
     err_console,
     fail,
     fail_dsl,
+    load_plan_file,
     note,
     print_json,
     quiet,
@@ -148,15 +149,7 @@ def execute(
         raise fail_dsl(exc) from None
     setup = _camera_setup(workspace, ws_path, camera_info, intrinsics, camera_to_base)
 
-    plan = None
-    if plan_file is not None:
-        require_file(plan_file)
-        from clasp_cli.dsl.files import load_plan
-
-        try:
-            plan, _ = load_plan(plan_file)
-        except DslError as exc:
-            raise fail_dsl(exc) from None
+    plan = load_plan_file(plan_file)
     from clasp_cli.commands.run import _resolve_task
 
     loaded, _derived = _resolve_task(

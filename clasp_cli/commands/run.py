@@ -28,12 +28,12 @@ from clasp_cli.commands._common import (
     err_console,
     fail,
     fail_dsl,
+    load_plan_file,
     lookup_task,
     note,
     print_diagnostics,
     print_json,
     quiet,
-    require_file,
     require_writable_dir,
     steps_column,
     task_library,
@@ -204,15 +204,7 @@ def run(
         )
     from clasp_cli.dsl.diagnostics import DslError
 
-    plan = None
-    if plan_file is not None:
-        require_file(plan_file)
-        from clasp_cli.dsl.files import load_plan
-
-        try:
-            plan, _ = load_plan(plan_file)
-        except DslError as exc:
-            raise fail_dsl(exc) from None
+    plan = load_plan_file(plan_file)
     loaded, derived_yaml = _resolve_task(
         instruction or (plan.instruction if plan else "") or "",
         task,

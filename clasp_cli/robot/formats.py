@@ -244,6 +244,19 @@ def _vec(v) -> Vector3:
     return Vector3(x=x, y=y, z=z)
 
 
+def gripper_commands(events) -> list[GripperCommand]:
+    """Gripper events (motion.GripperEvent) as commands on the trajectory's clock."""
+    return [
+        GripperCommand(
+            time_from_start=Duration.of(e.time),
+            joint_name=f"{e.arm}_gripper",
+            command=e.action,
+            position=FINGER_GAP[e.action],
+        )  # fmt: skip
+        for e in events
+    ]
+
+
 def gripper_joint_names(arms) -> list[str]:
     return [f"{arm}_gripper" for arm in arms]
 
@@ -260,15 +273,7 @@ def multidof_document(path: ToolPath, frame_id: str) -> MultiDOFTrajectory:
                 time_from_start=Duration.of(t),
             )
         )
-    commands = [
-        GripperCommand(
-            time_from_start=Duration.of(e.time),
-            joint_name=f"{e.arm}_gripper",
-            command=e.action,
-            position=FINGER_GAP[e.action],
-        )
-        for e in plan.events
-    ]
+    commands = gripper_commands(plan.events)
     return MultiDOFTrajectory(
         header=Header(frame_id=frame_id), joint_names=gripper_joint_names(arms), points=points,
         gripper_commands=commands,
@@ -369,15 +374,7 @@ def joint_document(plan, frame_id: str, robot: str) -> JointTrajectoryDocument:
             for k, t in enumerate(traj.times)
         ]
         arms[arm] = ArmJointTrajectory(joint_names=plan.joint_names[arm], points=points)
-    commands = [
-        GripperCommand(
-            time_from_start=Duration.of(e.time),
-            joint_name=f"{e.arm}_gripper",
-            command=e.action,
-            position=FINGER_GAP[e.action],
-        )  # fmt: skip
-        for e in plan.events
-    ]
+    commands = gripper_commands(plan.events)
     return JointTrajectoryDocument(
         header=Header(frame_id=frame_id), robot=robot, arms=arms, gripper_commands=commands,
         tracking_error_m=plan.tracking_error_m, min_clearance_m=plan.min_clearance_m,
