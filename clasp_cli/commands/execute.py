@@ -8,7 +8,13 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._choices import PlannerName, complete_garment, complete_task_id
+from clasp_cli.commands._choices import (
+    ConstrainName,
+    PlannerName,
+    ServerName,
+    complete_garment,
+    complete_task_id,
+)
 from clasp_cli.commands._common import (
     EXIT_OK,
     EXIT_USAGE,
@@ -101,8 +107,8 @@ def execute(
     planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
     llm_url: str | None = LLM_URL,
     model: str | None = MODEL,
-    constrain: str = CONSTRAIN,
-    server: str = SERVER,
+    constrain: ConstrainName = CONSTRAIN,
+    server: ServerName = SERVER,
     strict: bool = STRICT,
     timeout: float = TIMEOUT,
     retries: int = RETRIES,
