@@ -9,6 +9,9 @@ Deterministic for a given seed and thread count: batches come from a numpy Gener
 torch Generator, both restored on resume. `resume_from` continues another file (resume.py): a work
 state exactly, a released checkpoint as fine-tuning with a fresh optimizer. Under torchrun the same
 function runs on every rank (distributed.py): DDP averages the gradients, rank 0 alone writes.
+
+What differs between the stages (model, batch, loss, checks, validation, export) is each stage's class in
+STAGES; `train` checks the request, finds the starting point (`_starting_point`) and runs it (`_Run`).
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import signal
 import threading
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -51,10 +55,6 @@ class TrainingError(ValueError):
     """A training run that cannot start or resume as asked."""
 
 
-def exported_name(stage: str) -> str:
-    return "mae.pt" if stage == "pretrain" else "keypoints.pt"
-
-
 def learning_rate(cfg: TrainConfig, step: int, origin: int = 0) -> float:
     """Linear warm-up, then cosine to 0 at ``cfg.steps``, over the steps from ``origin`` on (0, or the
     step of a released checkpoint that fine-tuning continues with a fresh optimizer)."""
@@ -68,7 +68,7 @@ def learning_rate(cfg: TrainConfig, step: int, origin: int = 0) -> float:
 
 
 def build_model(cfg: TrainConfig, model_cfg: ModelConfig) -> torch.nn.Module:
-    return MaskedAutoencoder(model_cfg) if cfg.stage == "pretrain" else KeypointModel(model_cfg)
+    return stage_of(cfg.stage).build(model_cfg)
 
 
 def keypoint_loss(model: KeypointModel, batch: dict[str, torch.Tensor], cfg: TrainConfig) -> torch.Tensor:
@@ -171,12 +171,10 @@ class _LossModule(torch.nn.Module):
     ) -> None:
         super().__init__()
         self.model, self.cfg, self.mask_gen, self.shard = model, cfg, mask_gen, shard
+        self.stage = stage_of(cfg.stage)
 
     def forward(self, batch: Any) -> torch.Tensor:
-        if self.cfg.stage == "pretrain":
-            loss, _, _ = self.model(batch, self.cfg.mask_ratio, self.mask_gen, self.shard)
-            return loss
-        return keypoint_loss(self.model, batch, self.cfg)
+        return self.stage.loss(self, batch)
 
 
 def _trim_log(path: Path, step: int) -> None:
@@ -207,6 +205,380 @@ def _fresh_generators(seed: int, origin: int) -> tuple[np.random.Generator, torc
     return np.random.default_rng(int(words[0])), torch.Generator().manual_seed(int(words[1]))
 
 
+class _Stage:
+    """What one training stage does its own way; train() runs the same loop for both (STAGES)."""
+
+    name = ""
+    export = ""  # the file the trained model is exported to, in the work folder
+    half = False  # exported in half precision
+    validates = False  # scores the model on the validation store every cfg.eval_every steps
+
+    def check(self, cfg: TrainConfig, model_cfg: ModelConfig, store: FrameStore) -> None:
+        """Raise TrainingError for settings this stage cannot train with."""
+
+    def build(self, model_cfg: ModelConfig) -> torch.nn.Module:
+        raise NotImplementedError
+
+    def from_encoder(
+        self, cfg: TrainConfig, model_cfg: ModelConfig, init: str | Path
+    ) -> tuple[torch.nn.Module, ModelConfig, dict[str, Any]]:
+        """A model whose encoder is a pre-trained MAE's (`--init`), its config and its lineage."""
+        raise TrainingError("--init (a pre-trained encoder) applies to keypoint training")
+
+    def batch(self, run: _Run, store: FrameStore) -> Any:
+        """One training batch (this rank's share), on the run's device."""
+        raise NotImplementedError
+
+    def loss(self, runner: _LossModule, batch: Any) -> torch.Tensor:
+        raise NotImplementedError
+
+    def unused_parameters(self, cfg: TrainConfig, model_cfg: ModelConfig) -> bool:
+        """Whether some parameters get no gradient (DDP must then look for them)."""
+        return False
+
+
+class _Pretrain(_Stage):
+    """Masked-autoencoder reconstruction of spacetime clips."""
+
+    name, export = "pretrain", "mae.pt"
+
+    def check(self, cfg: TrainConfig, model_cfg: ModelConfig, store: FrameStore) -> None:
+        if store.frames < cfg.frames:
+            raise TrainingError(f"clips of {cfg.frames} frames asked, the dataset has {store.frames}")
+
+    def build(self, model_cfg: ModelConfig) -> torch.nn.Module:
+        return MaskedAutoencoder(model_cfg)
+
+    def batch(self, run: _Run, store: FrameStore) -> Any:
+        cfg = run.cfg
+        return clip_batch(store, run.rng, cfg.batch_size, cfg.frames, run.rank.shard).to(run.device)
+
+    def loss(self, runner: _LossModule, batch: Any) -> torch.Tensor:
+        loss, _, _ = runner.model(batch, runner.cfg.mask_ratio, runner.mask_gen, runner.shard)
+        return loss
+
+
+class _Keypoints(_Stage):
+    """Heatmap (and visibility, optionally orientation) fine-tuning, scored on the validation store."""
+
+    name, export, half, validates = "keypoints", "keypoints.pt", True, True
+
+    def check(self, cfg: TrainConfig, model_cfg: ModelConfig, store: FrameStore) -> None:
+        if model_cfg.max_frames < cfg.frames:
+            raise TrainingError("frames exceeds the model's max_frames")
+
+    def build(self, model_cfg: ModelConfig) -> torch.nn.Module:
+        return KeypointModel(model_cfg)
+
+    def from_encoder(
+        self, cfg: TrainConfig, model_cfg: ModelConfig, init: str | Path
+    ) -> tuple[torch.nn.Module, ModelConfig, dict[str, Any]]:
+        pre = load_checkpoint(init, kind="mae")
+        encoder = {k[len("encoder.") :]: v for k, v in pre["state_dict"].items() if k.startswith("encoder.")}
+        heads = ("heatmap_size", "head_channels", "stem_channels", "num_keypoints", "orientation_head")
+        model_cfg = ModelConfig.from_dict(pre["config"].to_dict() | {k: getattr(model_cfg, k) for k in heads})
+        model = build_model(cfg, model_cfg)
+        load_into(model.encoder, encoder, init)
+        return model, model_cfg, {"init": {"path": str(init), "meta": pre["meta"]}}
+
+    def batch(self, run: _Run, store: FrameStore) -> Any:
+        cfg, model_cfg = run.cfg, run.model_cfg
+        seq, frame = sample_frames(store, run.rng, cfg.batch_size, run.rank.shard)
+        size, sigma, occluded = model_cfg.heatmap_size, cfg.sigma, cfg.occluded_weight
+        batch = keypoint_batch(store, seq, frame, model_cfg.stride, size, sigma, occluded, cfg.frames)
+        return {k: v.to(run.device) for k, v in batch.items()}
+
+    def loss(self, runner: _LossModule, batch: Any) -> torch.Tensor:
+        return keypoint_loss(runner.model, batch, runner.cfg)
+
+    def unused_parameters(self, cfg: TrainConfig, model_cfg: ModelConfig) -> bool:
+        return bool(model_cfg.orientation_head) and cfg.orientation_weight <= 0  # a head with no loss
+
+
+STAGES: dict[str, _Stage] = {stage.name: stage for stage in (_Pretrain(), _Keypoints())}
+
+
+def stage_of(name: str) -> _Stage:
+    if name not in STAGES:
+        raise TrainingError(f"unknown training stage {name!r}; expected one of {', '.join(STAGES)}")
+    return STAGES[name]
+
+
+@dataclass
+class _Start:
+    """Where a run begins: step 0, a work state continued exactly (`restored`, its `extra`), or a
+    released checkpoint fine-tuned from its step with a fresh optimizer."""
+
+    model_cfg: ModelConfig
+    rng: np.random.Generator
+    mask_gen: torch.Generator
+    restored_from: Path
+    step: int = 0
+    elapsed: float = 0.0
+    origin: int = 0
+    last_eval: Any = None
+    lineage: dict[str, Any] = field(default_factory=dict)  # where the weights came from: init, resumed_from
+    weights: tuple[dict[str, torch.Tensor], Path] | None = None
+    restored: dict[str, Any] | None = None
+
+
+def _continue_work_state(start: _Start, state_path: Path, kind: str, resume_from: str | Path | None) -> None:
+    """The work folder's own state.pt: weights, optimizer and generators to continue exactly."""
+    state = load_checkpoint(state_path, kind=kind)
+    if resume_from is not None:
+        recorded = state["meta"].get("resumed_from") or {}
+        if recorded.get("sha256") != file_sha256(resume_from):
+            raise TrainingError(
+                f"{state_path.parent} holds a run that did not continue from {resume_from}: choose another "
+                "--out (or continue that run with --resume and no --resume-from)"
+            )
+    start.model_cfg, start.restored = state["config"], state.get("extra") or {}
+    if "optimizer" not in start.restored:
+        raise TrainingError(f"{state_path}: holds no training state to resume (not a work checkpoint)")
+    start.weights = (state["state_dict"], state_path)
+    start.lineage = {k: state["meta"][k] for k in ("init", "resumed_from") if state["meta"].get(k)}
+
+
+def _continue_checkpoint(
+    start: _Start, cfg: TrainConfig, resume_from: str | Path, say: Callable[[str], None]
+) -> None:
+    """Another file (`--resume-from`): a work state continues exactly, a released checkpoint is
+    fine-tuned from its step."""
+    source = load_source(resume_from, cfg.stage)
+    diff = architecture_mismatch(source.config, start.model_cfg)
+    if diff:
+        text = ", ".join(f"{name}: {old!r} in the checkpoint, {new!r} asked" for name, old, new in diff)
+        raise TrainingError(f"{resume_from}: architecture mismatch ({text})")
+    start.model_cfg = source.config
+    start.weights = (source.state_dict, source.path)
+    start.lineage = {
+        "resumed_from": {
+            "path": str(resume_from),
+            "sha256": source.sha256,
+            "step": source.step,
+            "full_state": source.full_state,
+        }
+    } | ({"init": source.meta["init"]} if source.meta.get("init") else {})
+    if source.full_state:
+        start.restored, start.restored_from = source.extra, source.path
+        return
+    start.step = start.origin = source.step
+    if cfg.steps <= start.step:
+        raise TrainingError(
+            f"{resume_from} is at step {start.step} already: --steps is the total, "
+            f"e.g. --steps {start.step + 2000} for 2000 more"
+        )
+    start.rng, start.mask_gen = _fresh_generators(cfg.seed, start.origin)
+    say(
+        f"{resume_from}: weights and metadata only (no optimizer state): fine-tuning continues "
+        f"from step {start.step} with a fresh AdamW and a fresh warm-up + cosine over steps "
+        f"{start.step}-{cfg.steps}"
+    )
+
+
+def _restore_counters(start: _Start, cfg: TrainConfig, rank: Rank, say: Callable[[str], None]) -> None:
+    """A work state's step, time and last score, once its settings are the ones asked now."""
+    restored = start.restored
+    assert restored is not None
+    old = TrainConfig.from_dict(json.loads(restored["train_config"]))
+    changed = settings_mismatch(old.schedule_free_dict(), cfg.schedule_free_dict())
+    if changed:
+        raise TrainingError(
+            f"{start.restored_from}: --resume with other settings than the run it continues "
+            f"({', '.join(f'{k}: {old.to_dict()[k]!r} then, {cfg.to_dict()[k]!r} now' for k in changed)})"
+        )
+    start.step, start.elapsed = int(restored["step"]), float(restored["elapsed"])
+    start.origin = int(restored.get("origin", 0))
+    start.last_eval = json.loads(restored.get("last_eval", "null"))
+    if int(restored.get("world", 1)) != rank.world:
+        say(
+            f"continuing with {rank.world} process(es), the run had {restored.get('world', 1)}: the "
+            "global batch changes, so it no longer repeats an uninterrupted run bit for bit"
+        )
+    say(f"continuing {start.restored_from} at step {start.step}/{cfg.steps}")
+
+
+def _starting_point(
+    cfg: TrainConfig,
+    model_cfg: ModelConfig,
+    state_path: Path,
+    resume: bool,
+    resume_from: str | Path | None,
+    rank: Rank,
+    say: Callable[[str], None],
+) -> _Start:
+    rng, mask_gen = _fresh_generators(cfg.seed, 0)
+    start = _Start(model_cfg, rng, mask_gen, restored_from=state_path)
+    if state_path.exists():
+        if not resume and resume_from is None:
+            raise TrainingError(
+                f"{state_path.parent} holds a run already: pass --resume, or choose another --out"
+            )
+        _continue_work_state(start, state_path, checkpoint_kind(cfg.stage), resume_from)
+    elif resume_from is not None:
+        _continue_checkpoint(start, cfg, resume_from, say)
+    if start.restored is not None:
+        _restore_counters(start, cfg, rank, say)
+    return start
+
+
+class _Run:
+    """The model, its optimizer and the counters of one run, from its starting point to its export."""
+
+    def __init__(
+        self,
+        cfg: TrainConfig,
+        start: _Start,
+        init: str | Path | None,
+        rank: Rank,
+        work_dir: Path,
+        device: str,
+        meta: dict[str, Any] | None,
+    ) -> None:
+        self.cfg, self.stage, self.rank, self.device = cfg, stage_of(cfg.stage), rank, device
+        self.work_dir, self.meta = work_dir, meta or {}
+        self.step, self.elapsed, self.origin = start.step, start.elapsed, start.origin
+        self.last_eval, self.lineage, self.model_cfg = start.last_eval, start.lineage, start.model_cfg
+        self.rng, self.mask_gen = start.rng, start.mask_gen
+        self.model = build_model(cfg, self.model_cfg)
+        if start.weights is not None:
+            load_into(self.model, start.weights[0], start.weights[1])
+        elif init is not None:
+            self.model, self.model_cfg, self.lineage = self.stage.from_encoder(cfg, self.model_cfg, init)
+        self.model.to(device)
+        self.optimizer = torch.optim.AdamW(self.model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+        if start.restored is not None:
+            self.optimizer.load_state_dict(start.restored["optimizer"])
+            torch.set_rng_state(start.restored["torch_rng"])
+            self.mask_gen.set_state(start.restored["mask_rng"])
+            _set_rng_state(self.rng, start.restored["numpy_rng"])
+        self.log_path = work_dir / LOG
+        if rank.main:
+            _trim_log(self.log_path, self.step)
+        self.runner: torch.nn.Module = _LossModule(self.model, cfg, self.mask_gen, rank.shard)
+        if rank.distributed:
+            from torch.nn.parallel import DistributedDataParallel
+
+            self.runner = DistributedDataParallel(
+                self.runner,
+                device_ids=[torch.device(device).index] if device.startswith("cuda") else None,
+                find_unused_parameters=self.stage.unused_parameters(cfg, self.model_cfg),
+            )
+
+    def save(self) -> None:
+        """The work state (rank 0 writes it): enough to continue this run bit for bit."""
+        if not self.rank.main:
+            return
+        extra = {
+            "optimizer": self.optimizer.state_dict(),
+            "step": self.step,
+            "elapsed": self.elapsed,
+            "origin": self.origin,
+            "world": self.rank.world,
+            "last_eval": json.dumps(self.last_eval),
+            "train_config": json.dumps(self.cfg.to_dict()),
+            "torch_rng": torch.get_rng_state(),
+            "mask_rng": self.mask_gen.get_state(),
+            "numpy_rng": _rng_state(self.rng),
+        }
+        kind = checkpoint_kind(self.cfg.stage)
+        meta = self.meta | self.lineage
+        save_checkpoint(
+            self.work_dir / STATE, kind, self.model_cfg, self.model.state_dict(), meta, extra=extra
+        )
+
+    def _one_step(self, store: FrameStore) -> torch.Tensor:
+        cfg, started = self.cfg, time.monotonic()
+        for group in self.optimizer.param_groups:
+            group["lr"] = learning_rate(cfg, self.step, self.origin)
+        loss = self.runner(self.stage.batch(self, store))
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(self.model.parameters(), 1.0)
+        self.optimizer.step()
+        self.step += 1
+        self.elapsed += time.monotonic() - started
+        return loss
+
+    def steps(
+        self,
+        store: FrameStore,
+        val_store: FrameStore | None,
+        minutes: float | None,
+        report: Callable[[dict[str, Any]], None] | None,
+    ) -> int:
+        """Train to cfg.steps; returns 0, or why it stopped early (TIME_BUDGET, a signal's number)."""
+        cfg, rank = self.cfg, self.rank
+        deadline = None if minutes is None else time.monotonic() + 60.0 * minutes
+        stopped = 0
+        self.model.train()
+        running, count = 0.0, 0
+        with _StopSignals() as signals:
+            while self.step < cfg.steps:
+                out_of_time = deadline is not None and time.monotonic() > deadline
+                stopped = agree_max(signals.caught or (TIME_BUDGET if out_of_time else 0), self.device)
+                if stopped:
+                    break
+                loss = self._one_step(store)
+                running, count = running + float(loss.detach()), count + 1
+                record: dict[str, Any] | None = None
+                if self.step % 20 == 0 or self.step == cfg.steps:
+                    record = {
+                        "step": self.step,
+                        "loss": mean_over_ranks(running / count, self.device),  # every rank's share
+                        "lr": learning_rate(cfg, self.step - 1, self.origin),
+                        "elapsed_s": round(self.elapsed, 1),
+                    }
+                    running, count = 0.0, 0
+                if (
+                    rank.main
+                    and self.stage.validates
+                    and val_store is not None
+                    and (self.step % cfg.eval_every == 0 or self.step == cfg.steps)
+                ):
+                    scores = evaluate_store(self.model, val_store, cfg.frames, limit=cfg.eval_frames)
+                    self.last_eval = scores.summary()["overall"]
+                    self.model.train()
+                    record = (record or {"step": self.step}) | {"val": self.last_eval}
+                if record is not None and rank.main:
+                    with self.log_path.open("a") as handle:
+                        handle.write(json.dumps(record) + "\n")
+                    if report is not None:
+                        report(record)
+                if self.step % cfg.save_every == 0:
+                    self.save()
+            self.save()
+        return stopped
+
+    def export(self, stopped: int) -> dict[str, Any]:
+        """The trained model exported (rank 0 writes it) with the run's summary, which is returned."""
+        cfg, rank = self.cfg, self.rank
+        summary = (
+            {
+                "stage": cfg.stage,
+                "step": self.step,
+                "steps": cfg.steps,
+                "finished": self.step >= cfg.steps,
+                "train_seconds": round(self.elapsed, 1),
+                "train_config": cfg.to_dict(),
+                "processes": rank.world,
+                "global_batch": cfg.batch_size * rank.world,
+                "val": self.last_eval,
+            }
+            | ({"interrupted": signal.Signals(stopped).name} if stopped > TIME_BUDGET else {})
+            | self.meta
+            | self.lineage
+        )
+        export = self.work_dir / self.stage.export
+        if rank.main:
+            kind = checkpoint_kind(cfg.stage)
+            save_checkpoint(
+                export, kind, self.model_cfg, self.model.state_dict(), summary, half=self.stage.half
+            )
+        summary["checkpoint"] = str(export)
+        return summary
+
+
 def train(
     cfg: TrainConfig,
     model_cfg: ModelConfig,
@@ -230,16 +602,12 @@ def train(
     rank = Rank.current()
     work_dir = Path(work_dir)
     state_path = work_dir / STATE
-    kind = checkpoint_kind(cfg.stage)
 
     def say(message: str) -> None:
         if notify is not None and rank.main:
             notify(message)
 
-    if cfg.stage == "keypoints" and model_cfg.max_frames < cfg.frames:
-        raise TrainingError("frames exceeds the model's max_frames")
-    if cfg.stage == "pretrain" and train_store.frames < cfg.frames:
-        raise TrainingError(f"clips of {cfg.frames} frames asked, the dataset has {train_store.frames}")
+    stage_of(cfg.stage).check(cfg, model_cfg, train_store)
     if resume_from is not None and init is not None:
         raise TrainingError("--init and --resume-from exclude each other (the checkpoint holds the model)")
     if resume_from is not None and Path(resume_from).resolve() == state_path.resolve():
@@ -248,226 +616,10 @@ def train(
         work_dir.mkdir(parents=True, exist_ok=True)
 
     torch.manual_seed(cfg.seed)
-    rng, mask_gen = _fresh_generators(cfg.seed, 0)
-    step, elapsed, origin, last_eval = 0, 0.0, 0, None
-    lineage: dict[str, Any] = {}  # where the weights came from: init (an MAE encoder), resumed_from
-    weights: tuple[dict[str, torch.Tensor], Path] | None = None
-    restored: dict[str, Any] | None = None  # the `extra` of a work state to continue exactly
-    restored_from = state_path
-
-    if state_path.exists():
-        if not resume and resume_from is None:
-            raise TrainingError(f"{work_dir} holds a run already: pass --resume, or choose another --out")
-        state = load_checkpoint(state_path, kind=kind)
-        if resume_from is not None:
-            recorded = state["meta"].get("resumed_from") or {}
-            if recorded.get("sha256") != file_sha256(resume_from):
-                raise TrainingError(
-                    f"{work_dir} holds a run that did not continue from {resume_from}: choose another "
-                    "--out (or continue that run with --resume and no --resume-from)"
-                )
-        model_cfg, restored = state["config"], state.get("extra") or {}
-        if "optimizer" not in restored:
-            raise TrainingError(f"{state_path}: holds no training state to resume (not a work checkpoint)")
-        weights = (state["state_dict"], state_path)
-        lineage = {k: state["meta"][k] for k in ("init", "resumed_from") if state["meta"].get(k)}
-    elif resume_from is not None:
-        source = load_source(resume_from, cfg.stage)
-        diff = architecture_mismatch(source.config, model_cfg)
-        if diff:
-            text = ", ".join(f"{name}: {old!r} in the checkpoint, {new!r} asked" for name, old, new in diff)
-            raise TrainingError(f"{resume_from}: architecture mismatch ({text})")
-        model_cfg = source.config
-        weights = (source.state_dict, source.path)
-        lineage = {
-            "resumed_from": {
-                "path": str(resume_from),
-                "sha256": source.sha256,
-                "step": source.step,
-                "full_state": source.full_state,
-            }
-        } | ({"init": source.meta["init"]} if source.meta.get("init") else {})
-        if source.full_state:
-            restored, restored_from = source.extra, source.path
-        else:
-            step = origin = source.step
-            if cfg.steps <= step:
-                raise TrainingError(
-                    f"{resume_from} is at step {step} already: --steps is the total, "
-                    f"e.g. --steps {step + 2000} for 2000 more"
-                )
-            rng, mask_gen = _fresh_generators(cfg.seed, origin)
-            say(
-                f"{resume_from}: weights and metadata only (no optimizer state): fine-tuning continues "
-                f"from step {step} with a fresh AdamW and a fresh warm-up + cosine over steps "
-                f"{step}-{cfg.steps}"
-            )
-    if restored is not None:
-        old = TrainConfig.from_dict(json.loads(restored["train_config"]))
-        changed = settings_mismatch(old.schedule_free_dict(), cfg.schedule_free_dict())
-        if changed:
-            raise TrainingError(
-                f"{restored_from}: --resume with other settings than the run it continues "
-                f"({', '.join(f'{k}: {old.to_dict()[k]!r} then, {cfg.to_dict()[k]!r} now' for k in changed)})"
-            )
-        step, elapsed = int(restored["step"]), float(restored["elapsed"])
-        origin = int(restored.get("origin", 0))
-        last_eval = json.loads(restored.get("last_eval", "null"))
-        if int(restored.get("world", 1)) != rank.world:
-            say(
-                f"continuing with {rank.world} process(es), the run had {restored.get('world', 1)}: the "
-                "global batch changes, so it no longer repeats an uninterrupted run bit for bit"
-            )
-        say(f"continuing {restored_from} at step {step}/{cfg.steps}")
-
-    model = build_model(cfg, model_cfg)
-    if weights is not None:
-        load_into(model, weights[0], weights[1])
-    elif init is not None:
-        if cfg.stage != "keypoints":
-            raise TrainingError("--init (a pre-trained encoder) applies to keypoint training")
-        pre = load_checkpoint(init, kind="mae")
-        encoder = {k[len("encoder.") :]: v for k, v in pre["state_dict"].items() if k.startswith("encoder.")}
-        enc_cfg = pre["config"]
-        model_cfg = ModelConfig.from_dict(
-            enc_cfg.to_dict()
-            | {
-                k: getattr(model_cfg, k)
-                for k in (
-                    "heatmap_size",
-                    "head_channels",
-                    "stem_channels",
-                    "num_keypoints",
-                    "orientation_head",
-                )
-            }
-        )
-        model = build_model(cfg, model_cfg)
-        load_into(model.encoder, encoder, init)
-        lineage = {"init": {"path": str(init), "meta": pre["meta"]}}
-    model.to(device)
-    optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    if restored is not None:
-        optimizer.load_state_dict(restored["optimizer"])
-        torch.set_rng_state(restored["torch_rng"])
-        mask_gen.set_state(restored["mask_rng"])
-        _set_rng_state(rng, restored["numpy_rng"])
-    log_path = work_dir / LOG
-    if rank.main:
-        _trim_log(log_path, step)
-
-    runner: torch.nn.Module = _LossModule(model, cfg, mask_gen, rank.shard)
-    if rank.distributed:
-        from torch.nn.parallel import DistributedDataParallel
-
-        unused = cfg.stage == "keypoints" and model_cfg.orientation_head and cfg.orientation_weight <= 0
-        runner = DistributedDataParallel(
-            runner,
-            device_ids=[torch.device(device).index] if device.startswith("cuda") else None,
-            find_unused_parameters=unused,  # an orientation head without its loss gets no gradient
-        )
-
-    def save() -> None:
-        if not rank.main:
-            return
-        extra = {
-            "optimizer": optimizer.state_dict(),
-            "step": step,
-            "elapsed": elapsed,
-            "origin": origin,
-            "world": rank.world,
-            "last_eval": json.dumps(last_eval),
-            "train_config": json.dumps(cfg.to_dict()),
-            "torch_rng": torch.get_rng_state(),
-            "mask_rng": mask_gen.get_state(),
-            "numpy_rng": _rng_state(rng),
-        }
-        save_checkpoint(state_path, kind, model_cfg, model.state_dict(), (meta or {}) | lineage, extra=extra)
-
-    deadline = None if minutes is None else time.monotonic() + 60.0 * minutes
-    stopped = 0
-    model.train()
-    running, count = 0.0, 0
-    with _StopSignals() as signals:
-        while step < cfg.steps:
-            out_of_time = deadline is not None and time.monotonic() > deadline
-            stopped = agree_max(signals.caught or (TIME_BUDGET if out_of_time else 0), device)
-            if stopped:
-                break
-            started = time.monotonic()
-            for group in optimizer.param_groups:
-                group["lr"] = learning_rate(cfg, step, origin)
-            if cfg.stage == "pretrain":
-                loss = runner(clip_batch(train_store, rng, cfg.batch_size, cfg.frames, rank.shard).to(device))
-            else:
-                seq, frame = sample_frames(train_store, rng, cfg.batch_size, rank.shard)
-                batch = keypoint_batch(
-                    train_store,
-                    seq,
-                    frame,
-                    model_cfg.stride,
-                    model_cfg.heatmap_size,
-                    cfg.sigma,
-                    cfg.occluded_weight,
-                    cfg.frames,
-                )
-                loss = runner({k: v.to(device) for k, v in batch.items()})
-            optimizer.zero_grad(set_to_none=True)
-            loss.backward()
-            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
-            optimizer.step()
-            step += 1
-            elapsed += time.monotonic() - started
-            running, count = running + float(loss.detach()), count + 1
-            record: dict[str, Any] | None = None
-            if step % 20 == 0 or step == cfg.steps:
-                record = {
-                    "step": step,
-                    "loss": mean_over_ranks(running / count, device),  # every rank's share of the batch
-                    "lr": learning_rate(cfg, step - 1, origin),
-                    "elapsed_s": round(elapsed, 1),
-                }
-                running, count = 0.0, 0
-            if (
-                rank.main
-                and cfg.stage == "keypoints"
-                and val_store is not None
-                and (step % cfg.eval_every == 0 or step == cfg.steps)
-            ):
-                last_eval = evaluate_store(model, val_store, cfg.frames, limit=cfg.eval_frames).summary()[
-                    "overall"
-                ]
-                model.train()
-                record = (record or {"step": step}) | {"val": last_eval}
-            if record is not None and rank.main:
-                with log_path.open("a") as handle:
-                    handle.write(json.dumps(record) + "\n")
-                if report is not None:
-                    report(record)
-            if step % cfg.save_every == 0:
-                save()
-        save()
-    summary = (
-        {
-            "stage": cfg.stage,
-            "step": step,
-            "steps": cfg.steps,
-            "finished": step >= cfg.steps,
-            "train_seconds": round(elapsed, 1),
-            "train_config": cfg.to_dict(),
-            "processes": rank.world,
-            "global_batch": cfg.batch_size * rank.world,
-            "val": last_eval,
-        }
-        | ({"interrupted": signal.Signals(stopped).name} if stopped > TIME_BUDGET else {})
-        | (meta or {})
-        | lineage
-    )
-    export = work_dir / exported_name(cfg.stage)
-    if rank.main:
-        save_checkpoint(export, kind, model_cfg, model.state_dict(), summary, half=cfg.stage == "keypoints")
-    summary["checkpoint"] = str(export)
-    return summary
+    start = _starting_point(cfg, model_cfg, state_path, resume, resume_from, rank, say)
+    run = _Run(cfg, start, init, rank, work_dir, device, meta)
+    stopped = run.steps(train_store, val_store, minutes, report)
+    return run.export(stopped)
 
 
 __all__ = ["CheckpointError", "TrainingError", "evaluate_store", "predict", "train"]
