@@ -7,9 +7,10 @@ package, in dependency order, so the walk reads top to bottom.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -20,6 +21,9 @@ from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.sim import DEFAULT_BACKEND
+
+if TYPE_CHECKING:
+    from clasp_cli.sim.protocol import ExecutionBackend
 
 KeypointSource = Literal["oracle", "model"]
 
@@ -142,7 +146,12 @@ def choose_variant(garment: str, split: str, seed: int) -> int:
     return int(np.random.default_rng(seed).choice(pool))
 
 
-def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None) -> EpisodeResult:
+def run_episode(
+    spec: EpisodeSpec,
+    on_step=None,
+    on_cycle=None,
+    make_scene: Callable[..., ExecutionBackend] | None = None,
+) -> EpisodeResult:
     """Run one episode.
 
     `on_step(index, total, step)` is called before each plan step and `on_cycle(record)` after each
@@ -182,6 +191,7 @@ def run_episode(spec: EpisodeSpec, on_step=None, on_cycle=None, make_scene=None)
             else make_garment(task.garment, variant, spec.resolution)
         )
         state_name = spec.initial_state or task.initial_state
+        scene: ExecutionBackend
         if make_scene is None:
             from clasp_cli.sim import ClothScene
 

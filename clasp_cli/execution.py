@@ -1,7 +1,8 @@
 """Playing primitive phases on a scene: TOPP-RA timing, gripper ops, settling, frames, the export record.
 
-The scene is anything with ClothScene's executor interface (follow, grasp, release, settle, status,
-dt, gripper positions): the PyBullet backend today, a real robot's driver tomorrow.
+The scene is an ExecutionBackend (clasp_cli/sim/protocol.py: follow, grasp, release, settle, status, dt,
+gripper positions): ClothScene on either physics engine, clasp execute's RecordingRobot, the tests'
+kinematic towel; mypy checks that each of them is one (tests/backend_types.py).
 """
 
 from __future__ import annotations

@@ -77,7 +77,7 @@ class KinematicTowel:
         for name in self.held[arm]:
             self.keypoints[name] = p + self.offsets[name]
 
-    def grasp(self, arm, point, radius, stack_radius=0.0):
+    def grasp(self, arm, point, radius=0.02, stack_radius=0.0):
         self.log.append(("grasp", arm))
         if self.failing_grasps > 0:
             self.failing_grasps -= 1

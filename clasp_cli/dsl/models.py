@@ -83,15 +83,27 @@ class ReceptacleArg(_Arg):
     kind: Literal["receptacle"] = "receptacle"
     name: str = Field(min_length=1)
 
+    @property
+    def label(self) -> str:
+        return self.name
+
 
 class ArmArg(_Arg):
     kind: Literal["arm"] = "arm"
     name: Literal["left", "right"]
 
+    @property
+    def label(self) -> str:
+        return self.name
+
 
 class NumberArg(_Arg):
     kind: Literal["number"] = "number"
     value: float
+
+    @property
+    def label(self) -> str:
+        return f"{self.value:g}"
 
     @field_validator("value")
     @classmethod

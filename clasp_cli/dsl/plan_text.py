@@ -177,8 +177,10 @@ def _leading_instruction(text: str) -> str | None:
 
 def _syntax_diagnostic(source: Source, exc: UnexpectedInput):
     span = Span(exc.line, exc.column) if getattr(exc, "line", -1) and exc.line > 0 else None
+    hint: str | None
     if isinstance(exc, UnexpectedCharacters):
-        char = source.text[exc.pos_in_stream] if exc.pos_in_stream < len(source.text) else ""
+        pos = exc.pos_in_stream
+        char = source.text[pos] if pos is not None and pos < len(source.text) else ""
         message = f"unexpected character {char!r}"
         hint = 'descriptors are quoted ("top left"); steps look like grasp("top left")'
     elif isinstance(exc, UnexpectedEOF):

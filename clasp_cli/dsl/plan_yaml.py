@@ -23,6 +23,7 @@ from clasp_cli.dsl.diagnostics import Diagnostic, DslError
 from clasp_cli.dsl.models import (
     ARMS,
     AcrossArg,
+    Argument,
     ArmArg,
     BetweenArg,
     KeypointArg,
@@ -52,9 +53,9 @@ def _is_finite(value: Any) -> bool:
 
 def _arg_from_yaml(
     value: Any, arg_type: str | None, doc: YamlDocument, path: KeyPath, problems: list[Diagnostic]
-):
+) -> Argument | None:
     span = doc.span(path)
-    arg = None
+    arg: Argument
     if isinstance(value, dict):
         if set(value) == {"between"} and isinstance(value["between"], list) and len(value["between"]) == 3:
             start, end, fraction = value["between"]
@@ -230,6 +231,7 @@ def plan_from_yaml_doc(
                 hint="add `garment: towel` (or tshirt, trousers, skirt)",
             )
         )
+        garment_name = ""  # never read: the problem above refuses the plan
     instruction = data.get("instruction")
     if instruction is not None and not isinstance(instruction, str):
         problems.append(doc.diagnostic("schema", "instruction must be text", ("instruction",)))

@@ -80,7 +80,7 @@ class PrimitiveSpec(BaseModel):
     def param(self, name: str, family: str | None = None) -> float:
         """The parameter's value; in a task `family` that sets its own (`by_family`), that one."""
         spec = self.parameters[name]
-        return spec.by_family.get(family, spec.default) if family is not None else spec.default
+        return next((value for key, value in spec.by_family.items() if key == family), spec.default)
 
     def arity_text(self) -> str:
         a = self.arguments

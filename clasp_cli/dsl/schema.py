@@ -7,6 +7,7 @@ editor's completion too.
 from __future__ import annotations
 
 from collections.abc import Callable
+from types import GenericAlias
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, create_model
@@ -18,12 +19,13 @@ from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
 _ALL_DESCRIPTORS = tuple(dict.fromkeys(d for names in DESCRIPTORS.values() for d in names))
 Descriptor = Literal[_ALL_DESCRIPTORS]  # type: ignore[valid-type]
 Receptacle = Literal[RECEPTACLES]  # type: ignore[valid-type]
+Garment = Literal[CATEGORIES]  # type: ignore[valid-type]
 
 
 class BetweenYaml(BaseModel):
     # defer_build: its validator is never used, only its JSON schema, built when asked for (issue 19).
     model_config = ConfigDict(extra="forbid", title="Between", defer_build=True)
-    between: tuple[Descriptor, Descriptor, Annotated[float, Field(ge=0, le=1)]]  # type: ignore[valid-type]
+    between: tuple[Descriptor, Descriptor, Annotated[float, Field(ge=0, le=1)]]
 
 
 def _arg_type(spec: PrimitiveSpec) -> Any:
@@ -38,21 +40,16 @@ def _arg_type(spec: PrimitiveSpec) -> Any:
     return Annotated[float, Field(ge=low, le=high)]
 
 
+def _list_of(item: Any) -> Any:
+    """list[item] for an item type built at run time (to the type checker a value, not a type)."""
+    return GenericAlias(list, (item,))
+
+
 def _step_model(spec: PrimitiveSpec) -> type[BaseModel]:
     a = spec.arguments
-    field_type = Annotated[
-        list[_arg_type(spec)],
-        Field(
-            min_length=a.min,
-            max_length=a.max,  # type: ignore[misc]
-            description=spec.description,
-        ),
-    ]
-    return create_model(
-        f"{spec.name.capitalize()}Step",
-        __config__=ConfigDict(extra="forbid"),
-        **{spec.name: (field_type, ...)},
-    )
+    arguments = Field(min_length=a.min, max_length=a.max, description=spec.description)
+    fields: dict[str, Any] = {spec.name: (_list_of(_arg_type(spec)), arguments)}
+    return create_model(f"{spec.name.capitalize()}Step", __config__=ConfigDict(extra="forbid"), **fields)
 
 
 def step_union(library: PrimitiveLibrary) -> Any:
@@ -69,9 +66,9 @@ def plan_yaml_schema(library: PrimitiveLibrary | None = None) -> dict:
     model = create_model(
         "PlanYaml",
         __config__=ConfigDict(extra="forbid", title="CLASP plan"),
-        garment=(Literal[CATEGORIES], Field(description="Garment category.")),  # type: ignore[valid-type]
+        garment=(Garment, Field(description="Garment category.")),
         instruction=(str | None, Field(None, description="The instruction the plan carries out.")),
-        steps=(list[step_union(library)], Field(description="One-key mappings: primitive -> arguments.")),
+        steps=(_list_of(step_union(library)), Field(description="One-key mappings: primitive -> arguments.")),
     )
     return model.model_json_schema()
 
@@ -84,7 +81,7 @@ def task_schema(library: PrimitiveLibrary | None = None) -> dict:
     model = create_model(
         "TaskYaml",
         __base__=TaskSpec,
-        example_plan=(list[step], Field(min_length=1, description="Steps in the YAML plan form.")),
+        example_plan=(_list_of(step), Field(min_length=1, description="Steps in the YAML plan form.")),
     )
     schema = model.model_json_schema()
     schema["title"] = "CLASP task"

@@ -11,6 +11,7 @@ from typing import Any, TypeVar
 
 import yaml
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 
 from clasp_cli.dsl.diagnostics import Diagnostic, DslError, Source, Span
 
@@ -57,7 +58,7 @@ def _span_of(node: yaml.Node) -> Span:
     return Span(line, column, end_column if end_line == line else None)
 
 
-def _line_column(mark) -> tuple[int, int]:  # type: ignore[no-untyped-def]
+def _line_column(mark) -> tuple[int, int]:
     """1-based line and column of a mark, counting lines at "\n" only, as Source and the plan parser do
     (PyYAML also breaks lines at U+2028, U+2029 and NEL, and a caret then quoted the wrong line)."""
     text = mark.buffer
@@ -105,13 +106,13 @@ class _CountingLoader(yaml.SafeLoader):
         super().__init__(stream)
         self._nodes = 0
 
-    def compose_node(self, parent, index):  # type: ignore[no-untyped-def]
+    def compose_node(self, parent, index):
         self._nodes += 1
         if self._nodes > MAX_NODES:
             raise _TooLarge()
         return super().compose_node(parent, index)
 
-    def construct_object(self, node, deep=False):  # type: ignore[no-untyped-def]
+    def construct_object(self, node, deep=False):
         # A core tag with a value it cannot hold (`!!bool maybe`, `!!int x`) made SafeConstructor raise
         # KeyError or ValueError from inside, with no place; give it the node's.
         try:
@@ -237,7 +238,7 @@ def validation_diagnostics(
     return out
 
 
-def _schema_hint(err: dict) -> str | None:
+def _schema_hint(err: ErrorDetails) -> str | None:
     if err["type"] == "extra_forbidden":
         return "check the spelling; `clasp schema` prints every allowed key"
     if err["type"] == "missing":

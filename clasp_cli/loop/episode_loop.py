@@ -7,7 +7,7 @@ executor; simulator particles are never read here, so the same loop runs a real 
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,12 +21,18 @@ from clasp_cli.loop.decide import Decision, LoopState, decide, note_progress
 from clasp_cli.loop.flat_estimate import FlatEstimate
 from clasp_cli.loop.measures import CycleMeasure, measure_cycle
 from clasp_cli.loop.plan_frame import targets_now
-from clasp_cli.observation import Observation
+from clasp_cli.observation import Observation, Observer
+
+if TYPE_CHECKING:  # at run time, imported inside the methods that use them (as before)
+    from clasp_cli.execution import Executor
+    from clasp_cli.primitives import Grounding
+    from clasp_cli.sim.protocol import ExecutionBackend
 
 
 class ClosedLoop:
-    def __init__(self, spec, policy: LoopPolicy, scene, observer, executor, estimate: FlatEstimate, clock,
-                 planner=None, on_step=None, on_cycle=None):  # fmt: skip
+    def __init__(self, spec, policy: LoopPolicy, scene: ExecutionBackend, observer: Observer,
+                 executor: Executor, estimate: FlatEstimate, clock, planner=None, on_step=None,
+                 on_cycle=None):  # fmt: skip
         self.spec, self.policy, self.scene, self.observer = spec, policy, scene, observer
         self.executor, self.estimate, self.clock = executor, estimate, clock
         self.on_step, self.on_cycle = on_step, on_cycle
@@ -36,9 +42,11 @@ class ClosedLoop:
         self.state = LoopState()
         self.stop_reason = ""
         self.planner = planner  # asked for the rest of the task (until_done); None: follow the plan only
-        self._target_grounding = None  # a correction's target, grounded before the cycle that missed it
+        # a correction's target, grounded before the cycle that missed it
+        self._target_grounding: Grounding | None = None
         self._still_held: dict[str, str] = {}  # arm -> label, held on from a snagged cycle
-        self._still_over_bar = None  # ArmState.over_bar of a snagged cycle
+        # ArmState.over_bar of a snagged cycle
+        self._still_over_bar: tuple[np.ndarray, np.ndarray, float] | None = None
         self._drapes_seen = 0  # executor drape readings already in a cycle record
 
     # ----- the loop -------------------------------------------------------------------------------
@@ -114,7 +122,7 @@ class ClosedLoop:
     # ----- one cycle ------------------------------------------------------------------------------
     def _play(
         self, steps: list[Step], observation: Observation, planned_on: Observation
-    ) -> dict[str, np.ndarray]:
+    ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Play a cycle: contact points grounded on `observation`, targets on where the plan made on
         `planned_on` meant them now (clasp_cli/loop/plan_frame.py). Returns, for measuring, the keypoint
         targets its moveto steps aimed at and where each gripper opened (held label -> (target, opened

@@ -107,6 +107,7 @@ class GeometricPath:
     @property
     def s(self) -> np.ndarray:
         """Cumulative chord length at each knot (K,), starting at 0."""
+        assert self.knots is not None  # __post_init__ sets it
         seg = np.linalg.norm(np.diff(self.knots, axis=0), axis=1)
         return np.concatenate([[0.0], np.cumsum(seg)])
 

@@ -111,13 +111,13 @@ class Trajectory:
                     f"segment {i} does not continue segment {i - 1}: position jumps {jump:.3g}, "
                     f"velocity jumps {kick:.3g}"
                 )
-            if with_acc:
+            if with_acc and seg.accelerations is not None:  # with_acc: every segment has them
                 acc[-1][-1] = seg.accelerations[0]
             if len(seg.times) > 1:
                 times.append(seg.times[1:] + offset)
                 pos.append(seg.positions[1:])
                 vel.append(seg.velocities[1:])
-                if with_acc:
+                if with_acc and seg.accelerations is not None:
                     acc.append(np.array(seg.accelerations[1:]))
             offset += seg.duration
         return cls(
@@ -153,13 +153,13 @@ class Trajectory:
 
     def evaluate(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity and acceleration (each (M, d)) at times t (M,), clamped to [0, duration]."""
-        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.duration)
+        ts = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.duration)
         if len(self.times) == 1:
-            zeros = np.zeros((len(t), self.dof))
-            return np.repeat(self.positions, len(t), axis=0), zeros, zeros.copy()
-        i = np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.times) - 2)
+            zeros = np.zeros((len(ts), self.dof))
+            return np.repeat(self.positions, len(ts), axis=0), zeros, zeros.copy()
+        i = np.clip(np.searchsorted(self.times, ts, side="right") - 1, 0, len(self.times) - 2)
         h = (self.times[i + 1] - self.times[i])[:, None]
-        u = ((t - self.times[i])[:, None]) / h
+        u = ((ts - self.times[i])[:, None]) / h
         p0, p1 = self.positions[i], self.positions[i + 1]
         m0, m1 = self.velocities[i] * h, self.velocities[i + 1] * h
         dp = p1 - p0

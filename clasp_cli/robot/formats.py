@@ -381,7 +381,7 @@ def joint_document(plan, frame_id: str, robot: str) -> JointTrajectoryDocument:
     )  # fmt: skip
 
 
-SCHEMAS = {
+SCHEMAS: dict[str, type[BaseModel]] = {
     "multidof": MultiDOFTrajectory,
     "waypoints": WaypointPlan,
     "joint-trajectory": JointTrajectoryDocument,

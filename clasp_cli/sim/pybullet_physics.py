@@ -70,9 +70,11 @@ class PyBulletPhysics(ClothPhysics):
         self._p.stepSimulation(physicsClientId=self._client)
 
     def _read_nodes(self) -> np.ndarray:
+        assert self._client is not None  # None only once closed
         return world.read_nodes(self._p, self._client, self._cloth)
 
     def _write_nodes(self, positions: np.ndarray) -> None:
+        assert self._client is not None
         world.write_nodes(self._p, self._client, self._cloth, positions)
 
     def _close_engine(self) -> None:

@@ -88,7 +88,7 @@ def scene_parts(spec: SceneSpec | None) -> list[Part]:
         return parts
     if spec.hanger is not None:
         h = spec.hanger
-        parts.append(CylinderPart("hanger", tuple(h.position), h.radius, h.length, math.radians(h.yaw_deg)))
+        parts.append(CylinderPart("hanger", h.position, h.radius, h.length, math.radians(h.yaw_deg)))
     if spec.box is not None:
         b = spec.box
         yaw = math.radians(b.yaw_deg)
@@ -98,7 +98,7 @@ def scene_parts(spec: SceneSpec | None) -> list[Part]:
 
         def place(name: str, local: tuple[float, float, float], half: tuple[float, float, float]) -> BoxPart:
             centre = rot @ np.asarray(local) + np.array([b.position[0], b.position[1], 0.0])
-            return BoxPart(name, tuple(float(c) for c in centre), half, yaw)
+            return BoxPart(name, (float(centre[0]), float(centre[1]), float(centre[2])), half, yaw)
 
         parts.append(
             place("box floor", (0.0, 0.0, BOX_FLOOR_THICKNESS / 2), (ix, iy, BOX_FLOOR_THICKNESS / 2))

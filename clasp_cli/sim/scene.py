@@ -12,6 +12,7 @@ it ever stalls, so nothing here can hang.
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,6 +30,9 @@ from clasp_cli.sim.params import ClothParams, GuardLimits, MujocoParams, Workspa
 from clasp_cli.sim.physics import LocalEngine, PhysicsSetup, Snapshot
 from clasp_cli.sim.render import render_depth, visible_points
 from clasp_cli.sim.rigid import box_floor_z, scene_parts, table_part
+
+if TYPE_CHECKING:
+    from clasp_cli.sim.worker import RemoteEngine
 
 CALM_SPEED = 0.03  # m/s: settled when the mean node speed is below this (resting jitter: 0.004-0.016)
 CRUMPLE_GRASP_RADIUS = 0.03
@@ -87,7 +91,7 @@ class ClothScene:
             mujoco=mujoco_params or MujocoParams(),
         )
         self._towel_names: dict[str, str] | None = None  # the towel's current renaming (keypoints_3d)
-        self._engine = None
+        self._engine: LocalEngine | RemoteEngine | None = None
         if self.isolated:
             from clasp_cli.sim.worker import RemoteEngine
 
@@ -112,6 +116,8 @@ class ClothScene:
         """Run an engine method; a dead or stalled worker becomes a failed status, not an exception."""
         from clasp_cli.sim.worker import EngineDied
 
+        if self._engine is None:
+            raise RuntimeError(f"{method} on a closed scene")
         try:
             value, snap = self._engine.call(method, *args, steps=steps)
         except EngineDied as exc:
