@@ -21,9 +21,9 @@ import numpy as np
 from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, Step
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.planning.folding import ClothState, FoldLine, Vertex, contact_points
-from clasp_cli.planning.grounding import Grounded, ground, location
 from clasp_cli.planning.intent import FoldSpec, Motion, Target
 from clasp_cli.planning.layout import APPENDAGES, Layout, normalised_position
+from clasp_cli.planning.point_naming import Named, location, name_location
 
 
 class CompositionError(Exception):
@@ -159,23 +159,23 @@ class Composer:
             return normal if float(np.dot(normal, u)) >= 0 else -normal
         return u
 
-    def _groundable(self, vertex: Vertex) -> bool:
-        return ground(vertex.point, self.layout, allow_approximate=False) is not None
+    def _nameable(self, vertex: Vertex) -> bool:
+        return name_location(vertex.point, self.layout, allow_approximate=False) is not None
 
-    def _name(self, point: np.ndarray, along: np.ndarray, what: str) -> Grounded:
+    def _name(self, point: np.ndarray, along: np.ndarray, what: str) -> Named:
         beyond = not self.flat.covers(point, self.tolerance)
-        grounded = ground(point, self.layout, along, beyond=beyond)
-        if grounded is None:
+        found = name_location(point, self.layout, along, beyond=beyond)
+        if found is None:
             raise CompositionError(
                 f"no visible keypoint marks the {what}",
                 "visible keypoints: " + ", ".join(self.layout.usable),
             )
-        if grounded.approximate:
+        if found.approximate:
             self.notes.append(
-                f"the {what} is approximated by {grounded.label!r} "
-                f"({grounded.error * self.layout.metres_per_unit * 100:.1f} cm away)"
+                f"the {what} is approximated by {found.label!r} "
+                f"({found.error * self.layout.metres_per_unit * 100:.1f} cm away)"
             )
-        return grounded
+        return found
 
     def fold(self, op: FoldOp) -> list[Step]:
         d = self._direction(op.motion)
@@ -197,7 +197,7 @@ class Composer:
                 "ask for at most a half fold, or a smaller margin",
             )
         line = FoldLine(d, (low + land) / 2.0)
-        contacts = contact_points(self.state, line, op.single, self._groundable)
+        contacts = contact_points(self.state, line, op.single, self._nameable)
         if not contacts:
             raise CompositionError(
                 "no visible keypoint lies on the edge that this fold must move",
@@ -219,7 +219,7 @@ class Composer:
         out, moved_cm = [], []
         for own, other in (contacts, contacts[::-1]):
             landing = line.reflect(own.point)
-            if self.flat.covers(landing, self.tolerance) or ground(landing, self.layout, beyond=True):
+            if self.flat.covers(landing, self.tolerance) or name_location(landing, self.layout, beyond=True):
                 out.append(own)  # on the garment, or close enough to a keypoint to be named by it
                 continue
             step = 0.0
@@ -265,12 +265,12 @@ class Composer:
             Step(primitive="release", args=[]),
         ]
 
-    def _target(self, contact: Grounded, point: np.ndarray, line: FoldLine, mirror: bool) -> Grounded:
+    def _target(self, contact: Named, point: np.ndarray, line: FoldLine, mirror: bool) -> Named:
         """Where a contact point lands: a keypoint or between(...) when one marks it, otherwise (or first,
         with `mirror`), for a keypoint folded over a line through two keypoints, across(contact, a, b)."""
         landing = line.reflect(point)
         beyond = not self.flat.covers(landing, self.tolerance)
-        named = ground(landing, self.layout, line.direction, allow_approximate=False, beyond=beyond)
+        named = name_location(landing, self.layout, line.direction, allow_approximate=False, beyond=beyond)
         if named is not None and not mirror:
             return named
         on_line = [n for n in self.layout.usable if abs(line.signed(self.layout.points[n])) <= self.tolerance]
@@ -279,7 +279,7 @@ class Composer:
                 ((a, b) for i, a in enumerate(on_line) for b in on_line[i + 1 :]),
                 key=lambda ab: float(np.linalg.norm(self.layout.points[ab[0]] - self.layout.points[ab[1]])),
             )
-            return Grounded(AcrossArg(point=contact.arg.name, start=a, end=b), 0.0, False)
+            return Named(AcrossArg(point=contact.arg.name, start=a, end=b), 0.0, False)
         return named if named is not None else self._name(landing, line.direction, "fold target")
 
     def corner(self, source: str, target: str) -> list[Step]:
@@ -301,7 +301,7 @@ class Composer:
             inward = self.layout.x_axis() * (1.0 if side == "left" else -1.0)
             armpit = self.layout.points[f"{side} armpit"]
             line = FoldLine(inward, float(np.dot(armpit, inward)))
-            contacts = contact_points(self.state, line, True, self._groundable)
+            contacts = contact_points(self.state, line, True, self._nameable)
             if not contacts:
                 raise CompositionError(f"the {side} sleeve is not visible")
             steps += self._fold_steps(line, contacts)
@@ -316,12 +316,12 @@ class Composer:
             carried: list[str] = []
             for arg in points:
                 carried.append(self._carry(arg, example.garment, mapping, carried))
-            grounded: list[Grounded] = []
+            found: list[Named] = []
             for index, name in enumerate(carried):
                 # The step's other points are taken: a substitute must not collide with them.
-                taken = [g.label for g in grounded] + carried[index + 1 :]
-                grounded.append(self._on_cloth(name, taken))
-            named = iter(grounded)
+                taken = [g.label for g in found] + carried[index + 1 :]
+                found.append(self._on_cloth(name, taken))
+            named = iter(found)
             args = [
                 next(named).arg if isinstance(a, KeypointArg | BetweenArg) else a.model_copy()
                 for a in step.args
@@ -347,19 +347,19 @@ class Composer:
         mapping[label] = ranked[0]
         return ranked[0]
 
-    def _on_cloth(self, name: str, used: list[str]) -> Grounded:
+    def _on_cloth(self, name: str, used: list[str]) -> Named:
         """Name a contact point that is on the cloth now and visible, substituting a neighbour if needed."""
         point = self.layout.points[name]
         if not self.state.covers(point, self.tolerance):
             # Folded away: hold the cloth at its nearest corner instead.
-            verts = [v.point for v in self.state.vertices() if self._groundable(v)]
+            verts = [v.point for v in self.state.vertices() if self._nameable(v)]
             if verts:
                 point = min(verts, key=lambda p: float(np.linalg.norm(p - point)))
-        grounded = ground(point, self.layout, allow_approximate=False)
-        if grounded is not None and grounded.label not in used:
-            if grounded.label != name:
-                self.notes.append(f"{name!r} is folded away or hidden; using {grounded.label!r}")
-            return grounded
+        found = name_location(point, self.layout, allow_approximate=False)
+        if found is not None and found.label not in used:
+            if found.label != name:
+                self.notes.append(f"{name!r} is folded away or hidden; using {found.label!r}")
+            return found
         substitute = self._neighbour(name, used)
         if substitute is None:
             raise CompositionError(
@@ -368,7 +368,7 @@ class Composer:
             )
         self.notes.append(f"{name!r} is not visible; using its neighbour on the outline {substitute!r}")
         error = float(np.linalg.norm(self.layout.points[substitute] - point))
-        return Grounded(KeypointArg(name=substitute), error, True)
+        return Named(KeypointArg(name=substitute), error, True)
 
     def _neighbour(self, name: str, used: list[str]) -> str | None:
         """The nearest visible, unused keypoint next to `name` along the outline (either way round)."""

@@ -16,7 +16,7 @@ from clasp_cli.primitives.base import (
     PrimitiveError,
     Settle,
 )
-from clasp_cli.primitives.grounding import Grounding
+from clasp_cli.primitives.locate import Grounding
 from clasp_cli.primitives.registry import IMPLEMENTATIONS, expand_step
 
 __all__ = [

@@ -11,7 +11,7 @@ from clasp_cli.dsl.arms import ARMS  # noqa: E402 - one definition (dsl/arms.py)
 from clasp_cli.dsl.arms import HOME as _HOME  # noqa: E402
 from clasp_cli.dsl.primitive_spec import PrimitiveSpec
 from clasp_cli.primitives.errors import PrimitiveError  # noqa: F401 - re-exported: primitives.base's API
-from clasp_cli.primitives.grounding import Grounding
+from clasp_cli.primitives.locate import Grounding
 
 ARMS_ORDER = ARMS  # the order arms are driven and exported in
 # Where the arms wait, out of the camera's view (the robot stands at the image bottom, -y).

@@ -1,4 +1,4 @@
-"""The primitives' one error type, in a module of its own so that base.py and grounding.py both import it
+"""The primitives' one error type, in a module of its own so that base.py and locate.py both import it
 without importing each other."""
 
 from __future__ import annotations

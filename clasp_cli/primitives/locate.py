@@ -1,4 +1,5 @@
-"""Grounding: from the plan's symbolic arguments to 3-D points in the world frame."""
+"""Locating: from the plan's symbolic arguments (keypoint names, between, across, receptacles) to 3-D points
+in the world frame (the other way, a point to a plan argument, is planning/point_naming.py)."""
 
 from __future__ import annotations
 

@@ -5,6 +5,8 @@ only say them with the usable keypoints. In order of preference: a keypoint at t
 the segment between two keypoints (the longest such segment, which is the garment's edge or a line across
 it, as a person would measure "two thirds of the way from the left edge to the right edge"); the nearest
 keypoint if it is close, reported as an approximation.
+
+The other way, from a plan argument to a point in the world, is clasp_cli/primitives/locate.py.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ BEYOND = 0.25  # ... and this far for a location outside the garment (a wide hem
 
 
 @dataclass
-class Grounded:
+class Named:
     arg: KeypointArg | BetweenArg | AcrossArg
     error: float  # distance from the wanted location, in frame units
     approximate: bool
@@ -34,13 +36,13 @@ class Grounded:
         return self.arg.label
 
 
-def ground(
+def name_location(
     point: np.ndarray,
     layout: Layout,
     along: np.ndarray | None = None,
     allow_approximate: bool = True,
     beyond: bool = False,
-) -> Grounded | None:
+) -> Named | None:
     """The plan argument for a location, or None when the usable keypoints cannot express it.
 
     `along` orders a between(...)'s ends: the end with the smaller projection on it comes first, so that
@@ -56,17 +58,17 @@ def ground(
         if distance < best_distance:
             best_name, best_distance = name, distance
     if best_name is not None and best_distance <= EXACT * size:
-        return Grounded(KeypointArg(name=best_name), best_distance, False)
+        return Named(KeypointArg(name=best_name), best_distance, False)
     segment = _best_segment(point, layout, along)
     if segment is not None:
         return segment
     limit = (BEYOND if beyond else APPROXIMATE) * size
     if allow_approximate and best_name is not None and best_distance <= limit:
-        return Grounded(KeypointArg(name=best_name), best_distance, True)
+        return Named(KeypointArg(name=best_name), best_distance, True)
     return None
 
 
-def _best_segment(point: np.ndarray, layout: Layout, along: np.ndarray | None) -> Grounded | None:
+def _best_segment(point: np.ndarray, layout: Layout, along: np.ndarray | None) -> Named | None:
     size = layout.size()
     names = layout.usable
     best: tuple[float, str, str, float, float] | None = None  # (length, start, end, fraction, error)
@@ -88,15 +90,15 @@ def _best_segment(point: np.ndarray, layout: Layout, along: np.ndarray | None) -
         pa, pb = layout.points[start], layout.points[end]
         if float(np.dot(pb - pa, along)) < -1e-9:
             start, end, t = end, start, 1.0 - t
-    return Grounded(BetweenArg(start=start, end=end, fraction=round(t, 3)), error, False)
+    return Named(BetweenArg(start=start, end=end, fraction=round(t, 3)), error, False)
 
 
 def location(arg: KeypointArg | BetweenArg | AcrossArg, layout: Layout) -> np.ndarray:
-    """Where an argument points in a layout's frame (the inverse of ground)."""
+    """Where an argument points in a layout's frame (the inverse of name_location)."""
     if isinstance(arg, KeypointArg):
         return layout.points[arg.name]
     if isinstance(arg, AcrossArg):
-        from clasp_cli.primitives.grounding import reflect_across
+        from clasp_cli.primitives.locate import reflect_across
 
         p, a, b = (np.r_[layout.points[n], 0.0] for n in (arg.point, arg.start, arg.end))
         return reflect_across(p, a, b)[:2]
