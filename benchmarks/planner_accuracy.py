@@ -56,9 +56,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--verbose", "-v", action="store_true", help="show each mismatch")
     args = parser.parse_args(argv)
 
+    from planner_cases import load_cases, run_case, summarise
+
     from clasp_cli.dsl.plan_text import plan_to_text
     from clasp_cli.planning import make_planner
-    from clasp_cli.planning.accuracy import load_cases, run_case, summarise
 
     planner = make_planner("embedded", embed=args.embed)
     command = "python benchmarks/planner_accuracy.py" + (" --embed" if args.embed else "")

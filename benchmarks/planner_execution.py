@@ -28,10 +28,11 @@ def main() -> int:
     parser.add_argument("--json", default=None)
     args = parser.parse_args()
 
+    from planner_cases import load_cases
+
     from clasp_cli.dsl.task_library import default_tasks
     from clasp_cli.episode import EpisodeSpec, run_episode
     from clasp_cli.planning import resolve_task
-    from clasp_cli.planning.accuracy import load_cases
 
     library = default_tasks()
     cases = [c for f in sorted((ROOT / "tests" / "data").glob("planner_cases*.yaml")) for c in load_cases(f)]

@@ -5,12 +5,17 @@ from __future__ import annotations
 import atexit
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
+# The planner cases' scoring is benchmark code (benchmarks/planner_cases.py) that tests use too; appended,
+# so that an installed clasp_cli (CI installs the wheel) still comes before the checkout's.
+if str(REPO) not in sys.path:
+    sys.path.append(str(REPO))
 
 # clasp's user cache (clasp_cli/cache.py) for this run: a fresh folder, so that the tests build and then
 # read entries as a first and a later command would, and never write to the user's ~/.cache/clasp.

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from benchmarks.planner_cases import load_cases, run_case, same_steps, summarise
 from clasp_cli.dsl.task_library import default_tasks
-from clasp_cli.planning.accuracy import load_cases, run_case, same_steps, summarise
 from clasp_cli.planning.embedded import EmbeddedPlanner
 from clasp_cli.planning.intent import normalise
 

@@ -8,9 +8,9 @@ import pytest
 from llm_fakes import FakeLLM
 from typer.testing import CliRunner
 
+from benchmarks.planner_cases import nominal_keypoints
 from clasp_cli.cli import app
 from clasp_cli.dsl.files import validate_path
-from clasp_cli.planning.accuracy import nominal_keypoints
 
 runner = CliRunner()
 GOOD = 'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'

@@ -7,12 +7,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from benchmarks.planner_cases import nominal_keypoints, same_steps
 from clasp_cli.dsl.checker import CheckContext, check_plan
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.dsl.plan_text import parse_plan_text, plan_to_text
 from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.planning import PlanningError, make_planner
-from clasp_cli.planning.accuracy import nominal_keypoints, same_steps
 from clasp_cli.planning.embedded import EmbeddedPlanner
 
 LIBRARY = default_tasks()

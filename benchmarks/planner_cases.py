@@ -1,4 +1,5 @@
-"""Scoring a planner on hand-written instruction/plan pairs (tests/data/planner_cases.yaml).
+"""Scoring a planner on hand-written instruction/plan pairs (tests/data/planner_cases*.yaml), for
+benchmarks/planner_accuracy.py and planner_execution.py and for the tests (tests/test_planning_cases.py).
 
 A case passes validation when the planner returns a plan that checks; it matches when the plan has the
 expected steps, in order, modulo arm order (the points of a two-point grasp and its moveto may be listed
