@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.evaluation import evaluate, fold_lines
@@ -82,3 +83,22 @@ def test_every_criterion_a_task_file_may_declare_has_a_judge():
     tasks = default_tasks()
     assert settle_time(tasks["hang-towel"].task) == tasks["hang-towel"].task.success.settle_time
     assert settle_time(tasks["fold-towel"].task) == 0.5
+
+
+def test_a_judge_is_registered_once_under_its_models_criterion_name():
+    from typing import get_args
+
+    from clasp_cli.dsl.task_spec import FlattenCriterion, SuccessCriterion
+    from clasp_cli.evaluation import JUDGES, Judge, judge
+
+    models = get_args(get_args(SuccessCriterion)[0])
+    assert {name: type(j).model for name, j in JUDGES.items()} == {
+        m.model_fields["criterion"].default: m for m in models
+    }
+    with pytest.raises(ValueError, match="already has a judge"):
+
+        @judge
+        class Again(Judge[FlattenCriterion]):
+            model = FlattenCriterion
+
+    assert type(JUDGES["flatten"]).__name__ == "FlattenJudge"
