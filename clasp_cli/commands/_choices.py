@@ -2,15 +2,20 @@
 rejects anything else as a usage error (exit 2) listing the choices.
 
 They mirror constants defined elsewhere (planners, servers, backends, families, schema kinds...), kept
-here as literals so `clasp --help` imports nothing heavy; tests/test_cli_help.py checks that each equals
-its source. Open sets with aliases (garment names: "T-shirt", "tee") stay strings, with completion.
+here as literals so `clasp --help` imports nothing heavy (the planners' are their registry's names:
+planning/factory.py imports no planner); tests/test_cli_help.py checks that each equals its source. Open
+sets with aliases (garment names: "T-shirt", "tee") stay strings, with completion.
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
-PlannerName = Literal["embedded", "llm"]
+from clasp_cli.planning.factory import PLANNERS, planner_help
+
+# from the registry: a planner registered in planning/factory.py is a choice at once
+PlannerName = Literal[PLANNERS]  # type: ignore[valid-type]
+PLANNER_HELP = planner_help()
 KeypointSource = Literal["model", "oracle"]
 ConstrainName = Literal["none", "grammar", "json"]
 ServerName = Literal["auto", "llamacpp", "vllm", "ollama", "openai"]

@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from clasp_cli.commands._choices import (
+    PLANNER_HELP,
     BackendName,
     ConstrainName,
     ExecutorName,
@@ -57,7 +58,7 @@ def bench(
         "--keypoints",
         help="oracle (simulator ground truth) or model (the detector).",
     ),
-    planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
+    planner: PlannerName = typer.Option("embedded", "--planner", help=PLANNER_HELP),
     model: str | None = MODEL,
     llm_url: str | None = LLM_URL,
     constrain: ConstrainName = CONSTRAIN,
@@ -127,8 +128,12 @@ def bench(
 
           clasp bench --trials 120 --workers 2 --resume -o results/full
     """
-    if keypoints not in ("oracle", "model") or planner not in ("embedded", "llm"):
-        raise fail("--keypoints is oracle|model and --planner embedded|llm", code=EXIT_USAGE)
+    from clasp_cli.planning.factory import PLANNERS, unknown_planner
+
+    if keypoints not in ("oracle", "model"):
+        raise fail(f"--keypoints must be oracle or model, not {keypoints!r}", code=EXIT_USAGE)
+    if planner not in PLANNERS:
+        raise fail(unknown_planner(planner), code=EXIT_USAGE)
     backend = check_backend_option(backend)
     require_writable_dir(outdir)
     if executor not in ("local", "ray"):

@@ -9,6 +9,7 @@ from pathlib import Path
 import typer
 
 from clasp_cli.commands._choices import (
+    PLANNER_HELP,
     ConstrainName,
     PlannerName,
     ServerName,
@@ -104,7 +105,7 @@ def execute(
     checkpoint: Path | None = typer.Option(
         None, "--checkpoint", help="Detector checkpoint (default: shipped)."
     ),
-    planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
+    planner: PlannerName = typer.Option("embedded", "--planner", help=PLANNER_HELP),
     llm_url: str | None = LLM_URL,
     model: str | None = MODEL,
     constrain: ConstrainName = CONSTRAIN,

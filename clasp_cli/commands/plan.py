@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 
 from clasp_cli.commands._choices import (
+    PLANNER_HELP,
     ConstrainName,
     PlanForm,
     PlannerName,
@@ -63,9 +64,7 @@ def plan(
         help="Check against this task's scene (default: resolved from the instruction).",
         autocompletion=complete_task_id,
     ),
-    planner: PlannerName = typer.Option(
-        "embedded", "--planner", "-p", help="embedded (offline, default) or llm."
-    ),
+    planner: PlannerName = typer.Option("embedded", "--planner", "-p", help=PLANNER_HELP),
     output_format: PlanForm = typer.Option("text", "--format", "-f", help="text (.clasp form) or yaml."),
     as_json: bool = typer.Option(False, "--json", help="Print the plan and the planner's record as JSON."),
     output: Path | None = typer.Option(
@@ -128,10 +127,11 @@ def plan(
     from clasp_cli.dsl.plan_text import plan_to_text
     from clasp_cli.dsl.plan_yaml import plan_to_yaml
     from clasp_cli.garments.ontology import canonical_garment
-    from clasp_cli.planning import PLANNERS, PlanningError, make_planner
+    from clasp_cli.planning import PlanningError, make_planner
+    from clasp_cli.planning.factory import PLANNERS, unknown_planner
 
     if planner not in PLANNERS:
-        raise fail(f"--planner must be one of {', '.join(PLANNERS)}, not {planner!r}", code=EXIT_USAGE)
+        raise fail(unknown_planner(planner), code=EXIT_USAGE)
     if output_format not in ("text", "yaml"):
         raise fail(f"--format must be text or yaml, not {output_format!r}", code=EXIT_USAGE)
     llm_options = llm_planner_options(

@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 
 from clasp_cli.commands._choices import (
+    PLANNER_HELP,
     BackendName,
     ConstrainName,
     InitialState,
@@ -123,7 +124,7 @@ def run(
         "--keypoints",
         help="model (the keypoint detector, default) or oracle (simulator ground truth).",
     ),
-    planner: PlannerName = typer.Option("embedded", "--planner", help="embedded (offline) or llm."),
+    planner: PlannerName = typer.Option("embedded", "--planner", help=PLANNER_HELP),
     lenient: bool = typer.Option(
         False,
         "--lenient",
@@ -189,8 +190,10 @@ def run(
     """
     if keypoints not in ("oracle", "model"):
         raise fail(f"--keypoints must be oracle or model, not {keypoints!r}", code=EXIT_USAGE)
-    if planner not in ("embedded", "llm"):
-        raise fail(f"--planner must be embedded or llm, not {planner!r}", code=EXIT_USAGE)
+    from clasp_cli.planning.factory import PLANNERS, unknown_planner
+
+    if planner not in PLANNERS:
+        raise fail(unknown_planner(planner), code=EXIT_USAGE)
     backend = check_backend_option(backend)
     if not dry_run:
         require_writable_dir(outdir)

@@ -6,19 +6,24 @@
 
 `resolve_task(instruction, garment, library)` picks the task file an instruction asks for. Planners raise
 PlanningError (message, hint, diagnostics, record) instead of returning a plan that does not check.
+
+Names are loaded on first use (PEP 562): the command line reads the planner registry
+(clasp_cli/planning/factory.py) for its choices without importing a planner or the task library.
 """
 
-from clasp_cli.planning.base import Attempt, Planner, PlanningError, PlanRecord, PlanResult
-from clasp_cli.planning.factory import PLANNERS, make_planner
-from clasp_cli.planning.resolve import resolve_task
+from clasp_cli.lazy import lazy_getattr
 
-__all__ = [
-    "PLANNERS",
-    "Attempt",
-    "PlanRecord",
-    "PlanResult",
-    "Planner",
-    "PlanningError",
-    "make_planner",
-    "resolve_task",
-]
+_EXPORTS = {
+    "Attempt": "base",
+    "Planner": "base",
+    "PlanningError": "base",
+    "PlanRecord": "base",
+    "PlanResult": "base",
+    "PLANNERS": "factory",
+    "make_planner": "factory",
+    "resolve_task": "resolve",
+}
+
+__all__ = sorted(_EXPORTS)
+
+__getattr__ = lazy_getattr(__name__, _EXPORTS)

@@ -1,15 +1,30 @@
-"""make_planner: a planner by name, for `clasp plan`, `clasp run` and `clasp bench` (--planner NAME).
+"""make_planner: a planner by name, for `clasp plan`, `clasp run`, `clasp execute` and `clasp bench`
+(--planner NAME).
 
-The one place a planner is registered: PLANNER_FACTORIES maps its name to a function that builds it from
-keyword options. The command line's choices (commands/_choices.py) are checked against it by a test.
+The one place a planner is registered: PLANNER_FACTORIES maps its name to its entry (a one-line summary
+for --help and a function that builds it from keyword options, importing the planner only then). The
+command line's choices (commands/_choices.PlannerName), its help and its did-you-mean are built from it,
+and importing this module imports no planner (`clasp --help` stays fast).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from clasp_cli.planning.base import Planner
+if TYPE_CHECKING:
+    from clasp_cli.planning.base import Planner
+
+
+class PlannerEntry:
+    """A registered planner. (A plain class, not a dataclass: this module is read at every start.)"""
+
+    __slots__ = ("build", "name", "summary")
+
+    def __init__(self, name: str, summary: str, build: Callable[..., Planner]):
+        self.name = name
+        self.summary = summary  # a few words for --planner's help
+        self.build = build  # keyword options (None values already dropped) -> the planner
 
 
 def _embedded(**options: Any) -> Planner:
@@ -39,13 +54,36 @@ def _llm(**options: Any) -> Planner:
     return LLMPlanner(**options)
 
 
-PLANNER_FACTORIES: dict[str, Callable[..., Planner]] = {"embedded": _embedded, "llm": _llm}
+PLANNER_FACTORIES: dict[str, PlannerEntry] = {
+    e.name: e
+    for e in (
+        PlannerEntry("embedded", "offline rules over the task library", _embedded),
+        PlannerEntry("llm", "a language model behind an OpenAI-compatible server", _llm),
+    )
+}
 PLANNERS: tuple[str, ...] = tuple(PLANNER_FACTORIES)
+DEFAULT_PLANNER = PLANNERS[0]
 
 
-def make_planner(name: str = "embedded", **options: Any) -> Planner:
+def planner_help() -> str:
+    """--planner's help: each planner and what it is."""
+    default = {DEFAULT_PLANNER: " (the default)"}
+    parts = [f"{e.name}: {e.summary}{default.get(e.name, '')}" for e in PLANNER_FACTORIES.values()]
+    return "; ".join(parts) + "."
+
+
+def unknown_planner(name: str) -> str:
+    """The message for a planner name nobody registered: a did-you-mean, and the choices."""
+    import difflib
+
+    guess = difflib.get_close_matches(name, PLANNERS, n=1)
+    hint = f"; did you mean {guess[0]!r}?" if guess else ""
+    return f"unknown planner {name!r}{hint} (choose one of: {', '.join(PLANNERS)})"
+
+
+def make_planner(name: str = DEFAULT_PLANNER, **options: Any) -> Planner:
     """A planner by name; options go to its constructor (None values mean "use the default")."""
-    factory = PLANNER_FACTORIES.get(name)
-    if factory is None:
-        raise ValueError(f"unknown planner {name!r}; choose one of: {', '.join(PLANNERS)}")
-    return factory(**{k: v for k, v in options.items() if v is not None})
+    entry = PLANNER_FACTORIES.get(name)
+    if entry is None:
+        raise ValueError(unknown_planner(name))
+    return entry.build(**{k: v for k, v in options.items() if v is not None})
