@@ -14,10 +14,18 @@ from clasp_cli.episode import EpisodeSpec, run_episode
 COARSE = 0.04  # m between cloth nodes: a few hundred nodes, a few seconds an episode
 
 
-@pytest.mark.parametrize("task_id", ["fold-towel", "hang-towel", "place-towel", "flatten-towel"])
-def test_episode_per_family_reports_its_metric(task_id):
+@pytest.mark.parametrize(
+    ("task_id", "max_cycles"),
+    [pytest.param(t, None, id=t) for t in ("fold-towel", "hang-towel", "place-towel")]
+    # one cycle of the flattening loop (3 s) runs the same code as the family's whole budget (8 s)
+    + [pytest.param("flatten-towel", 1, id="flatten-towel-one-cycle"),
+       pytest.param("flatten-towel", None, marks=pytest.mark.slow, id="flatten-towel")],
+)  # fmt: skip
+def test_episode_per_family_reports_its_metric(task_id, max_cycles):
     loaded = default_tasks()[task_id]
-    spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], seed=1, resolution=COARSE)
+    spec = EpisodeSpec(
+        task=loaded, instruction=loaded.task.instructions[0], seed=1, resolution=COARSE, max_cycles=max_cycles
+    )
     result = run_episode(spec)
     assert result.stage == "done", result.reason
     assert result.metric, "the criterion's numbers are recorded"
@@ -37,7 +45,15 @@ def test_invalid_plan_is_never_executed():
     assert "hanger" in result.reason
 
 
-def test_clasp_run_writes_its_files_and_exit_codes(tmp_path):
+# The coarse mesh (3 s) in the default run; the garments' own resolution (5-10 s) is slow.
+@pytest.mark.parametrize(
+    "resolution",
+    [
+        pytest.param(["--resolution", "4"], id="coarse"),
+        pytest.param([], marks=pytest.mark.slow, id="default"),
+    ],
+)
+def test_clasp_run_writes_its_files_and_exit_codes(tmp_path, resolution):
     plan = tmp_path / "fold.clasp"
     plan.write_text(
         '# fold\ngarment towel\ngrasp("top left", "bottom left")\nmoveto("top right", '
@@ -58,6 +74,7 @@ def test_clasp_run_writes_its_files_and_exit_codes(tmp_path):
             str(tmp_path / "traj.json"),
             "--json",
             "--no-gif",
+            *resolution,
         ],
     )
     assert result.exit_code in (0, 3), result.output

@@ -1,5 +1,6 @@
-"""CLASP tasks as Gymnasium environments: registered per task, gymnasium's own checker passes for one env
-per family, a scripted plan earns the reward, a step the primitives cannot take is refused, not run."""
+"""CLASP tasks as Gymnasium environments: registered per task, gymnasium's own checker passes (for the fold
+env; for one env of every family with `pytest -m slow`), a scripted plan earns the reward, a step the
+primitives cannot take is refused, not run."""
 
 from __future__ import annotations
 
@@ -32,7 +33,14 @@ def test_every_task_is_an_environment():
     assert ENV_IDS == [f"clasp/{t}-v0" for t in default_tasks().ids()]
 
 
-@pytest.mark.parametrize("task", ["fold-towel", "flatten-towel", "hang-towel", "place-towel"])
+# The env is one class for every family; the fold env's check (3 s) is the default run's, the other
+# families' (4-5 s each: a hanger, a box, a crumpled reset) are slow.
+FAMILY_ENVS = ["fold-towel"] + [
+    pytest.param(t, marks=pytest.mark.slow) for t in ("flatten-towel", "hang-towel", "place-towel")
+]
+
+
+@pytest.mark.parametrize("task", FAMILY_ENVS)
 def test_gymnasiums_checker_passes_for_each_family(task):
     env = make(task, render_mode="rgb_array")
     try:

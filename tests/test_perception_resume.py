@@ -329,6 +329,17 @@ def test_ddp_on_cpu_two_ranks_end_equal_and_only_rank_0_writes(tmp_path):
     assert _log_steps(tmp_path / "keypoints") == [3]
 
 
+def test_the_other_ranks_poll_until_the_data_rank_0_makes_is_whole():
+    """The torchrun test's waiting, fast (that test is slow: three Python processes that import torch);
+    the two-rank training it leads to is test_ddp_on_cpu_two_ranks_end_equal_and_only_rank_0_writes."""
+    from clasp_cli.perception.train import distributed
+
+    answers, asked = iter([False, False, True]), []
+    distributed.wait_for_data(lambda: asked.append(1) or next(answers), poll_seconds=0.001)
+    assert len(asked) == 3
+
+
+@pytest.mark.slow
 def test_torchrun_trains_the_cli_on_two_cpu_processes(dataset, tmp_path):
     """The command line under torchrun, end to end: rank 0 makes the missing data from --data-spec while
     rank 1 waits for it, both train, rank 0 alone prints the summary and writes the run."""
