@@ -7,8 +7,8 @@ from typing import Literal
 
 import numpy as np
 
-from clasp_cli.dsl.arms import ARMS  # noqa: E402 - one definition (dsl/arms.py)
-from clasp_cli.dsl.arms import HOME as _HOME  # noqa: E402
+from clasp_cli.dsl.arms import ARMS  # one definition, with HOME (dsl/arms.py)
+from clasp_cli.dsl.arms import HOME as _HOME
 from clasp_cli.dsl.primitive_spec import PrimitiveSpec
 from clasp_cli.primitives.errors import PrimitiveError  # noqa: F401 - re-exported: primitives.base's API
 from clasp_cli.primitives.locate import Grounding
