@@ -90,7 +90,8 @@ def first_circle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_no_import_circle_anywhere():
     """Not at module level, and not through imports inside functions either (a deferred import that only
-    breaks a circle, as PrimitiveError's did between primitives/base.py and grounding.py, still is one).
+    breaks a circle, as PrimitiveError's did between primitives/base.py and primitives/grounding.py, now
+    locate.py, still is one).
     A package's __init__ importing its own modules counts too: a module importing a name from its own
     package's __init__ while that __init__ imports it works only by import order."""
     circle = first_circle(runtime_import_graph())

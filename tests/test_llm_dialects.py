@@ -1,6 +1,6 @@
 """Each LLM server gets its constraint in its own fields, and the record says what was applied.
 
-The fake servers (test_llm_server.FakeLLM with a dialect) answer the GETs that identify the real ones
+The fake servers (llm_fakes.FakeLLM with a dialect) answer the GETs that identify the real ones
 and refuse (400) a chat request that carries another server's constraint fields, so a constraint sent in
 the wrong form fails here instead of being ignored in silence as the real servers would.
 """
