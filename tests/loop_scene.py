@@ -16,7 +16,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from clasp_cli.garments import make_garment
-from clasp_cli.planning.layout import OUTLINE
+from clasp_cli.garments.derived import outline_order
 from clasp_cli.primitives import HOME
 from clasp_cli.sim.camera import Camera
 from clasp_cli.sim.drape import DrapeState
@@ -131,7 +131,7 @@ class KinematicTowel:
         import cv2
 
         depth = np.full(self.camera.shape, self.camera.camera_height, dtype=np.float32)
-        outline = np.array([self.keypoints[n] for n in OUTLINE["towel"]])
+        outline = np.array([self.keypoints[n] for n in outline_order("towel")])
         pixels = np.round(self.camera.project(outline)).astype(np.int32)
         cv2.fillPoly(depth, [pixels], float(self.camera.camera_height - REST))
         return depth

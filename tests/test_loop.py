@@ -154,20 +154,6 @@ def test_task_files_may_override_the_family_policy():
     assert policy_for("flatten", LoopPolicy(max_cycles=3)).mode == "until_done"  # unset fields keep defaults
 
 
-@pytest.mark.parametrize("garment", ["towel", "tshirt", "trousers", "skirt"])
-def test_area_factor_matches_the_train_meshes(garment):
-    from clasp_cli.garments import make_garment, variants
-    from clasp_cli.loop.flat_estimate import AREA_FACTOR, _polygon_area
-    from clasp_cli.planning.layout import OUTLINE
-
-    ratios = []
-    for variant in variants(garment, "train")[:8]:
-        mesh = make_garment(garment, variant)
-        kp = {k: mesh.vertices[i, :2] for k, i in mesh.keypoint_vertices.items()}
-        ratios.append(mesh.area / _polygon_area(np.array([kp[n] for n in OUTLINE[garment]])))
-    assert np.mean(ratios) == pytest.approx(AREA_FACTOR[garment], abs=0.03)
-
-
 def test_flat_estimate_reads_a_flat_towels_size_and_coverage_from_its_keypoints():
     from clasp_cli.loop.flat_estimate import FlatEstimate
     from clasp_cli.observation import OracleObserver
@@ -193,14 +179,6 @@ def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():
     assert {a, b} == {"bottom right", "top right"}
     (a, b), _ = choose_edge("towel", observation, avoid=(("top right", "bottom right"),))
     assert {a, b} != {"bottom right", "top right"}
-
-
-def test_the_mean_layouts_are_those_of_the_train_meshes():
-    from clasp_cli.garments.flat_layouts import MEAN_LAYOUT, make_mean_layouts
-
-    for category, layout in make_mean_layouts().items():
-        for name, point in layout.items():
-            assert np.allclose(point, MEAN_LAYOUT[category][name], atol=0.001), (category, name)
 
 
 def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():

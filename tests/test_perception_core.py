@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
 from tiny_models import tiny_config
 
+from clasp_cli.garments.ontology import DESCRIPTORS
+from clasp_cli.perception.channels import num_channels
 from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from clasp_cli.perception.heatmaps import (
     decode_heatmaps,
@@ -135,7 +139,7 @@ def test_mae_loss_counts_masked_patches_only() -> None:
 
 def test_keypoint_model_shapes() -> None:
     heat, vis = KeypointModel(TINY)(torch.rand(3, 1, 32, 32))
-    assert heat.shape == vis.shape == (3, 34, 16, 16)
+    assert heat.shape == vis.shape == (3, num_channels(), 16, 16)
 
 
 def test_checkpoint_round_trip_and_errors(tmp_path) -> None:
@@ -178,3 +182,42 @@ def test_checkpoint_with_wrong_shapes_is_refused(tmp_path) -> None:
     other = KeypointModel(ModelConfig(**(TINY.to_dict() | {"dim": 32})))
     with pytest.raises(CheckpointError, match="do not fit"):
         load_into(other, payload["state_dict"], path)
+
+
+def test_a_checkpoint_older_than_a_garment_card_serves_its_categories_and_grows_for_fine_tuning(tmp_path):
+    from dataclasses import replace
+
+    from clasp_cli.garments.ontology import CATEGORIES
+    from clasp_cli.perception.channels import channel_layout
+    from clasp_cli.perception.checkpoint import widen_keypoint_state
+
+    first_four = {c: list(DESCRIPTORS[c]) for c in CATEGORIES[:4]}
+    narrow_k = sum(len(v) for v in first_four.values())
+    narrow = KeypointModel(replace(TINY, num_keypoints=narrow_k))
+    path = tmp_path / "old.pt"
+    save_checkpoint(path, "keypoints", narrow.config, narrow.state_dict())
+    raw = torch.load(path, weights_only=True)
+    raw["descriptors"] = first_four  # as saved before the shorts and dress cards existed
+    torch.save(raw, path)
+    payload = load_checkpoint(path)
+    assert payload["categories"] == CATEGORIES[:4]
+
+    config, grown = widen_keypoint_state(payload["config"], payload["state_dict"], payload["categories"])
+    wide = KeypointModel(config)
+    wide.load_state_dict(grown)  # fits the full ontology's head
+    old_w, new_w = payload["state_dict"]["head.out.weight"], grown["head.out.weight"]
+    k = num_channels()
+    assert torch.equal(new_w[:narrow_k], old_w[:narrow_k])  # old heatmap channels keep their places
+    assert torch.equal(new_w[k : k + narrow_k], old_w[narrow_k:])  # and so do their visibility channels
+    layout = channel_layout()
+    shorts_waist = layout["shorts"].start + DESCRIPTORS["shorts"].index("left waist")
+    trousers_waist = layout["trousers"].start + DESCRIPTORS["trousers"].index("left waist")
+    assert torch.equal(new_w[shorts_waist], old_w[trousers_waist])  # a new channel starts from a neighbour's
+
+
+def test_a_detector_refuses_a_category_its_checkpoint_has_no_channels_for():
+    from clasp_cli.perception.detector import Detector
+
+    detector = Detector(model=None, meta={"categories": ["towel", "tshirt"]}, path=Path("old.pt"))
+    with pytest.raises(ValueError, match="no channels for 'skirt'.*trained for towel, tshirt"):
+        detector.detect_full(np.zeros((8, 8)), "skirt")

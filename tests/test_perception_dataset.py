@@ -128,15 +128,15 @@ def test_mirroring_swaps_left_and_right() -> None:
 
 
 def test_loader_lays_out_channels(dataset) -> None:
-    from clasp_cli.perception.channels import channel_layout
+    from clasp_cli.perception.channels import channel_layout, num_channels
     from clasp_cli.perception.dataset.loader import load_split
 
     store = load_split(dataset, "train")
-    assert store.inputs.shape == (4, 2, 64, 64) and store.uv.shape[2] == 34
+    assert store.inputs.shape == (4, 2, 64, 64) and store.uv.shape[2] == num_channels()
     layout = channel_layout()
     for i, category in enumerate(store.category):
         name = list(DESCRIPTORS)[int(category)]
-        outside = np.ones(34, bool)
+        outside = np.ones(num_channels(), bool)
         outside[layout[name]] = False
         assert not store.in_image[i][:, outside].any()
         assert store.in_image[i][:, layout[name]].any()

@@ -8,8 +8,10 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from clasp_cli.garments.ontology import CARDS
+
 FAMILY_NAMES = {"flatten": "Flattening", "hang": "Hanging", "place": "Placing", "fold": "Folding"}
-GARMENT_NAMES = {"tshirt": "T-shirt", "trousers": "Trousers", "skirt": "Skirt", "towel": "Towel"}
+GARMENT_NAMES = {name: card.display_name for name, card in CARDS.items()}
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:

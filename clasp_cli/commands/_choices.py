@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Literal
 
+from clasp_cli.garments.ontology import CATEGORIES
 from clasp_cli.planning.factory import PLANNERS, planner_help
 
 # from the registry: a planner registered in planning/factory.py is a choice at once
@@ -40,7 +41,7 @@ SplitName = Literal["train", "val", "test"]
 ListFormat = Literal["table", "plain", "json"]
 KeypointsFormat = Literal["table", "clasp", "coco"]
 
-GARMENTS = ("towel", "tshirt", "trousers", "skirt")
+GARMENTS = CATEGORIES  # one per garment card
 
 
 def complete_garment(incomplete: str) -> list[str]:

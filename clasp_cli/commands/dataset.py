@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._choices import BackendName, SplitName
+from clasp_cli.commands._choices import GARMENTS, BackendName, SplitName
 from clasp_cli.commands._common import (
     BACKEND_HELP,
     EXIT_USAGE,
@@ -35,9 +35,7 @@ def generate(
     per_shard: int = typer.Option(8, help="Sequences per shard file."),
     seed: int = typer.Option(0, help="Base seed: each sequence's seed derives from it and its index."),
     noise: float = typer.Option(1.0, help="Depth-sensor noise strength (0 = clean renders)."),
-    categories: str = typer.Option(
-        ",".join(("towel", "tshirt", "trousers", "skirt")), help="Comma-separated garment categories."
-    ),
+    categories: str = typer.Option(",".join(GARMENTS), help="Comma-separated garment categories."),
     upright_share: float = typer.Option(
         0.0, help="Share of sequences near the canonical pose (the rest take a uniform yaw)."
     ),

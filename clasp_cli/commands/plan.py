@@ -40,6 +40,7 @@ from clasp_cli.commands._llm_options import (
     TIMEOUT,
     llm_planner_options,
 )
+from clasp_cli.garments.ontology import category_list
 
 
 def plan(
@@ -48,7 +49,7 @@ def plan(
         None,
         "--garment",
         "-g",
-        help="towel, tshirt, trousers or skirt, when the instruction does not say.",
+        help=f"{category_list()}, when the instruction does not say.",
         autocompletion=complete_garment,
     ),
     keypoints: Path | None = typer.Option(
@@ -142,9 +143,7 @@ def plan(
     if garment is not None:
         canonical = canonical_garment(garment)
         if canonical is None:
-            raise fail(
-                f"unknown garment {garment!r}", "choose towel, tshirt, trousers or skirt", code=EXIT_USAGE
-            )
+            raise fail(f"unknown garment {garment!r}", f"choose {category_list()}", code=EXIT_USAGE)
     kps = load_keypoints_file(keypoints) if keypoints is not None else None
     library = task_library()
     scene = None

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._choices import BackendName, InitialState, complete_garment
+from clasp_cli.commands._choices import GARMENTS, BackendName, InitialState, complete_garment
 from clasp_cli.commands._common import (
     BACKEND_HELP,
     EXIT_USAGE,
@@ -37,7 +37,7 @@ def render(
         ...,
         "--garment",
         "-g",
-        help="Garment category: tshirt, trousers, skirt, towel.",
+        help=f"Garment category: {', '.join(GARMENTS)}.",
         autocompletion=complete_garment,
     ),
     variant: int = typer.Option(

@@ -16,6 +16,7 @@ from clasp_cli.commands._common import (
     printable,
     task_library,
 )
+from clasp_cli.garments.ontology import category_list
 
 tasks_app = typer.Typer(help="List, show and create task files (tasks/*.yaml).", no_args_is_help=True)
 
@@ -172,7 +173,7 @@ def new_task(
     task_id: str = typer.Argument(..., help="<family>-<garment>[-suffix], e.g. fold-towel-mine."),
     family: FamilyName = typer.Option(..., "--family", help="fold, flatten, hang or place."),
     garment: str = typer.Option(
-        ..., "--garment", help="towel, tshirt, trousers or skirt.", autocompletion=complete_garment
+        ..., "--garment", help=f"{category_list()}.", autocompletion=complete_garment
     ),
     directory: Path = typer.Option(Path("tasks"), "--dir", help="Folder to write <id>.yaml into."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
@@ -195,7 +196,7 @@ def new_task(
         raise fail(f"unknown family {family!r}", f"choose one of: {', '.join(FAMILIES)}", code=EXIT_USAGE)
     canonical = canonical_garment(garment)
     if canonical is None:
-        raise fail(f"unknown garment {garment!r}", "choose towel, tshirt, trousers or skirt", code=EXIT_USAGE)
+        raise fail(f"unknown garment {garment!r}", f"choose {category_list()}", code=EXIT_USAGE)
     if not TASK_ID.fullmatch(task_id) or task_id.split("-")[:2] != [family, canonical]:
         raise fail(
             f"task id {task_id!r} must be {family}-{canonical}[-suffix]",

@@ -15,7 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator,
 from clasp_cli.dsl.arms import ARMS  # noqa: F401 - the plan language's arm names (one definition)
 from clasp_cli.dsl.diagnostics import Span
 from clasp_cli.dsl.types import GarmentName
-from clasp_cli.garments.ontology import canonical_descriptor
+from clasp_cli.garments.ontology import canonical_descriptor, category_list
 
 
 class _Located(BaseModel):
@@ -143,9 +143,7 @@ class Plan(BaseModel):
 
     model_config = ConfigDict(extra="forbid", defer_build=True)
 
-    garment: GarmentName = Field(
-        description="Garment category: towel, tshirt, trousers or skirt (aliases accepted)."
-    )
+    garment: GarmentName = Field(description=f"Garment category: {category_list()} (aliases accepted).")
     instruction: str | None = Field(None, description="The instruction the plan carries out (one line).")
     steps: list[Step] = Field(default_factory=lambda: [])  # not `list`: see Step.args
 

@@ -35,6 +35,7 @@ from clasp_cli.dsl.models import (
 from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, default_primitives
 from clasp_cli.dsl.scene import RECEPTACLES
 from clasp_cli.dsl.yaml_source import KeyPath, YamlDocument, format_path, parse_yaml
+from clasp_cli.garments.ontology import CATEGORIES
 
 PLAN_KEYS = ("garment", "instruction", "steps")
 
@@ -228,7 +229,7 @@ def plan_from_yaml_doc(
                 "missing-garment",
                 "the plan has no garment",
                 ("garment",),
-                hint="add `garment: towel` (or tshirt, trousers, skirt)",
+                hint=f"add `garment: towel` (or {', '.join(CATEGORIES[1:])})",
             )
         )
         garment_name = ""  # never read: the problem above refuses the plan

@@ -14,10 +14,10 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from clasp_cli.dsl.loop_policy import LoopPolicy
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.dsl.types import GarmentName
-from clasp_cli.garments.ontology import DESCRIPTORS
+from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS, category_list
 
 FAMILIES: tuple[str, ...] = ("fold", "flatten", "hang", "place")
-TASK_ID = re.compile(r"^(fold|flatten|hang|place)-(towel|tshirt|trousers|skirt)(-[a-z0-9]+)*$")
+TASK_ID = re.compile(rf"^({'|'.join(FAMILIES)})-({'|'.join(CATEGORIES)})(-[a-z0-9]+)*$")
 
 
 class _Strict(BaseModel):
@@ -90,7 +90,7 @@ class TaskSpec(_Strict):
 
     id: str = Field(description="<family>-<garment>[-suffix], e.g. fold-towel-diagonal; the file's name.")
     family: Literal["fold", "flatten", "hang", "place"]
-    garment: GarmentName = Field(description="towel, tshirt, trousers or skirt")
+    garment: GarmentName = Field(description=category_list())
     split: Literal["seen", "unseen"] = Field(
         description="seen: its example plan may be shown to planners; unseen: never."
     )

@@ -13,8 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS, closest_garment
-from clasp_cli.garments.patterns import PATTERNS
+from clasp_cli.garments.ontology import CARDS, CATEGORIES, DESCRIPTORS, closest_garment
 from clasp_cli.garments.triangulate import triangulate_outline
 
 NUM_VARIANTS = 50
@@ -23,7 +22,6 @@ TEST_EVERY = 5  # variant % TEST_EVERY == TEST_EVERY - 1 -> test split
 # steps at 80-180 steps/s on the floor; 17 mm costs about twice as much for little visible difference.
 DEFAULT_SPACING = 0.025
 MIN_SPACING, MAX_SPACING = 0.008, 0.06
-_SEEDS = {"towel": 7101, "tshirt": 7102, "trousers": 7103, "skirt": 7104}  # fixed: never change them
 
 
 class GarmentError(ValueError):
@@ -121,10 +119,16 @@ def make_garment(category: str, variant: int, resolution: float = DEFAULT_SPACIN
     )
 
 
+def draw_outline(category: str, variant: int):
+    """The flat pattern outline of one instance: the card's pattern drawn with the instance's seed."""
+    card = CARDS[check_category(category)]
+    _check_variant(category, variant)
+    return card.pattern(np.random.default_rng([card.mesh_seed, int(variant)]))
+
+
 @lru_cache(maxsize=64)
 def _build(category: str, variant: int, spacing: float) -> GarmentMesh:
-    rng = np.random.default_rng([_SEEDS[category], variant])
-    outline = PATTERNS[category](rng)
+    outline = draw_outline(category, variant)
     interior = np.array([outline.keypoints[name] for name in outline.interior], dtype=float).reshape(-1, 2)
     xy, faces, corner_index, interior_index = triangulate_outline(outline.polygon, interior, spacing)
     corner_of = {tuple(np.round(p, 12)): int(i) for p, i in zip(outline.polygon, corner_index, strict=True)}

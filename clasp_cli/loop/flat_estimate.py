@@ -1,7 +1,7 @@
 """The garment's flat size, estimated from observations: what lay-out motions and coverage refer to.
 
 A real robot does not know the instance's flat size; it knows the category's typical layout (the mean
-layout of clasp_cli/garments/flat_layouts.py) and what its camera has seen. Each observation with
+layout of clasp_cli/garments/derived.py) and what its camera has seen. Each observation with
 enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
 garment's two axes says how large the garment is, when the garment lies flat: so only fits with a small
 residual whose outline the observed footprint fills count, and the estimate is their mean; before any
@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from clasp_cli.garments.derived import area_factor
 from clasp_cli.observation import Observation
 
 PRIOR_SCALE = 1.0  # of the nominal size, before any good fit: variants run 0.65-1.3 of it per axis
@@ -26,9 +27,6 @@ MIN_POINTS = 4
 # bounds of the fitted area (flat train meshes: 0.9-1.1 of it; a pile whose keypoints bunch into a
 # plausible small layout covers more than that layout could, a folded one less).
 FILL_RANGE = (0.8, 1.2)
-# Garment area / area of the polygon through its outline keypoints, mean over the 40 train meshes
-# (std 0.000 / 0.016 / 0.025 / 0.006): sleeves and curved hems stick out of the keypoint polygon.
-AREA_FACTOR = {"towel": 1.0, "tshirt": 1.093, "trousers": 1.024, "skirt": 1.008}
 
 
 def _polygon_area(xy: np.ndarray) -> float:
@@ -44,13 +42,12 @@ class FlatEstimate:
     _fitted: list = field(default_factory=list, repr=False)
 
     def __post_init__(self) -> None:
-        from clasp_cli.garments.flat_layouts import MEAN_LAYOUT
-        from clasp_cli.planning.layout import OUTLINE
+        from clasp_cli.garments.derived import mean_layout, outline_order
 
-        template = MEAN_LAYOUT[self.garment]
+        template = mean_layout(self.garment)
         self._names = list(template)
         self._nominal = np.array([template[n] for n in self._names])  # metres, x right, y down
-        self._outline = np.array([template[n] for n in OUTLINE[self.garment]])
+        self._outline = np.array([template[n] for n in outline_order(self.garment)])
 
     def update(self, observation: Observation) -> None:
         seen = [n for n in observation.visible() if n in observation.points and n in self._names]
@@ -68,7 +65,7 @@ class FlatEstimate:
         residual = float(np.sqrt(np.mean(np.sum((design @ coeffs - dst) ** 2, axis=1))))
         if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
             return
-        fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * AREA_FACTOR[self.garment]
+        fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * area_factor(self.garment)
         fill = observation.covered_area() / fitted_area if fitted_area > 0 else 0.0
         if not FILL_RANGE[0] <= fill <= FILL_RANGE[1]:
             return
@@ -88,7 +85,7 @@ class FlatEstimate:
 
         Not the largest area seen: with that as the reference, every cycle that spreads the garment
         further would read as fully flat, and the loop would stop at once."""
-        return _polygon_area(self._outline * self.scale) * AREA_FACTOR[self.garment]
+        return _polygon_area(self._outline * self.scale) * area_factor(self.garment)
 
     def coverage(self, observation: Observation) -> float:
         """Estimated coverage: the observed garment area over the reference area."""

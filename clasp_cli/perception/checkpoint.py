@@ -81,12 +81,16 @@ def load_checkpoint(path: str | Path, kind: str | None = None) -> dict[str, Any]
         raise CheckpointError(f"{path}: checkpoint version {payload.get('version')}, expected {VERSION}")
     if kind is not None and payload.get("kind") != kind:
         raise CheckpointError(f"{path}: a {payload.get('kind')!r} checkpoint, expected {kind!r}")
-    if payload.get("descriptors") != current_descriptors():
+    stored = payload.get("descriptors")
+    if not _is_prefix(stored):
         raise CheckpointError(
             f"{path}: trained for other keypoint descriptors than the garment ontology's "
-            f"(the heatmap channels would be misread; {_descriptor_diff(payload.get('descriptors'))}); "
+            f"(the heatmap channels would be misread; {_descriptor_diff(stored)}); "
             "retrain it with `clasp train keypoints`"
         )
+    # A checkpoint made before newer garment cards serves the categories it was trained for: their
+    # channels come first and keep their places (cards append, never reorder).
+    payload["categories"] = tuple(stored)
     try:
         payload["config"] = ModelConfig.from_dict(payload["config"])
         payload["config"].validate()
@@ -96,6 +100,57 @@ def load_checkpoint(path: str | Path, kind: str | None = None) -> dict[str, Any]
         name: t.float() if t.is_floating_point() else t for name, t in payload["state_dict"].items()
     }
     return payload
+
+
+def _is_prefix(stored: Any) -> bool:
+    """Whether `stored` lists the ontology's first categories with exactly their descriptors, in order."""
+    current = current_descriptors()
+    if not isinstance(stored, dict) or not stored or list(stored) != list(current)[: len(stored)]:
+        return False
+    return all(stored[category] == current[category] for category in stored)
+
+
+def widen_keypoint_state(
+    config: ModelConfig, state_dict: dict[str, torch.Tensor], categories: tuple[str, ...]
+) -> tuple[ModelConfig, dict[str, torch.Tensor]]:
+    """A keypoint model trained for the first `categories` grown to every category of the ontology.
+
+    The output layer holds a heatmap and a visibility channel per keypoint; the old ones keep their
+    places, and each new keypoint starts from the channel of the same descriptor on the nearest
+    garment that has one (the card's `neighbours`, then every trained category), or from zero, so
+    that fine-tuning starts from shapes the network already knows ("left waist" of the shorts from
+    the trousers'). Returns the new config and weights; the input is not modified.
+    """
+    from dataclasses import replace
+
+    from clasp_cli.garments.ontology import CARDS
+    from clasp_cli.perception.channels import channel_layout, num_channels
+
+    old_k, new_k = config.num_keypoints, num_channels()
+    if new_k == old_k:
+        return config, state_dict
+    layout = channel_layout()
+    weight, bias = state_dict["head.out.weight"], state_dict["head.out.bias"]
+    grown_w = weight.new_zeros((2 * new_k, *weight.shape[1:]))
+    grown_b = bias.new_zeros(2 * new_k)
+    source_rows = list(range(old_k))
+    target_rows = list(range(old_k))
+    for category, names in current_descriptors().items():
+        if category in categories:
+            continue
+        donors = [c for c in (*CARDS[category].neighbours, *categories) if c in categories]
+        for i, name in enumerate(names):
+            donor = next((c for c in donors if name in current_descriptors()[c]), None)
+            if donor is not None:
+                source_rows.append(layout[donor].start + current_descriptors()[donor].index(name))
+                target_rows.append(layout[category].start + i)
+    for src, dst in zip(source_rows, target_rows, strict=True):
+        for offset_old, offset_new in ((0, 0), (old_k, new_k)):  # heatmap rows, then visibility rows
+            grown_w[dst + offset_new] = weight[src + offset_old]
+            grown_b[dst + offset_new] = bias[src + offset_old]
+    grown = dict(state_dict)
+    grown["head.out.weight"], grown["head.out.bias"] = grown_w, grown_b
+    return replace(config, num_keypoints=new_k), grown
 
 
 def _descriptor_diff(stored: Any) -> str:

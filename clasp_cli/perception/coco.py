@@ -63,9 +63,9 @@ class CocoFile(_Loose):
 def skeleton(garment: str) -> list[tuple[str, str]]:
     """Neighbouring descriptors along the garment's outline, a closed loop: what a person reads as the
     garment's shape."""
-    from clasp_cli.planning.layout import OUTLINE
+    from clasp_cli.garments.derived import outline_order
 
-    ring = list(OUTLINE[garment])
+    ring = list(outline_order(garment))
     return [(a, b) for a, b in zip(ring, ring[1:] + ring[:1], strict=True)]
 
 

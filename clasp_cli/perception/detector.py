@@ -44,6 +44,9 @@ class Detector:
         # try the garment's four axis-aligned turns and keep the one that fits its canonical layout
         # (pose_search.py): names right under any in-plane pose, at one batch of four network passes
         self.pose_search = pose_search
+        # The categories its heatmap channels were trained for: a checkpoint older than a garment card
+        # lacks that card's channels (clasp_cli/perception/checkpoint.py).
+        self.categories: tuple[str, ...] = tuple(meta.get("categories") or CATEGORIES)
 
     @classmethod
     def load(
@@ -60,7 +63,8 @@ class Detector:
         model = KeypointModel(payload["config"])
         load_into(model, payload["state_dict"], path)
         model.eval()
-        return cls(model, payload["meta"], path, threads, pose_search)
+        meta = {**payload["meta"], "categories": list(payload["categories"])}
+        return cls(model, meta, path, threads, pose_search)
 
     @property
     def config(self):
@@ -84,6 +88,13 @@ class Detector:
             category = canonical_garment(garment)
             if category is None:
                 raise ValueError(f"unknown garment {garment!r}; expected one of {', '.join(CATEGORIES)}")
+            if category not in self.categories:
+                raise ValueError(
+                    f"the detector checkpoint {self.path.name} has no channels for {category!r}: it was "
+                    f"trained for {', '.join(self.categories)}; fine-tune it with `clasp train keypoints "
+                    f"--resume-from {self.path}` (new channels start from their neighbours'), or pass "
+                    "keypoints yourself"
+                )
         depth = np.asarray(depth)
         frames = depth[None] if depth.ndim == 2 else depth
         if frames.ndim != 3:
@@ -107,7 +118,7 @@ class Detector:
         search = self.pose_search and category not in IMAGE_NAMED
         if category is None or not search:
             uv, peak, prob = predict(self.model, clip)
-            scores = {c: float(np.clip(peak[0, layout[c]], 0, 1).mean()) for c in CATEGORIES}
+            scores = {c: float(np.clip(peak[0, layout[c]], 0, 1).mean()) for c in self.categories}
             if category is None:
                 category = max(scores, key=scores.get)
         sl = layout[category]

@@ -22,7 +22,7 @@ from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, Step
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.planning.folding import ClothState, FoldLine, Vertex, contact_points
 from clasp_cli.planning.intent import FoldSpec, Motion, Target
-from clasp_cli.planning.layout import APPENDAGES, Layout, normalised_position
+from clasp_cli.planning.layout import Layout, appendages, normalised_position
 from clasp_cli.planning.point_naming import Named, location, name_location
 
 
@@ -132,8 +132,8 @@ class Composer:
 
     def __init__(self, layout: Layout):
         self.layout = layout
-        appendages = set(APPENDAGES.get(layout.garment, ()))
-        outline = [Vertex(layout.points[n], n in appendages) for n in layout.outline()]
+        sticking_out = set(appendages(layout.garment))
+        outline = [Vertex(layout.points[n], n in sticking_out) for n in layout.outline()]
         self.flat = ClothState([outline])
         self.state = ClothState([list(outline)])
         self.notes: list[str] = []

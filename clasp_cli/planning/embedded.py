@@ -16,6 +16,7 @@ from clasp_cli.dsl.keypoints import KeypointSet
 from clasp_cli.dsl.models import Plan, Step
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.dsl.task_library import TaskLibrary, default_tasks
+from clasp_cli.garments.ontology import CATEGORIES
 from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult, ReplanRequest
 from clasp_cli.planning.compose import (
     SEQUENCE_START,
@@ -144,7 +145,7 @@ class EmbeddedPlanner:
         if intent.garment is None:
             raise PlanningError(
                 f"which garment? {instruction!r} names none{did_you_mean(intent.unread, 'garment')}",
-                "name it (towel, tshirt, trousers, skirt), or pass --garment / --keypoints",
+                f"name it ({', '.join(CATEGORIES)}), or pass --garment / --keypoints",
             )
         if intent.unread:
             words = ", ".join(repr(w) for w in intent.unread)

@@ -1,7 +1,7 @@
 """One flattening cycle from the current observation: grasp an edge's two ends, stretch(), lay().
 
 Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
-edge is chosen from what is visible now: among the garment's lay-out edges (layout.LAY_EDGES) whose two
+edge is chosen from what is visible now: among the garment's lay-out edges (the card's lay_edges) whose two
 ends are both visible, the best one for the garment (T-shirt shoulders, waists), or for a towel the one
 whose ends lie farthest apart (the least bunched, so the grasp holds a real edge), avoiding the edge
 of a previous cycle that made no progress; once a lay-out has gained, its edge again (laying out the
@@ -22,7 +22,7 @@ import numpy as np
 
 from clasp_cli.dsl.models import KeypointArg, Step
 from clasp_cli.observation import Observation
-from clasp_cli.planning.layout import LAY_EDGES, LAY_EDGES_RANKED, OUTLINE
+from clasp_cli.planning.layout import lay_edges, lay_edges_ranked, outline_order
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
 UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold
@@ -43,14 +43,14 @@ def choose_edge(
     """The pair to grasp and why it was chosen: `prefer` (the edge of the cycle that gained most so
     far) when both its ends are visible, else the visible edge whose ends lie farthest apart."""
     visible = set(observation.visible()) & set(observation.points)
-    edges = [e for e in LAY_EDGES[garment] if set(e) <= visible and _gap(observation, *e) >= MIN_GAP]
+    edges = [e for e in lay_edges(garment) if set(e) <= visible and _gap(observation, *e) >= MIN_GAP]
     fresh = [e for e in edges if e not in avoid and tuple(reversed(e)) not in avoid]
     pool = fresh or edges
     if prefer is not None:
         for edge in pool:
             if set(edge) == set(prefer):
                 return edge, "the edge whose lay-out gained most so far"
-    if pool and garment in LAY_EDGES_RANKED:
+    if pool and lay_edges_ranked(garment):
         return pool[0], "the best lay-out edge with both ends visible"
     if pool:
         edge = max(pool, key=lambda e: _gap(observation, *e))
@@ -73,7 +73,7 @@ def worst_misplaced(
     # Only outline keypoints (corners, sleeves, legs) are picked: moving an inner one (the centre) drags
     # the whole garment (measured: a skirt went from 0.95 to 0.44 coverage).
     garment = observation.keypoints.garment
-    errors = {n: e for n, e in errors.items() if n not in skip and n in OUTLINE[garment]}
+    errors = {n: e for n, e in errors.items() if n not in skip and n in outline_order(garment)}
     if not errors:
         return None
     name = max(errors, key=errors.get)

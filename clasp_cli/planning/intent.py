@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Literal
 
-from clasp_cli.garments.ontology import DESCRIPTOR_ALIASES, DESCRIPTORS, GARMENT_ALIASES
+from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTOR_ALIASES, DESCRIPTORS, GARMENT_ALIASES
 from clasp_cli.planning import lexicon as lx
 
 Motion = tuple[int, int]  # (x, y) in the garment frame: x toward its right, y toward its bottom
@@ -152,7 +152,7 @@ _GARMENT_WORDS = {k: v for k, v in GARMENT_ALIASES.items()}
 _GARMENT_RE = re.compile(rf"(?<![a-z0-9])(?:{_alternation(_GARMENT_WORDS)})(?![a-z0-9])")
 _UNSUPPORTED_GARMENT_RE = re.compile(rf"(?<![a-z0-9])(?:{_alternation(lx.UNSUPPORTED_GARMENTS)})(?![a-z0-9])")
 # Parts that only one garment has, for "fold the sleeves in" with no garment named.
-_PART_GARMENT = {"sleeve": "tshirt", "sleeves": "tshirt", "collar": "tshirt", "legs": "trousers"}
+_PART_GARMENT = lx.PART_GARMENT
 
 
 def strip_garment(text: str) -> str:
@@ -460,7 +460,7 @@ def parse_instruction(instruction: str, garment: str | None = None) -> Intent:
         problems.append(f"the instruction speaks of a {named[0]} but the garment given is a {garment}")
     other = _UNSUPPORTED_GARMENT_RE.search(text)
     if other and not named:
-        problems.append(f"{other.group(0)!r} is not a garment CLASP knows (towel, tshirt, trousers, skirt)")
+        problems.append(f"{other.group(0)!r} is not a garment CLASP knows ({', '.join(CATEGORIES)})")
     elif resolved is None:
         for word, implied in _PART_GARMENT.items():
             if _find(word, text):

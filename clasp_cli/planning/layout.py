@@ -16,95 +16,36 @@ from dataclasses import dataclass
 import numpy as np
 
 from clasp_cli.dsl.keypoints import KeypointSet
-from clasp_cli.garments.ontology import DESCRIPTORS
+from clasp_cli.garments import derived
+from clasp_cli.garments.ontology import DESCRIPTORS, card
 
-# Normalised positions in the garment's bounding box ([0, 1] x [0, 1], y down), scaled by NOMINAL_SIZE_M.
-_NORMALISED: dict[str, dict[str, tuple[float, float]]] = {
-    "towel": {
-        "top left": (0.0, 0.0), "top right": (1.0, 0.0), "bottom left": (0.0, 1.0),
-        "bottom right": (1.0, 1.0), "top middle": (0.5, 0.0), "bottom middle": (0.5, 1.0),
-        "left middle": (0.0, 0.5), "right middle": (1.0, 0.5), "center": (0.5, 0.5),
-    },
-    "tshirt": {
-        "collar": (0.5, 0.06), "left shoulder": (0.28, 0.0), "right shoulder": (0.72, 0.0),
-        "left sleeve": (0.0, 0.3), "right sleeve": (1.0, 0.3), "left armpit": (0.28, 0.32),
-        "right armpit": (0.72, 0.32), "left hem": (0.28, 1.0), "right hem": (0.72, 1.0),
-        "center": (0.5, 0.55),
-    },
-    "trousers": {
-        "left waist": (0.2, 0.0), "right waist": (0.8, 0.0), "crotch": (0.5, 0.35),
-        "left leg outer": (0.0, 1.0), "left leg inner": (0.4, 1.0), "right leg outer": (1.0, 1.0),
-        "right leg inner": (0.6, 1.0), "center": (0.5, 0.18),
-    },
-    "skirt": {
-        "left waist": (0.2, 0.0), "right waist": (0.8, 0.0), "waist middle": (0.5, 0.0),
-        "left hem": (0.0, 1.0), "right hem": (1.0, 1.0), "hem middle": (0.5, 1.0), "center": (0.5, 0.5),
-    },
-}  # fmt: skip
+# The outline is derived from the card's pattern (clasp_cli/garments/derived.py); the nominal layout is
+# the card's drawing, and the planning choices (lay-out edges, appendages, top and bottom) are card facts.
 
-# Typical flat sizes (width, height) in metres: only used to turn "leave 5 cm" into a fraction when no
-# keypoints give the real size.
-NOMINAL_SIZE_M: dict[str, tuple[float, float]] = {
-    "towel": (0.36, 0.36),
-    "tshirt": (0.7, 0.65),
-    "trousers": (0.55, 0.95),
-    "skirt": (0.6, 0.5),
-}
 
-# The outline, clockwise in the image: the polygon that folds act on.
-OUTLINE: dict[str, tuple[str, ...]] = {
-    "towel": (
-        "top left", "top middle", "top right", "right middle",
-        "bottom right", "bottom middle", "bottom left", "left middle",
-    ),
-    "tshirt": (
-        "left shoulder", "collar", "right shoulder", "right sleeve", "right armpit",
-        "right hem", "left hem", "left armpit", "left sleeve",
-    ),
-    "trousers": (
-        "left waist", "right waist", "right leg outer", "right leg inner", "crotch",
-        "left leg inner", "left leg outer",
-    ),
-    "skirt": ("left waist", "waist middle", "right waist", "right hem", "hem middle", "left hem"),
-}  # fmt: skip
+def outline_order(garment: str) -> tuple[str, ...]:
+    """The outline keypoints, clockwise in the image: the polygon that folds act on."""
+    return derived.outline_order(garment)
 
-# Edges a flattening cycle lays out: two keypoints the grippers hold apart (clasp_cli/planning/flattening.py),
-# best first where the order matters (one lay-out cycle, 5 crumpled test instances each, measured: T-shirt
-# shoulders 0.86 mean coverage against hem 0.80; skirt waist 0.82 against hem 0.80; trousers waist best).
-# A T-shirt's sleeves are not an edge (held by the sleeves it hangs in a heap between them). A towel's
-# sides are alike: the one whose ends lie farthest apart is taken.
-LAY_EDGES: dict[str, tuple[tuple[str, str], ...]] = {
-    "towel": (
-        ("top left", "top right"), ("bottom left", "bottom right"),
-        ("top left", "bottom left"), ("top right", "bottom right"),
-    ),
-    "tshirt": (("left shoulder", "right shoulder"), ("left hem", "right hem")),
-    "trousers": (("left waist", "right waist"), ("left leg outer", "right leg outer")),
-    "skirt": (("left waist", "right waist"), ("left hem", "right hem")),
-}  # fmt: skip
-LAY_EDGES_RANKED: frozenset[str] = frozenset({"tshirt", "trousers", "skirt"})
 
-# Parts that stick out of the body (sleeves): fractions such as "a third" are measured on the body.
-APPENDAGES: dict[str, tuple[str, ...]] = {"tshirt": ("left sleeve", "right sleeve")}
+def lay_edges(garment: str) -> tuple[tuple[str, str], ...]:
+    """Edges a flattening cycle lays out: two keypoints the grippers hold apart, best first where
+    `lay_edges_ranked` (clasp_cli/planning/flattening.py)."""
+    return card(garment).lay_edges
 
-# The garment's top (opening) and bottom keypoints, which orient its own frame.
-_TOP: dict[str, tuple[str, ...]] = {
-    "towel": ("top left", "top middle", "top right"),
-    "tshirt": ("left shoulder", "collar", "right shoulder"),
-    "trousers": ("left waist", "right waist"),
-    "skirt": ("left waist", "waist middle", "right waist"),
-}
-_BOTTOM: dict[str, tuple[str, ...]] = {
-    "towel": ("bottom left", "bottom middle", "bottom right"),
-    "tshirt": ("left hem", "right hem"),
-    "trousers": ("left leg outer", "left leg inner", "right leg inner", "right leg outer"),
-    "skirt": ("left hem", "hem middle", "right hem"),
-}
+
+def lay_edges_ranked(garment: str) -> bool:
+    return card(garment).lay_edges_ranked
+
+
+def appendages(garment: str) -> tuple[str, ...]:
+    """Parts that stick out of the body (sleeves): fractions such as "a third" are measured on the body."""
+    return card(garment).appendages
 
 
 def normalised_position(garment: str, name: str) -> np.ndarray:
     """The nominal position of a keypoint in the garment's unit bounding box."""
-    return np.array(_NORMALISED[garment][name], dtype=float)
+    return np.array(card(garment).drawing[name], dtype=float)
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:
@@ -124,8 +65,9 @@ class Layout:
 
     @classmethod
     def nominal(cls, garment: str) -> Layout:
-        width, height = NOMINAL_SIZE_M[garment]
-        points = {name: np.array([x * width, y * height]) for name, (x, y) in _NORMALISED[garment].items()}
+        width, height = card(garment).drawing_size_m
+        unit = card(garment).drawing
+        points = {name: np.array([x * width, y * height]) for name, (x, y) in unit.items()}
         return cls(garment, points, DESCRIPTORS[garment], 1.0, "nominal")
 
     @classmethod
@@ -159,7 +101,7 @@ class Layout:
         """The garment's top-to-bottom direction (perpendicular to x_axis, toward its bottom)."""
         x = self.x_axis()
         y = np.array([-x[1], x[0]])
-        down = self._mean(_BOTTOM[self.garment]) - self._mean(_TOP[self.garment])
+        down = self._mean(card(self.garment).bottom) - self._mean(card(self.garment).top)
         return y if float(np.dot(y, down)) >= 0 else -y
 
     def direction(self, motion: tuple[int, int]) -> np.ndarray:
@@ -167,7 +109,7 @@ class Layout:
         return _unit(motion[0] * self.x_axis() + motion[1] * self.y_axis())
 
     def outline(self) -> list[str]:
-        return list(OUTLINE[self.garment])
+        return list(derived.outline_order(self.garment))
 
     def size(self) -> float:
         """A length scale of the garment in frame units (mean side of its bounding box)."""

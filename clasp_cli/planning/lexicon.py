@@ -1,9 +1,12 @@
 """Words the instruction reader knows: verbs per task family, receptacles, sides, counts and units.
 
-Data only; intent.py reads it. Phrases are normalised text (lower case, single spaces, no punctuation).
+Data only; intent.py reads it. The garments' own words (part names, grasp parts) come from the garment
+cards. Phrases are normalised text (lower case, single spaces, no punctuation).
 """
 
 from __future__ import annotations
+
+from clasp_cli.garments.ontology import CARDS, GARMENT_ALIASES
 
 # Verb phrases that name a task family. Longer phrases are tried first, so "put away" beats "put".
 FAMILY_VERBS: dict[str, tuple[str, ...]] = {
@@ -33,8 +36,9 @@ UNSUPPORTED_VERBS: tuple[str, ...] = (
     "measure", "cook", "paint", "crumple", "scrunch", "ball up",
 )  # fmt: skip
 
-# Garments outside the ontology (so "fold the sweater" is refused, not planned as a towel).
-UNSUPPORTED_GARMENTS: tuple[str, ...] = (
+# Garments outside the ontology (so "fold the sweater" is refused, not planned as a towel); a word that a
+# garment card claims is not among them.
+_OTHER_GARMENTS: tuple[str, ...] = (
     "sweater", "jumper", "jacket", "coat", "hoodie", "dress", "sock", "socks", "scarf", "blanket",
     "sheet", "bedsheet", "glove", "gloves", "hat", "cap", "bra", "underwear", "blouse", "vest",
     "pillowcase", "tablecloth", "shoe", "shoes", "necktie", "shorts", "short pants", "trunks", "leggings",
@@ -42,6 +46,13 @@ UNSUPPORTED_GARMENTS: tuple[str, ...] = (
     "beanie", "mitten", "mittens", "stocking", "stockings", "tights", "handkerchief", "bandana",
     "pyjamas", "pajamas", "onesie", "overalls", "apron", "duvet", "quilt", "curtain", "mat", "rug",
 )  # fmt: skip
+UNSUPPORTED_GARMENTS: tuple[str, ...] = tuple(w for w in _OTHER_GARMENTS if w not in GARMENT_ALIASES)
+
+# Part words that name the garment when the instruction does not ("fold the sleeves" -> tshirt).
+PART_GARMENT: dict[str, str] = {}
+for _card in CARDS.values():
+    for _word in _card.implied_by:
+        PART_GARMENT.setdefault(_word, _card.name)
 
 # Everyday flattening said without a flattening verb: "get the wrinkles out", "remove the creases".
 FLATTEN_NOUNS: tuple[str, ...] = ("wrinkles", "wrinkle", "creases", "crinkles", "rumples", "kinks")
@@ -58,32 +69,8 @@ HANDLING_VERBS: tuple[str, ...] = (
 
 # Parts a garment may be held by ("hang the T-shirt by the shoulders"), per garment: the keypoints.
 GRASP_PARTS: dict[str, dict[str, tuple[str, ...]]] = {
-    "tshirt": {
-        "shoulders": ("left shoulder", "right shoulder"), "shoulder": ("left shoulder", "right shoulder"),
-        "hem": ("left hem", "right hem"), "bottom hem": ("left hem", "right hem"),
-        "bottom": ("left hem", "right hem"), "sleeves": ("left sleeve", "right sleeve"),
-        "arms": ("left sleeve", "right sleeve"), "collar": ("collar",), "neck": ("collar",),
-        "armpits": ("left armpit", "right armpit"),
-    },
-    "trousers": {
-        "waist": ("left waist", "right waist"), "waistband": ("left waist", "right waist"),
-        "top": ("left waist", "right waist"), "legs": ("left leg outer", "right leg outer"),
-        "cuffs": ("left leg outer", "right leg outer"), "ankles": ("left leg outer", "right leg outer"),
-        "hems": ("left leg outer", "right leg outer"), "bottom": ("left leg outer", "right leg outer"),
-    },
-    "skirt": {
-        "waist": ("left waist", "right waist"), "waistband": ("left waist", "right waist"),
-        "top": ("left waist", "right waist"), "hem": ("left hem", "right hem"),
-        "hemline": ("left hem", "right hem"), "bottom": ("left hem", "right hem"),
-    },
-    "towel": {
-        "top corners": ("top left", "top right"), "top edge": ("top left", "top right"),
-        "top": ("top left", "top right"), "bottom corners": ("bottom left", "bottom right"),
-        "bottom edge": ("bottom left", "bottom right"), "bottom": ("bottom left", "bottom right"),
-        "left corners": ("top left", "bottom left"), "left edge": ("top left", "bottom left"),
-        "right corners": ("top right", "bottom right"), "right edge": ("top right", "bottom right"),
-    },
-}  # fmt: skip
+    name: dict(card.grasp_parts) for name, card in CARDS.items()
+}
 
 # Garment parts by name, for "the towel has no hem": a part named for a garment that lacks it is refused.
 PART_WORDS: tuple[str, ...] = (
@@ -137,18 +124,7 @@ SIDE_VECTORS: dict[str, tuple[int, int]] = {
 }  # fmt: skip
 
 # Garment parts that stand for a side, per garment (the opening toward the image top).
-PART_SIDES: dict[str, dict[str, str]] = {
-    "tshirt": {
-        "hem": "bottom", "bottom hem": "bottom", "collar": "top", "neck": "top", "neckline": "top",
-        "shoulders": "top", "shoulder": "top",
-    },
-    "trousers": {
-        "waist": "top", "waistband": "top", "legs": "bottom", "leg openings": "bottom",
-        "cuffs": "bottom", "ankles": "bottom", "hems": "bottom", "hem": "bottom",
-    },
-    "skirt": {"waist": "top", "waistband": "top", "hem": "bottom", "hemline": "bottom"},
-    "towel": {},
-}  # fmt: skip
+PART_SIDES: dict[str, dict[str, str]] = {name: dict(card.part_sides) for name, card in CARDS.items()}
 
 # Nouns that may follow a side word: "the left edge", "the top half", "the left leg".
 PART_NOUNS: tuple[str, ...] = (

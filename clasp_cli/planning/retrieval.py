@@ -18,19 +18,13 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from clasp_cli.dsl.files import LoadedTask
-from clasp_cli.garments.ontology import GARMENT_ALIASES
+from clasp_cli.garments.ontology import CARDS, GARMENT_ALIASES
 from clasp_cli.planning import lexicon as lx
 from clasp_cli.planning.intent import normalise, strip_garment
 
-# Which garments' examples transfer best to a garment without its own example, most similar first.
-# A skirt and trousers share the layout (waist on top, hems or legs below); a towel is a plain quad, closest
-# to the skirt's trapezoid; worn garments share the opening-up convention that a towel lacks.
-GARMENT_NEIGHBOURS: dict[str, tuple[str, ...]] = {
-    "towel": ("skirt", "trousers", "tshirt"),
-    "skirt": ("trousers", "towel", "tshirt"),
-    "trousers": ("skirt", "towel", "tshirt"),
-    "tshirt": ("trousers", "skirt", "towel"),
-}
+# Which garments' examples transfer best to a garment without its own example, most similar first: a card
+# fact (its `neighbours`).
+GARMENT_NEIGHBOURS: dict[str, tuple[str, ...]] = {name: card.neighbours for name, card in CARDS.items()}
 
 
 @dataclass

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
+
+
+def _ontology_channels() -> int:
+    from clasp_cli.perception.channels import num_channels
+
+    return num_channels()
 
 
 @dataclass(frozen=True)
@@ -27,7 +33,8 @@ class ModelConfig:
     heatmap_size: int = 56
     head_channels: int = 32
     stem_channels: int = 16
-    num_keypoints: int = 34
+    # One heatmap per descriptor of every garment card (perception/channels.py).
+    num_keypoints: int = field(default_factory=_ontology_channels)
     # An auxiliary linear read-out of the garment's orientation from the mean token (training signal
     # for the naming of sides, see perception/orientation.py); off in the first checkpoints.
     orientation_head: bool = False

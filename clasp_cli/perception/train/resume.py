@@ -22,7 +22,8 @@ from typing import Any
 
 import torch
 
-from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint
+from clasp_cli.garments.ontology import CATEGORIES
+from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, widen_keypoint_state
 from clasp_cli.perception.model import ModelConfig
 
 SIDECAR_SUFFIX = ".meta.json"
@@ -91,10 +92,15 @@ def load_source(path: str | Path, stage: str) -> Source:
     path = Path(path)
     payload = load_checkpoint(path, kind=checkpoint_kind(stage))
     extra = payload.get("extra")
+    config, state_dict = payload["config"], payload["state_dict"]
+    if payload["kind"] == "keypoints" and len(payload["categories"]) < len(CATEGORIES):
+        # Made before newer garment cards: grow the head so fine-tuning learns their channels too.
+        config, state_dict = widen_keypoint_state(config, state_dict, payload["categories"])
+        extra = None  # optimizer state of the narrower head does not fit the wider one
     return Source(
         path=path,
-        config=payload["config"],
-        state_dict=payload["state_dict"],
+        config=config,
+        state_dict=state_dict,
         meta=dict(payload.get("meta") or {}),
         extra=extra if isinstance(extra, dict) else None,
         sha256=file_sha256(path),
