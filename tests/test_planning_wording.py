@@ -68,7 +68,7 @@ def test_no_garment_refusal_suggests_the_closest_garment_word():
 
 
 # --- garments the ontology lacks, parts a garment lacks ----------------------------------------------------
-@pytest.mark.parametrize("garment", ["shorts", "socks", "hat", "dress", "leggings"])
+@pytest.mark.parametrize("garment", ["sweater", "socks", "hat", "jacket", "leggings"])
 def test_an_unsupported_category_is_refused_with_the_supported_list(garment):
     said = refusal(f"fold the {garment}")
     assert garment in said and "towel, tshirt, trousers, skirt" in said

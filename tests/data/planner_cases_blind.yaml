@@ -14,7 +14,8 @@ cases:
   - {id: blind-06, category: direction, instruction: "fold the towel along its diagonal, from the bottom left corner", garment: towel,
      expected: "grasp(\"bottom left\")\nmoveto(across(\"bottom left\", \"top left\", \"bottom right\"))\nrelease()\n"}
   # (2026-12-16) blind-06 now expects the diagonal fold along the diagonal (issue 12: across(...));
-  # blind-12 expects a refusal: shorts are not trousers (issue 13; the garment-card issue 18 adds them).
+  # blind-12 expected a refusal while shorts were not a category (issue 13); since the shorts card (issue 18,
+  # 2026-12-17) it expects the place plan, and blind-23 (fold the dress) the dress card's half fold.
   - {id: blind-07, category: position, instruction: fold the right third of the towel over, garment: towel,
      expected: "grasp(\"top right\", \"bottom right\")\nmoveto(between(\"top left\", \"top right\", 0.333), between(\"bottom left\", \"bottom right\", 0.333))\nrelease()\n"}
   - {id: blind-08, category: position, instruction: "fold the towel from bottom to top, leaving a 4 cm strip at the top", garment: towel,
@@ -25,8 +26,8 @@ cases:
      expected: "grasp(\"left leg outer\", \"right leg outer\")\nmoveto(hanger)\nrelease()\n"}
   - {id: blind-11, category: hang, instruction: put the T-shirt on a coat hanger, garment: tshirt,
      expected: "grasp(\"left hem\", \"right hem\")\nmoveto(hanger)\nrelease()\n"}
-  - {id: blind-12, category: place, instruction: place the shorts in the box, expected: null,
-     refusal_mentions: shorts}
+  - {id: blind-12, category: place, instruction: place the shorts in the box, garment: shorts,
+     expected: "grasp(\"left waist\", \"right waist\")\nmoveto(box)\nrelease()\n"}
   - {id: blind-13, category: flatten, instruction: flatten the rag, garment: towel,
      expected: "grasp(\"top left\", \"bottom right\")\npull()\nrelease()\ngrasp(\"top right\", \"bottom left\")\npull()\nrelease()\n"}
   - {id: blind-14, category: flatten, instruction: smooth out the wrinkled pants, garment: trousers,
@@ -46,6 +47,7 @@ cases:
   - {id: blind-21, category: direction, instruction: fold the pants from the bottom up, garment: trousers,
      expected: "grasp(\"left leg outer\", \"right leg outer\")\nmoveto(\"left waist\", \"right waist\")\nrelease()\n"}
   - {id: blind-22, category: refuse, instruction: polish the towel, expected: null}
-  - {id: blind-23, category: refuse, instruction: fold the dress, expected: null}
+  - {id: blind-23, category: refuse, instruction: fold the dress, garment: dress,
+     expected: "grasp(\"left shoulder\", \"left hem\")\nmoveto(\"right shoulder\", \"right hem\")\nrelease()\n"}
   - {id: blind-24, category: refuse, instruction: "fold the towel from left to right, leaving 40 cm", expected: null}
   - {id: blind-25, category: refuse, instruction: hang the T-shirt and fold the towel, expected: null}

@@ -271,8 +271,10 @@ cases:
     instruction: roll the towel up
     expected: null
     refusal_mentions: roll
+  # b2d-47 expected a refusal until the dress card (issue 18, 2026-12-17); now the dress's half fold, its hem over
+  # the waist (the waist line halves the dress's length).
   - id: b2d-47
     category: refusal
     instruction: fold the dress in half
-    expected: null
-    refusal_mentions: dress
+    garment: dress
+    expected: "grasp(\"left hem\", \"right hem\")\nmoveto(across(\"left hem\", \"left waist\", \"right waist\"), across(\"right hem\", \"left waist\", \"right waist\"))\nrelease()\n"
