@@ -118,6 +118,8 @@ def evaluate_store(
         for row, (s, t) in enumerate(chunk):
             category = CATEGORIES[int(store.category[s])]
             sl = layout[category]
+            if sl.stop > model.config.num_keypoints:
+                continue  # a garment card newer than the checkpoint: it has no channels to score
             found = (
                 uv[row] if uv is not None else detector.clip_keypoints(data["input"][row].numpy(), category)
             )
