@@ -22,7 +22,7 @@ from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, Step
 from clasp_cli.dsl.plan_text import parse_plan_text
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.planning.base import Planner, PlanningError
-from clasp_cli.planning.layout import normalised_position
+from clasp_cli.planning.embedded.layout import normalised_position
 
 
 @dataclass

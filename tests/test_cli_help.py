@@ -124,7 +124,7 @@ def test_the_cli_choices_are_the_sets_the_code_defines():
     from clasp_cli.dsl.task_spec import FAMILIES
     from clasp_cli.garments.ontology import CATEGORIES
     from clasp_cli.planning.factory import PLANNERS
-    from clasp_cli.planning.servers import SERVERS
+    from clasp_cli.planning.llm.servers import SERVERS
     from clasp_cli.sim.backends import BACKENDS
 
     assert get_args(ch.PlannerName) == PLANNERS

@@ -17,8 +17,8 @@ from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.episode import EpisodeSpec, run_episode
 from clasp_cli.metrics.fold import FoldLine as TableFoldLine
 from clasp_cli.planning.derive import DerivationError, derive_task
-from clasp_cli.planning.layout import Layout
-from clasp_cli.planning.resolve import resolve_task
+from clasp_cli.planning.embedded.layout import Layout
+from clasp_cli.planning.reading.resolve import resolve_task
 
 COARSE = 0.04
 

@@ -118,15 +118,19 @@ def test_the_graph_test_sees_imports():
     assert "clasp_cli.dsl.models" in imports(MODULES["clasp_cli.dsl.checker"], True)
     source = (
         "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from clasp_cli.sim import scene\n"
-        "def f():\n    from clasp_cli.planning import intent\n"
+        "def f():\n    from clasp_cli.planning.reading import intent\n"
     )
     tree = ast.parse(source)
-    assert imported(tree, False) == {"clasp_cli.sim.scene", "clasp_cli.planning.intent"}
-    assert imported(tree, False, types=False) == {"clasp_cli.planning.intent"}  # type-only imports never run
+    assert imported(tree, False) == {"clasp_cli.sim.scene", "clasp_cli.planning.reading.intent"}
+    assert imported(tree, False, types=False) == {
+        "clasp_cli.planning.reading.intent"
+    }  # type-only imports never run
     assert imported(tree, True) == set()
     # a module named in `from package import module`, and an import inside a function body
     assert "clasp_cli.perception.train.distributed" in imports(MODULES["clasp_cli.commands.train"], False)
-    assert "clasp_cli.primitives.locate" in imports(MODULES["clasp_cli.planning.point_naming"], False)
+    assert "clasp_cli.primitives.locate" in imports(
+        MODULES["clasp_cli.planning.embedded.point_naming"], False
+    )
 
 
 SIMULATOR = ("clasp_cli.sim.scene", "clasp_cli.sim.worker", "clasp_cli.sim.physics",

@@ -14,8 +14,8 @@ import pytest
 from llm_fakes import GOOD, FakeLLM, Status, clear_llm_environment, planner
 
 from clasp_cli.planning import PlanningError
-from clasp_cli.planning.llm import retry_after_s
-from clasp_cli.planning.servers import ServerInfo, build_constraint, detect_server, root_of, version_tuple
+from clasp_cli.planning.llm.planner import retry_after_s
+from clasp_cli.planning.llm.servers import ServerInfo, build_constraint, detect_server, root_of, version_tuple
 
 GOOD_JSON = json.dumps(
     {"garment": "towel", "steps": [{"grasp": ["top left", "bottom left"]},

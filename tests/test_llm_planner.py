@@ -13,8 +13,8 @@ from clasp_cli.dsl.plan_text import plan_to_text
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.planning import PlanningError, make_planner
-from clasp_cli.planning.embedded import EmbeddedPlanner
-from clasp_cli.planning.prompt import REASONING_REQUEST
+from clasp_cli.planning.embedded.planner import EmbeddedPlanner
+from clasp_cli.planning.llm.prompt import REASONING_REQUEST
 
 SECRET = "sk-test-secret-0123456789"
 

@@ -169,7 +169,7 @@ def test_flat_estimate_reads_a_flat_towels_size_and_coverage_from_its_keypoints(
 
 def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():
     from clasp_cli.observation import OracleObserver
-    from clasp_cli.planning.flattening import choose_edge
+    from clasp_cli.planning.embedded.flattening import choose_edge
 
     scene = towel()
     scene.keypoints["bottom left"][:2] = [-0.05, -0.15]  # the bottom edge is bunched up

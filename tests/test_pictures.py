@@ -17,7 +17,7 @@ from clasp_cli.pictures import (
     label_text,
     layout_labels,
 )
-from clasp_cli.planning.layout import normalised_position
+from clasp_cli.planning.embedded.layout import normalised_position
 
 
 def nominal(garment: str, size: int = 224, hidden: tuple[str, ...] = (), score: float = 0.87) -> KeypointSet:

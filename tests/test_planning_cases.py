@@ -8,8 +8,8 @@ import pytest
 
 from benchmarks.planner_cases import load_cases, run_case, same_steps, summarise
 from clasp_cli.dsl.task_library import default_tasks
-from clasp_cli.planning.embedded import EmbeddedPlanner
-from clasp_cli.planning.intent import normalise
+from clasp_cli.planning.embedded.planner import EmbeddedPlanner
+from clasp_cli.planning.reading.intent import normalise
 
 DATA = Path(__file__).parent / "data"
 CASES = load_cases(DATA / "planner_cases.yaml")

@@ -13,7 +13,7 @@ from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.dsl.plan_text import parse_plan_text, plan_to_text
 from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.planning import PlanningError, make_planner
-from clasp_cli.planning.embedded import EmbeddedPlanner
+from clasp_cli.planning.embedded.planner import EmbeddedPlanner
 
 LIBRARY = default_tasks()
 PLANNER = EmbeddedPlanner()

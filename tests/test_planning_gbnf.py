@@ -18,7 +18,7 @@ from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.paths import grammar_path
-from clasp_cli.planning.gbnf import lark_to_gbnf, plan_gbnf
+from clasp_cli.planning.llm.gbnf import lark_to_gbnf, plan_gbnf
 
 _TOKEN = re.compile(r'\s*("(?:[^"\\]|\\.)*"|\[(?:[^\]\\]|\\.)*\]|[()|*+?]|[a-z0-9-]+)')
 

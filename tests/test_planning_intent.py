@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from clasp_cli.planning.intent import Target, normalise, parse_instruction
+from clasp_cli.planning.reading.intent import Target, normalise, parse_instruction
 
 
 def fold_of(text: str, garment: str | None = None):

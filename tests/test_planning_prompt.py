@@ -9,8 +9,8 @@ import pytest
 from clasp_cli.dsl.diagnostics import DslError
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.task_library import default_tasks
-from clasp_cli.planning.llm import plan_json_schema
-from clasp_cli.planning.prompt import (
+from clasp_cli.planning.llm.planner import plan_json_schema
+from clasp_cli.planning.llm.prompt import (
     PromptContext,
     PromptError,
     build_messages,
@@ -18,7 +18,7 @@ from clasp_cli.planning.prompt import (
     primitive_line,
     repair_message,
 )
-from clasp_cli.planning.reply import extract_plan_text, parse_reply
+from clasp_cli.planning.llm.reply import extract_plan_text, parse_reply
 
 LIB = default_primitives()
 TASKS = default_tasks()

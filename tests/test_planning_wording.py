@@ -7,7 +7,7 @@ import pytest
 
 from clasp_cli.dsl.plan_text import plan_to_text
 from clasp_cli.planning import PlanningError, make_planner
-from clasp_cli.planning.wording import closest_known, edit_distance, read_words
+from clasp_cli.planning.reading.wording import closest_known, edit_distance, read_words
 
 
 def plan(instruction: str, **options):

@@ -57,7 +57,7 @@ def test_reading_the_registry_imports_no_planner():
 # ----- primitives: the planner names them from the registry ----------------------------------------
 def test_the_planners_refusal_lists_the_primitive_registry():
     from clasp_cli.dsl.primitive_spec import default_primitives
-    from clasp_cli.planning.intent import parse_instruction
+    from clasp_cli.planning.reading.intent import parse_instruction
 
     (problem,) = parse_instruction("iron the towel").problems
     assert problem.endswith(f"(primitives: {', '.join(default_primitives().names())})")

@@ -81,7 +81,7 @@ def llm_planner_options(
 ) -> dict[str, Any]:
     """make_planner("llm", ...) options from the flags; a bad choice is a usage error (exit 2)."""
     from clasp_cli.commands._common import EXIT_USAGE, fail
-    from clasp_cli.planning.servers import SERVERS
+    from clasp_cli.planning.llm.servers import SERVERS
 
     if constrain not in CONSTRAINTS:
         raise fail(f"--constrain must be one of {', '.join(CONSTRAINTS)}, not {constrain!r}", code=EXIT_USAGE)

@@ -152,7 +152,7 @@ def plan(
             raise fail(f"unknown task {task!r}", "see `clasp tasks list`", code=EXIT_USAGE)
         scene = library[task].task.scene
     if embed and planner == "embedded":
-        from clasp_cli.planning.embedding import available
+        from clasp_cli.planning.embedded.embedding import available
 
         if not available():
             raise fail(

@@ -21,7 +21,7 @@ _EXPORTS = {
     "PlanResult": "base",
     "PLANNERS": "factory",
     "make_planner": "factory",
-    "resolve_task": "resolve",
+    "resolve_task": "reading.resolve",
 }
 
 __all__ = sorted(_EXPORTS)

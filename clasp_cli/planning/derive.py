@@ -68,7 +68,7 @@ def derive_task(
     from clasp_cli.dsl.primitive_spec import default_primitives
     from clasp_cli.dsl.yaml_source import parse_yaml
     from clasp_cli.planning.base import PlanningError
-    from clasp_cli.planning.embedded import EmbeddedPlanner
+    from clasp_cli.planning.embedded.planner import EmbeddedPlanner
 
     library = library or default_tasks()
     try:

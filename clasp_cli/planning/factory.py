@@ -30,12 +30,12 @@ class PlannerEntry:
 def _embedded(**options: Any) -> Planner:
     """embed (bool: sentence-embedding retrieval, needs the [embed] extra), embed_threshold,
     camera_width_m, lenient."""
-    from clasp_cli.planning.embedded import EmbeddedPlanner
+    from clasp_cli.planning.embedded.planner import EmbeddedPlanner
 
     similarity = None
     threshold = options.pop("embed_threshold", None)
     if options.pop("embed", False):
-        from clasp_cli.planning.embedding import EmbeddingSimilarity, available
+        from clasp_cli.planning.embedded.embedding import EmbeddingSimilarity, available
 
         if not available():
             raise ValueError("embed=True needs the optional extra: pip install 'clasp-cloth[embed]'")
@@ -47,7 +47,7 @@ def _llm(**options: Any) -> Planner:
     """url (or llm_url), model, constrain, server, strict, max_repairs, reasoning, timeout_s, retries,
     budget_s, backoff_s, temperature, examples, seed (see LLMPlanner; the key comes from the
     environment only)."""
-    from clasp_cli.planning.llm import LLMPlanner
+    from clasp_cli.planning.llm.planner import LLMPlanner
 
     if "llm_url" in options:  # the spelling of the command line's option
         options["url"] = options.pop("llm_url")

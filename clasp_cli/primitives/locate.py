@@ -1,5 +1,5 @@
 """Locating: from the plan's symbolic arguments (keypoint names, between, across, receptacles) to 3-D points
-in the world frame (the other way, a point to a plan argument, is planning/point_naming.py)."""
+in the world frame (the other way, a point to a plan argument, is planning/embedded/point_naming.py)."""
 
 from __future__ import annotations
 

@@ -120,8 +120,8 @@ def check_keypoints_json(text: str) -> tuple[str, str]:
 def check_llm_reply(text: str) -> tuple[str, str]:
     from clasp_cli.dsl.checker import CheckContext, check_plan
     from clasp_cli.dsl.primitive_spec import default_primitives
-    from clasp_cli.planning.llm import MAX_REPLY_CHARS
-    from clasp_cli.planning.reply import parse_reply
+    from clasp_cli.planning.llm.planner import MAX_REPLY_CHARS
+    from clasp_cli.planning.llm.reply import parse_reply
 
     if len(text) > MAX_REPLY_CHARS:
         return "located", ""  # refused unparsed by the planner (its own test covers it)

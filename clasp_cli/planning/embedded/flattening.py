@@ -22,7 +22,7 @@ import numpy as np
 
 from clasp_cli.dsl.models import KeypointArg, Step
 from clasp_cli.observation import Observation
-from clasp_cli.planning.layout import lay_edges, lay_edges_ranked, outline_order
+from clasp_cli.planning.embedded.layout import lay_edges, lay_edges_ranked, outline_order
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
 UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg
-from clasp_cli.planning.folding import segment_distance
-from clasp_cli.planning.layout import Layout
+from clasp_cli.planning.embedded.folding import segment_distance
+from clasp_cli.planning.embedded.layout import Layout
 
 EXACT = 0.04  # fraction of the garment size within which a keypoint *is* the location
 ON_SEGMENT = 0.02  # how far off a segment a location may lie and still be "between" its ends

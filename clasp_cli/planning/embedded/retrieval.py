@@ -19,8 +19,8 @@ from typing import Protocol
 
 from clasp_cli.dsl.files import LoadedTask
 from clasp_cli.garments.ontology import CARDS, GARMENT_ALIASES
-from clasp_cli.planning import lexicon as lx
-from clasp_cli.planning.intent import normalise, strip_garment
+from clasp_cli.planning.reading import lexicon as lx
+from clasp_cli.planning.reading.intent import normalise, strip_garment
 
 # Which garments' examples transfer best to a garment without its own example, most similar first: a card
 # fact (its `neighbours`).

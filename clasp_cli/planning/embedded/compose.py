@@ -20,10 +20,10 @@ import numpy as np
 
 from clasp_cli.dsl.models import AcrossArg, BetweenArg, KeypointArg, Plan, Step
 from clasp_cli.garments.ontology import DESCRIPTORS
-from clasp_cli.planning.folding import ClothState, FoldLine, Vertex, contact_points
-from clasp_cli.planning.intent import FoldSpec, Motion, Target
-from clasp_cli.planning.layout import Layout, appendages, normalised_position
-from clasp_cli.planning.point_naming import Named, location, name_location
+from clasp_cli.planning.embedded.folding import ClothState, FoldLine, Vertex, contact_points
+from clasp_cli.planning.embedded.layout import Layout, appendages, normalised_position
+from clasp_cli.planning.embedded.point_naming import Named, location, name_location
+from clasp_cli.planning.reading.intent import FoldSpec, Motion, Target
 
 
 class CompositionError(Exception):

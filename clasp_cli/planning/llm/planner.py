@@ -28,9 +28,8 @@ from clasp_cli.dsl.scene import RECEPTACLES, SceneSpec
 from clasp_cli.dsl.task_library import TaskLibrary, default_tasks
 from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS
 from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult, ReplanRequest
-from clasp_cli.planning.gbnf import plan_gbnf
-from clasp_cli.planning.intent import parse_instruction
-from clasp_cli.planning.prompt import (
+from clasp_cli.planning.llm.gbnf import plan_gbnf
+from clasp_cli.planning.llm.prompt import (
     REASONING_REQUEST,
     PromptContext,
     build_messages,
@@ -38,9 +37,8 @@ from clasp_cli.planning.prompt import (
     plan_after_reasoning,
     repair_message,
 )
-from clasp_cli.planning.reply import parse_reply
-from clasp_cli.planning.resolve import resolve_task
-from clasp_cli.planning.servers import (
+from clasp_cli.planning.llm.reply import parse_reply
+from clasp_cli.planning.llm.servers import (
     SERVERS,
     Constraint,
     ServerInfo,
@@ -49,6 +47,8 @@ from clasp_cli.planning.servers import (
     http_getter,
     vllm_version,
 )
+from clasp_cli.planning.reading.intent import parse_instruction
+from clasp_cli.planning.reading.resolve import resolve_task
 
 DEFAULT_URL = "http://localhost:11434/v1"  # Ollama's OpenAI-compatible endpoint
 KEY_VARIABLES = ("CLASP_LLM_API_KEY", "OPENAI_API_KEY")

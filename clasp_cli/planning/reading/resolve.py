@@ -13,7 +13,7 @@ from functools import lru_cache
 
 from clasp_cli.dsl.task_library import TaskLibrary
 from clasp_cli.dsl.task_spec import TaskSpec
-from clasp_cli.planning.intent import Intent, parse_instruction
+from clasp_cli.planning.reading.intent import Intent, parse_instruction
 
 
 def _requirement(intent: Intent) -> tuple:

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 from typing import Literal
 
 from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTOR_ALIASES, DESCRIPTORS, GARMENT_ALIASES
-from clasp_cli.planning import lexicon as lx
+from clasp_cli.planning.reading import lexicon as lx
 
 Motion = tuple[int, int]  # (x, y) in the garment frame: x toward its right, y toward its bottom
 
@@ -447,7 +447,7 @@ def parse_instruction(instruction: str, garment: str | None = None) -> Intent:
     Spelling slips are corrected first (wording.py: "towle" -> "towel", in `corrections`); the words no
     rule reads are listed in `unread` for the planner to refuse or warn about.
     """
-    from clasp_cli.planning.wording import read_words
+    from clasp_cli.planning.reading.wording import read_words
 
     reading = read_words(normalise(instruction))
     text = reading.text

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from clasp_cli.garments.ontology import DESCRIPTOR_ALIASES, DESCRIPTORS, GARMENT_ALIASES
-from clasp_cli.planning import lexicon as lx
+from clasp_cli.planning.reading import lexicon as lx
 
 _WORD = re.compile(r"[a-z]+")
 MIN_CORRECTABLE = 4  # shorter words are too close to too many others ("lay"/"lap", "top"/"tip"): only

@@ -18,14 +18,16 @@ from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.dsl.task_library import TaskLibrary, default_tasks
 from clasp_cli.garments.ontology import CATEGORIES
 from clasp_cli.planning.base import Attempt, PlanningError, PlanRecord, PlanResult, ReplanRequest
-from clasp_cli.planning.compose import (
+from clasp_cli.planning.embedded.compose import (
     SEQUENCE_START,
     Composer,
     CompositionError,
     example_motion,
     fold_ops,
 )
-from clasp_cli.planning.intent import (
+from clasp_cli.planning.embedded.layout import Layout
+from clasp_cli.planning.embedded.retrieval import LexicalSimilarity, Retrieved, TextSimilarity, rank
+from clasp_cli.planning.reading.intent import (
     Clause,
     FoldSpec,
     Intent,
@@ -34,9 +36,7 @@ from clasp_cli.planning.intent import (
     parse_instruction,
     strip_garment,
 )
-from clasp_cli.planning.layout import Layout
-from clasp_cli.planning.resolve import resolve_task
-from clasp_cli.planning.retrieval import LexicalSimilarity, Retrieved, TextSimilarity, rank
+from clasp_cli.planning.reading.resolve import resolve_task
 
 
 class EmbeddedPlanner:
@@ -83,11 +83,12 @@ class EmbeddedPlanner:
         """The rest of a task from the current observation (closed loop).
 
         Flattening: one more cycle, laying out the edge chosen from what is visible now
-        (planning/flattening.py), avoiding edges whose cycle made no progress. Other families: the rest
+        (planning/embedded/flattening.py), avoiding edges whose cycle made no progress. Other families: the
+        rest
         of the plan, unchanged; the episode grounds it on the new observation. (Fold geometry is derived
         on the flat garment, so re-deriving it from a half-folded garment's keypoints would be wrong.)
         """
-        from clasp_cli.planning.flattening import correction_cycle, flatten_cycle
+        from clasp_cli.planning.embedded.flattening import correction_cycle, flatten_cycle
 
         started = time.perf_counter()
         record = PlanRecord(planner=self.name, instruction=request.instruction, garment=request.garment)
@@ -296,7 +297,7 @@ def did_you_mean(words: list[str], kind: str = "any") -> str:
     import difflib
 
     from clasp_cli.garments.ontology import GARMENT_ALIASES
-    from clasp_cli.planning import lexicon as lx
+    from clasp_cli.planning.reading import lexicon as lx
 
     pools = {
         "garment": [g for g in GARMENT_ALIASES if " " not in g],
