@@ -14,7 +14,7 @@ import html
 from pathlib import Path
 from typing import Any
 
-from clasp_cli.bench.report import label, summary
+from clasp_cli.bench.report import GROUP_TITLES, label, summary
 
 THUMBS = "thumbs"  # DIR/thumbs/<task>-<trial>.png, written by the trials when the bench makes a report
 
@@ -117,21 +117,21 @@ def render_report(records: list[dict], requirements: dict[str, str], folder: Pat
         "<table id=table-ii><thead><tr><th>group</th><th>task</th><th>ours</th><th>95% CI</th>"
         "<th>trials</th><th>paper CLASP</th><th></th></tr></thead><tbody>",
     ]
-    titles = {"unseen_object": "unseen object", "unseen_requirement": "unseen requirement (folding)",
-              "seen_object": "seen object"}  # fmt: skip
     for group, cells in summ["table_ii"].items():
         for cell in cells:
             rate = cell["rate"]
             ours = "n/a" if rate is None else f"{100 * rate:.1f}%"
             low, high = cell["ci95"]
+            paper = "-" if cell["paper"] is None else f"{cell['paper']:.1f}%"
             bars = (
                 f'<span class=bar style="width:{int(100 * (rate or 0))}px"></span><br>'
-                f'<span class=paper style="width:{int(cell["paper"])}px"></span>'
+                f'<span class=paper style="width:{int(cell["paper"] or 0)}px"></span>'
             )
+            title = GROUP_TITLES.get(group, group)
             out.append(
-                f"<tr><td class=group>{e(titles.get(group, group))}</td><td>{e(label(cell['name']))}</td>"
+                f"<tr><td class=group>{e(title)}</td><td>{e(label(cell['name']))}</td>"
                 f"<td class=num>{ours}</td><td class=num>{100 * low:.0f}-{100 * high:.0f}%</td>"
-                f"<td class=num>{cell['trials']}</td><td class=num>{cell['paper']:.1f}%</td>"
+                f"<td class=num>{cell['trials']}</td><td class=num>{paper}</td>"
                 f"<td>{bars}</td></tr>"
             )
     out.append("</tbody></table>")

@@ -11,6 +11,12 @@ from pathlib import Path
 from clasp_cli.garments.ontology import CARDS
 
 FAMILY_NAMES = {"flatten": "Flattening", "hang": "Hanging", "place": "Placing", "fold": "Folding"}
+GROUP_TITLES = {
+    "unseen_object": "unseen object",
+    "unseen_requirement": "unseen requirement (folding)",
+    "seen_object": "seen object",
+    "beyond_paper": "beyond the paper",
+}
 GARMENT_NAMES = {name: card.display_name for name, card in CARDS.items()}
 
 
@@ -32,7 +38,7 @@ class Cell:
     name: str
     successes: int
     trials: int
-    paper: float | None  # the paper's CLASP success rate (%), measured on SoftGym
+    paper: float | None  # the paper's CLASP success rate (%), measured on SoftGym; None: not in its table
 
     @property
     def rate(self) -> float:
@@ -66,6 +72,8 @@ def table_ii(records: list[dict], requirements: dict[str, str]) -> dict[str, lis
     """The paper's groups: unseen object, unseen requirement (position/direction/times), seen object.
 
     `requirements` maps unseen-requirement task ids to their requirement; their trials pool per requirement.
+    Tasks the paper's table has no cell for (garments it did not try, the storage folds) follow, one cell
+    each, as "beyond the paper", when the records hold any.
     """
     paper = paper_numbers()
     counts = per_task(records)
@@ -79,6 +87,10 @@ def table_ii(records: list[dict], requirements: dict[str, str]) -> dict[str, lis
         n = sum(counts.get(t, (0, 0))[1] for t in tasks)
         pooled.append(Cell(req, s, n, value))
     groups["unseen_requirement"] = pooled
+    covered = set(paper["unseen_object"]) | set(paper["seen_object"]) | set(requirements)
+    beyond = [Cell(task, s, n, None) for task, (s, n) in sorted(counts.items()) if task not in covered]
+    if beyond:
+        groups["beyond_paper"] = beyond
     return groups
 
 
@@ -117,18 +129,15 @@ def summary(records: list[dict], requirements: dict[str, str]) -> dict:
 def markdown_table(summ: dict) -> str:
     """Table II as Markdown: ours (95% CI) beside the paper's CLASP number."""
     lines = ["| group | task | ours (%) | 95% CI | trials | paper CLASP (%) |", "|---|---|---|---|---|---|"]
-    titles = {
-        "unseen_object": "unseen object",
-        "unseen_requirement": "unseen requirement (folding)",
-        "seen_object": "seen object",
-    }
     for group, cells in summ["table_ii"].items():
         for cell in cells:
             rate = "n/a" if cell["rate"] is None else f"{100 * cell['rate']:.1f}"
             low, high = cell["ci95"]
+            paper = "-" if cell["paper"] is None else f"{cell['paper']:.1f}"
+            title = GROUP_TITLES[group]
             lines.append(
-                f"| {titles[group]} | {label(cell['name'])} | {rate} | {100 * low:.0f}-{100 * high:.0f} | "
-                f"{cell['trials']} | {cell['paper']:.1f} |"
+                f"| {title} | {label(cell['name'])} | {rate} | {100 * low:.0f}-{100 * high:.0f} | "
+                f"{cell['trials']} | {paper} |"
             )
     return "\n".join(lines)
 
@@ -142,8 +151,7 @@ def plot(summ: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    titles = {"unseen_object": "unseen object", "seen_object": "seen object",
-              "unseen_requirement": "unseen requirement"}  # fmt: skip
+    titles = {**GROUP_TITLES, "unseen_requirement": "unseen requirement"}
     groups = [(g, [c for c in cells]) for g, cells in summ["table_ii"].items() if cells]
     xs, cells, spans, position = [], [], [], 0.0
     for _, group in groups:  # a gap of one bar width between groups
@@ -160,7 +168,7 @@ def plot(summ: dict, path: Path) -> None:
     err = np.array(
         [[100 * ((c["rate"] or 0) - c["ci95"][0]), 100 * (c["ci95"][1] - (c["rate"] or 0))] for c in cells]
     ).T
-    paper = np.array([c["paper"] for c in cells])
+    paper = np.array([np.nan if c["paper"] is None else c["paper"] for c in cells])
     backend = (summ.get("config") or {}).get("backend", "pybullet")
     engine = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}.get(backend, backend)
     fig, ax = plt.subplots(figsize=(12, 5), dpi=110)
