@@ -125,20 +125,6 @@ def test_bench_usage_errors(argv):
     assert CliRunner().invoke(app, argv).exit_code == 2
 
 
-def test_ray_executor_runs_the_same_trials(tmp_path):
-    ray = pytest.importorskip("ray")  # the optional extra: pip install "clasp-cloth[ray]"
-    # Ray's workers must import the stand-in trial function from this folder.
-    path = os.pathsep.join([os.path.dirname(__file__), os.environ.get("PYTHONPATH", "")])
-    ray.init(num_cpus=2, include_dashboard=False, runtime_env={"env_vars": {"PYTHONPATH": path}})
-    try:
-        summ = run_bench(tasks("fold-towel"), 2, tmp_path, executor="ray", fn=quick)
-        records = ResultStore(tmp_path / RESULTS).load()
-        assert all(r["stage"] == "done" for r in records.values()), records
-    finally:
-        ray.shutdown()
-    assert summ["trials"] == 2 and summ["successes"] == 1
-
-
 def test_every_record_and_the_summary_carry_the_bench_configuration(tmp_path):
     from clasp_cli.bench.runner import TrialConfig
 

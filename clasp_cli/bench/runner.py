@@ -154,25 +154,18 @@ def _worker_init() -> None:
 def run_ray(
     trials: Iterable[Trial], config: TrialConfig, address: str | None = None, fn: TrialFn = run_trial
 ) -> Iterator[dict]:
-    """The same trials as Ray tasks (`pip install "clasp-cloth[ray]"`), for clusters."""
-    try:
-        import ray
-    except ImportError:
-        raise RuntimeError('the ray executor needs Ray: pip install "clasp-cloth[ray]"') from None
-    if not ray.is_initialized():
-        ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
-    remote = ray.remote(num_cpus=1)(fn)
-    refs = {remote.remote(trial, config): trial for trial in trials}
-    pending = list(refs)
-    while pending:
-        done, pending = ray.wait(pending, num_returns=1)
-        try:
-            yield ray.get(done[0])
-        except Exception as exc:  # a lost node or worker: record it, keep going
-            yield refs[done[0]].to_dict() | {
-                "success": False,
-                "stage": "crash",
-                "metric": {},
-                "timings": {},
-                "reason": f"crash: ray task failed: {type(exc).__name__}: {exc}",
-            }
+    """The same trials as Ray tasks (`pip install "clasp-cloth[ray]"`), for clusters: one CPU a trial,
+    records back to this process as they finish (clasp_cli/ray_executor.py)."""
+    from clasp_cli.ray_executor import run_tasks
+
+    def lost(trial: Trial, exc: Exception) -> dict:  # a lost node or worker: record it, keep going
+        return trial.to_dict() | {
+            "success": False,
+            "stage": "crash",
+            "metric": {},
+            "timings": {},
+            "reason": f"crash: ray task failed: {type(exc).__name__}: {exc}",
+        }
+
+    for _, record in run_tasks(fn, trials, config, address, on_failure=lost):
+        yield record

@@ -127,6 +127,8 @@ def bench(
           clasp bench --tasks 'fold-towel*' --trials 20 --workers 2 -o results/fold
 
           clasp bench --trials 120 --workers 2 --resume -o results/full
+
+          clasp bench --trials 120 --executor ray --ray-address auto --resume -o results/table2-120
     """
     from clasp_cli.planning.factory import PLANNERS, unknown_planner
 
@@ -138,6 +140,13 @@ def bench(
     require_writable_dir(outdir)
     if executor not in ("local", "ray"):
         raise fail(f"--executor must be local or ray, not {executor!r}", code=EXIT_USAGE)
+    if executor == "ray":
+        from clasp_cli.ray_executor import RayMissing, require_ray
+
+        try:
+            require_ray()  # before the folder is touched or a trial runs
+        except RayMissing as exc:
+            raise fail(str(exc), exc.hint) from None
     from clasp_cli.bench.bench import BenchFolderInUse, run_bench
     from clasp_cli.bench.report import markdown_table
     from clasp_cli.bench.runner import TrialConfig
@@ -163,7 +172,8 @@ def bench(
         max_cycles=max_cycles,
         audit_coverage=audit_coverage,
         backend=backend,
-        thumbnail_dir=str(outdir / "thumbs") if report else None,
+        # absolute: a Ray worker writes the pictures from its own working folder
+        thumbnail_dir=str(outdir.resolve() / "thumbs") if report else None,
         initial_state=initial_state,
     )
     from rich.progress import (
@@ -218,8 +228,8 @@ def bench(
             )
         except BenchFolderInUse as exc:
             raise fail(exc.args[0], exc.args[1], code=EXIT_USAGE) from None
-        except RuntimeError as exc:
-            raise fail(str(exc)) from None
+        except RuntimeError as exc:  # also Ray's: missing, or no cluster at --ray-address (with a hint)
+            raise fail(str(exc), getattr(exc, "hint", None)) from None
     if report:
         from clasp_cli.bench.html_report import write_report
 

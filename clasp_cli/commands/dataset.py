@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from clasp_cli.commands._choices import GARMENTS, BackendName, SplitName
+from clasp_cli.commands._choices import GARMENTS, BackendName, ExecutorName, SplitName
 from clasp_cli.commands._common import (
     BACKEND_HELP,
     EXIT_USAGE,
@@ -46,7 +46,16 @@ def generate(
     backend: BackendName = typer.Option(
         DEFAULT_BACKEND, "--backend", help="Physics rollouts' " + BACKEND_HELP[0].lower() + BACKEND_HELP[1:]
     ),
-    workers: int = typer.Option(1, help="Worker processes."),
+    workers: int = typer.Option(1, help="Worker processes (the local executor)."),
+    executor: ExecutorName = typer.Option(
+        "local",
+        "--executor",
+        help="local (--workers processes) or ray (a task per shard on a Ray cluster; needs clasp\\[ray]). "
+        "Both make the same shards.",
+    ),
+    ray_address: str | None = typer.Option(
+        None, "--ray-address", help="Ray cluster to join (auto: the one `ray start` made here)."
+    ),
     resume: bool = typer.Option(False, "--resume", help="Complete an interrupted dataset in OUT."),
     json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
 ) -> None:
@@ -57,6 +66,8 @@ def generate(
       clasp dataset generate data/kp --sequences 800 --workers 2
 
       clasp dataset generate data/kp --resume
+
+      clasp dataset generate data/kp --sequences 800 --executor ray --ray-address auto
     """
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -77,6 +88,13 @@ def generate(
             "--upright-share and --physics-share must be in [0, 1], --upright-yaw in [0, 180]",
             code=EXIT_USAGE,
         )
+    from clasp_cli.ray_executor import RayMissing, RayUnreachable, require_ray
+
+    if executor == "ray":
+        try:
+            require_ray()  # before any work: a clear refusal, not a traceback halfway
+        except RayMissing as exc:
+            raise fail(str(exc), exc.hint) from None
     config = GenerateConfig(
         sequences,
         val_sequences,
@@ -94,7 +112,7 @@ def generate(
     )
     total = sequences + val_sequences + test_sequences
     with Progress(
-        TextColumn("generating"),
+        TextColumn("generating" if executor == "local" else "generating (ray)"),
         BarColumn(),
         MofNCompleteColumn(),
         TimeRemainingColumn(),
@@ -105,17 +123,26 @@ def generate(
         task = bar.add_task("sequences", total=total)
         try:
             stats = run(
-                out, config, workers=workers, resume=resume, progress=lambda n, _: bar.advance(task, n)
+                out,
+                config,
+                workers=workers,
+                resume=resume,
+                progress=lambda n, _: bar.advance(task, n),
+                executor=executor,
+                ray_address=ray_address,
             )
         except DatasetError as exc:
             raise fail(str(exc)) from exc
+        except (RayMissing, RayUnreachable) as exc:
+            raise fail(str(exc), exc.hint) from None
     if json_out:
         print_json(stats)
     else:
         console.print(
             f"{out}: {stats['sequences']} sequences in {stats['shards']} shards; made "
             f"{stats['made']} in {stats['seconds']:.1f}s "
-            f"({stats['sequences_per_minute']:.0f} sequences/min, {workers} worker(s))"
+            f"({stats['sequences_per_minute']:.0f} sequences/min, "
+            f"{'ray' if executor == 'ray' else f'{workers} worker(s)'})"
         )
 
 

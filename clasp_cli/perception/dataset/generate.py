@@ -5,7 +5,7 @@ through the categories and through each split's instances, so every split covers
 evenly. Splits are by garment instance: test = the garments' test variants (unseen shapes); val = a
 fixed fifth of the training variants; train = the rest. Every shard's randomness comes from
 SeedSequence([seed, shard index]), so a shard is the same whether made first, last, in another worker,
-or after a resume.
+on a Ray node (``executor="ray"``) or after a resume; its file is too, byte for byte (shards.encode_shard).
 
 Cost per frame (one core): deformation well under 1 ms, numpy render a few ms, sensor noise ~1 ms.
 """
@@ -28,6 +28,7 @@ from clasp_cli.perception.dataset.sequences import sample_sequence
 from clasp_cli.perception.dataset.shards import (
     DatasetError,
     ShardSpec,
+    encode_shard,
     read_manifest,
     shard_is_complete,
     write_manifest,
@@ -36,6 +37,7 @@ from clasp_cli.perception.dataset.shards import (
 from clasp_cli.sim import DEFAULT_BACKEND
 
 SPLITS: tuple[str, ...] = ("train", "val", "test")
+EXECUTORS: tuple[str, ...] = ("local", "ray")
 REST_HEIGHT = 0.003  # a lying cloth's nodes rest this high (the simulator's collision margin)
 
 
@@ -180,12 +182,11 @@ def render_sequence(
     return depth, uv, visible, program
 
 
-def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str, Any]:
-    """Generate and write one shard (atomically); returns its statistics."""
+def shard_arrays(spec: ShardSpec, config: GenerateConfig) -> dict[str, np.ndarray]:
+    """One shard's arrays: a function of the spec (its seed, garment, variant) and the config alone."""
     from clasp_cli.garments.mesh import make_garment
     from clasp_cli.sim.camera import Camera
 
-    started = time.perf_counter()
     rng = np.random.default_rng(spec.seed)
     mesh = make_garment(spec.garment, spec.variant, resolution=config.resolution)
     camera = Camera.top_down(size=config.size)
@@ -214,7 +215,7 @@ def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str,
         )
         for is_physical in physical
     ]
-    arrays = {
+    return {
         "depth": np.stack([p[0] for p in parts]),
         "uv": np.stack([p[1] for p in parts]),
         "visible": np.stack([p[2] for p in parts]),
@@ -223,8 +224,21 @@ def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str,
         "garment": np.array(spec.garment),
         "variant": np.int64(spec.variant),
     }
-    write_shard(root, spec, arrays)
+
+
+def make_shard(root: Path, spec: ShardSpec, config: GenerateConfig) -> dict[str, Any]:
+    """Generate and write one shard (atomically); returns its statistics."""
+    started = time.perf_counter()
+    write_shard(root, spec, shard_arrays(spec, config))
     return {"index": spec.index, "seconds": time.perf_counter() - started}
+
+
+def shard_file(spec: ShardSpec, config: GenerateConfig) -> dict[str, Any]:
+    """One shard as its file's bytes, for an executor whose workers may not share this disk (Ray): the
+    process that asked writes them (the same bytes `make_shard` writes)."""
+    started = time.perf_counter()
+    data = encode_shard(shard_arrays(spec, config))
+    return {"index": spec.index, "seconds": time.perf_counter() - started, "data": data}
 
 
 def _work(job: tuple[str, ShardSpec, GenerateConfig]) -> dict[str, Any]:
@@ -238,8 +252,15 @@ def generate(
     workers: int = 1,
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    executor: str = "local",
+    ray_address: str | None = None,
 ) -> dict[str, Any]:
-    """Make (or, with ``resume``, complete) a dataset folder. Returns its statistics."""
+    """Make (or, with ``resume``, complete) a dataset folder. Returns its statistics.
+
+    ``executor``: "local" (``workers`` processes; 1: this one) or "ray" (a task per shard on the Ray
+    cluster at ``ray_address``, clasp_cli/ray_executor.py). Either makes the same shard files."""
+    if executor not in EXECUTORS:
+        raise ValueError(f"unknown executor {executor!r}: use {' or '.join(EXECUTORS)}")
     root = Path(root)
     specs = plan_shards(config)
     done: list[ShardSpec] = []
@@ -259,17 +280,23 @@ def generate(
     stats = {"shards": len(specs), "sequences": sum(s.sequences for s in specs)}
     write_manifest(root, config.to_dict(), done, stats | {"complete": not pending})
     made = 0
-    for result in _run(root, pending, config, workers):
+    if executor == "ray":
+        stream = _run_ray(root, pending, config, ray_address)
+    else:
+        stream = _run(root, pending, config, workers)
+    for result in stream:
         done.append(specs[result["index"]])
         made += specs[result["index"]].sequences
         complete = len(done) == len(specs)
         elapsed = time.perf_counter() - started
-        rate = {"sequences_per_minute": round(60.0 * made / max(elapsed, 1e-9), 1), "workers": workers}
+        rate = {"sequences_per_minute": round(60.0 * made / max(elapsed, 1e-9), 1)}
+        rate |= {"executor": "ray"} if executor == "ray" else {"workers": workers}
         write_manifest(root, config.to_dict(), done, stats | {"complete": complete} | rate)
         if progress is not None:
             progress(specs[result["index"]].sequences, made)
     elapsed = time.perf_counter() - started
     return stats | {
+        "executor": executor,
         "made": made,
         "seconds": elapsed,
         "sequences_per_minute": 60.0 * made / max(elapsed, 1e-9),
@@ -286,3 +313,14 @@ def _run(root: Path, pending: list[ShardSpec], config: GenerateConfig, workers: 
 
     with multiprocessing.get_context("spawn").Pool(workers) as pool:
         yield from pool.imap_unordered(_work, jobs)
+
+
+def _run_ray(
+    root: Path, pending: list[ShardSpec], config: GenerateConfig, address: str | None
+) -> Iterator[dict]:
+    """A Ray task per shard; this process writes each returned file (atomically) as it comes back."""
+    from clasp_cli.ray_executor import run_tasks
+
+    for spec, result in run_tasks(shard_file, pending, config, address):
+        write_shard(root, spec, result.pop("data"))
+        yield result

@@ -46,10 +46,19 @@ class ShardSpec:
         return f"shard-{self.index:05d}.npz"
 
 
-def write_shard(root: Path, spec: ShardSpec, arrays: dict[str, np.ndarray]) -> None:
+def encode_shard(arrays: dict[str, np.ndarray]) -> bytes:
+    """A shard's npz file as bytes. They depend on the arrays alone (zipfile dates each member
+    1980-01-01), so the same seed makes the same file in whichever process or on whichever node (with
+    the same numpy and zlib) it was made."""
     buffer = io.BytesIO()
     np.savez_compressed(buffer, **arrays)
-    write_bytes_atomic(root / spec.file, buffer.getvalue())
+    return buffer.getvalue()
+
+
+def write_shard(root: Path, spec: ShardSpec, arrays: dict[str, np.ndarray] | bytes) -> None:
+    """Write a shard atomically, from its arrays or from `encode_shard`'s bytes of them."""
+    data = arrays if isinstance(arrays, bytes) else encode_shard(arrays)
+    write_bytes_atomic(root / spec.file, data)
 
 
 def read_shard(path: Path) -> dict[str, np.ndarray]:
