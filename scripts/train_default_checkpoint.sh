@@ -7,12 +7,16 @@
 #   4. keypoint fine-tuning from that encoder with the orientation auxiliary loss, 4000 steps of 16
 #      (one thread; the from-scratch run of step 5 ran beside it on the other core);
 #   5. the same fine-tuning from scratch (no stage 1), for the comparison;
-#   6. test-split evaluation on the uniform-yaw Table I data (data/kp-v2) and on the fine-tuning data's.
+#   6. test-split evaluation on the uniform-yaw Table I data (data/kp-v2) and on the fine-tuning data's;
+#   7. (2026-12-17, the shorts and dress cards of issue 18) data with all six garments (2400 training
+#      sequences, seed 3, half near-upright) and 2000 more fine-tuning steps from step 6's checkpoint
+#      (`--resume-from` grows its head: the new channels start from their neighbours'), one thread,
+#      39 minutes beside a bench run; then the same evaluations.
 # Same seeds and thread counts give the same weights. Re-running skips finished steps and resumes an
 # interrupted training run (state.pt + --resume).
 #
 #   . .venv/bin/activate && bash scripts/train_default_checkpoint.sh
-#   cp runs/default/ft/keypoints.pt clasp_cli/perception/checkpoints/keypoints-default.pt
+#   cp runs/default/ft6/keypoints.pt clasp_cli/perception/checkpoints/keypoints-default.pt
 set -euo pipefail
 command -v clasp >/dev/null || { echo "clasp not on PATH: activate the venv (. .venv/bin/activate)" >&2; exit 2; }
 WORK=${WORK:-runs/default}
@@ -47,3 +51,12 @@ for run in ft ft-scratch; do
   done
   python benchmarks/detector_on_scenes.py --checkpoint "$WORK/$run/keypoints.pt" --json "$WORK/$run.scenes.json"
 done
+
+# 7. The six-garment fine-tuning (the shipped file since 2026-12-17).
+dataset data/kp-v5 --sequences 2400 --seed 3 --upright-share 0.5
+train ft6 1 keypoints --data data/kp-v5 --resume-from "$WORK/ft/keypoints.pt" --steps 6000 --orientation-weight 0.2
+for data in kp-v2 kp-v5; do
+  clasp eval keypoints --data "data/$data" --checkpoint "$WORK/ft6/keypoints.pt" --split test \
+    --json-out "$WORK/ft6.$data.test.json"
+done
+python benchmarks/detector_on_scenes.py --checkpoint "$WORK/ft6/keypoints.pt" --json "$WORK/ft6.scenes.json"

@@ -116,11 +116,13 @@ def test_shipped_checkpoint_names_its_data_and_step():
     from clasp_cli.perception.train.resume import load_source
 
     source = load_source(default_checkpoint(), "keypoints")
-    assert not source.full_state and source.step == 4000
-    spec = source.dataset_config()  # from keypoints-default.meta.json: the file predates the field
+    assert not source.full_state and source.step == 6000
+    spec = source.dataset_config()  # recorded in the file itself
     assert spec is not None and GenerateConfig.from_dict(spec).to_dict() == spec
-    assert spec["train_sequences"] == source.meta["train_sequences"] == 6000
-    assert spec["seed"] == 2 and spec["upright_share"] == 0.5  # data/kp-v4 of the recipe
+    assert spec["train_sequences"] == source.meta["train_sequences"] == 2400
+    assert spec["seed"] == 3 and spec["upright_share"] == 0.5  # kp-v5 of the recipe: all six garments
+    assert spec["categories"] == ["towel", "tshirt", "trousers", "skirt", "shorts", "dress"]
+    assert source.meta["resumed_from"]["step"] == 4000  # fine-tuned from the four-garment checkpoint
 
 
 def _train_api(dataset: Path, out: Path, steps: int, **kw):
