@@ -219,5 +219,5 @@ def test_a_detector_refuses_a_category_its_checkpoint_has_no_channels_for():
     from clasp_cli.perception.detector import Detector
 
     detector = Detector(model=None, meta={"categories": ["towel", "tshirt"]}, path=Path("old.pt"))
-    with pytest.raises(ValueError, match="no channels for 'skirt'.*trained for towel, tshirt"):
+    with pytest.raises(CheckpointError, match="no channels for 'skirt'.*trained for towel, tshirt"):
         detector.detect_full(np.zeros((8, 8)), "skirt")

@@ -285,12 +285,13 @@ def run(
             )
 
         from clasp_cli.garments import GarmentError
+        from clasp_cli.perception.errors import CheckpointError
 
         try:
             result = run_episode(spec, on_step=on_step, on_cycle=None if as_json else on_cycle)
         except DslError as exc:
             raise fail_dsl(exc) from None
-        except GarmentError as exc:
+        except (GarmentError, CheckpointError) as exc:
             raise fail(str(exc)) from None
     from clasp_cli.episode_files import write_episode
 

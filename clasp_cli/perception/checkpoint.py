@@ -16,15 +16,12 @@ import torch
 
 from clasp_cli.garments.ontology import DESCRIPTORS
 from clasp_cli.io_utils import write_bytes_atomic
+from clasp_cli.perception.errors import CheckpointError  # defined without torch; re-exported here
 from clasp_cli.perception.model.config import ModelConfig
 
 FORMAT = "clasp-keypoint-checkpoint"
 VERSION = 1
 KINDS = ("mae", "keypoints")
-
-
-class CheckpointError(ValueError):
-    """A checkpoint that cannot be used: unreadable, corrupt, or not made for this model/ontology."""
 
 
 def current_descriptors() -> dict[str, list[str]]:

@@ -89,7 +89,9 @@ class Detector:
             if category is None:
                 raise ValueError(f"unknown garment {garment!r}; expected one of {', '.join(CATEGORIES)}")
             if category not in self.categories:
-                raise ValueError(
+                from clasp_cli.perception.errors import CheckpointError
+
+                raise CheckpointError(
                     f"the detector checkpoint {self.path.name} has no channels for {category!r}: it was "
                     f"trained for {', '.join(self.categories)}; fine-tune it with `clasp train keypoints "
                     f"--resume-from {self.path}` (new channels start from their neighbours'), or pass "
