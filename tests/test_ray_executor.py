@@ -144,6 +144,13 @@ def test_no_cluster_at_the_address_is_said_plainly(monkeypatch, error):
     assert "ray start --head" in caught.value.hint
 
 
+def test_a_dataset_is_not_begun_when_no_cluster_answers(monkeypatch, tmp_path):
+    monkeypatch.setitem(sys.modules, "ray", FakeRay(fail_init=ConnectionError("no running Ray instance")))
+    with pytest.raises(RayUnreachable):
+        generate(tmp_path / "kp", TINY, executor="ray", ray_address="auto")
+    assert not (tmp_path / "kp").exists()  # so the same command, once a cluster runs, needs no --resume
+
+
 # With Ray (the optional extra)
 
 

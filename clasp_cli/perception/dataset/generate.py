@@ -274,8 +274,12 @@ def generate(
     done = [s for s in specs if shard_is_complete(root, s)] if resume else []
     if not resume and root.exists() and any(root.glob("shard-*.npz")):
         raise DatasetError(f"{root} holds shards already: pass --resume to complete the dataset")
-    root.mkdir(parents=True, exist_ok=True)
     pending = [s for s in specs if s not in done]
+    if executor == "ray" and pending:  # join the cluster before writing anything: none there, no folder
+        from clasp_cli.ray_executor import connect
+
+        connect(ray_address)
+    root.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     stats = {"shards": len(specs), "sequences": sum(s.sequences for s in specs)}
     write_manifest(root, config.to_dict(), done, stats | {"complete": not pending})
