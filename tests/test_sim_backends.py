@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from typer.testing import CliRunner
@@ -113,3 +115,41 @@ def test_a_grasp_holds_no_more_nodes_than_its_engine_can(make_scene, backend):
             assert len(result.nodes) == MujocoParams().grasp_pool
         scene.follow({"left": np.linspace(scene.gripper_positions()["left"], [0.0, 0.0, 0.3], 30)})
         assert scene.status.ok, scene.status.reason
+
+
+def test_a_backend_says_whether_its_scenes_need_a_process_of_their_own(make_scene, backend):
+    from clasp_cli.garments import make_garment
+
+    with make_scene(None, make_garment("towel", 0, resolution=0.05)) as scene:
+        # PyBullet's cloth leaves process-wide state behind (sim/worker.py); a MuJoCo model does not
+        assert scene.isolated == (backend == "pybullet" and os.name == "posix")
+
+
+def _lift_and_drop(isolated: bool) -> np.ndarray:
+    from clasp_cli.garments import make_garment
+    from clasp_cli.sim import ClothScene
+
+    mesh = make_garment("towel", 1, resolution=0.05)
+    with ClothScene(None, mesh, "flat", seed=0, backend="mujoco", isolated=isolated) as scene:
+        corner = mesh.vertices[mesh.keypoint_vertices["top left"]] + np.array([0.0, 0.0, 0.004])
+        assert scene.grasp("left", corner, 0.03).ok
+        scene.follow({"left": np.linspace(corner, corner + [0.25, -0.1, 0.2], 40)})
+        scene.release("left")
+        scene.settle(0.5)  # the towel lands partly on itself: cloth-cloth contact
+        return scene.node_positions()
+
+
+def test_mujoco_scenes_in_one_process_give_the_nodes_of_fresh_processes():
+    pytest.importorskip("mujoco", reason="the mujoco backend's extra is not installed")
+    fresh = _lift_and_drop(isolated=True)
+    first, second = _lift_and_drop(isolated=False), _lift_and_drop(isolated=False)
+    assert np.array_equal(first, fresh) and np.array_equal(second, fresh)
+
+
+def test_mujoco_solver_iterations_follow_the_task_family():
+    from clasp_cli.sim.params import MujocoParams
+
+    params = MujocoParams()
+    assert params.for_family("fold").iterations == 15 and params.for_family("place").iterations == 15
+    assert params.for_family("flatten").iterations == params.iterations == 30  # its loop needs the 30
+    assert params.for_family(None).iterations == 30

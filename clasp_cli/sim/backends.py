@@ -34,6 +34,11 @@ class Backend:
     summary: str
     dt: Callable[[ClothParams, float, int, SceneSpec | None], float]  # (params, area, nodes, scene) -> dt
     limits: GuardLimits  # the stability guard's default limits for this engine
+    # Whether a scene runs the engine in a fresh worker process by default (clasp_cli/sim/worker.py):
+    # PyBullet must (its cloth leaves process-wide state: the second scene of a process diverges);
+    # MuJoCo need not (a model is self-contained: episodes run one after another in one process give
+    # the records of fresh processes, tested), and in-process it saves the worker's start-up.
+    isolate: bool = True
 
 
 def _mujoco_dt(params: ClothParams, area: float, nodes: int, scene: SceneSpec | None) -> float:
@@ -64,6 +69,7 @@ BACKENDS: dict[str, Backend] = {
             "MuJoCo elastic flex (optional extra; stable at 1/60 s)",
             _mujoco_dt,
             GuardLimits(min_z=MujocoParams().min_z),
+            isolate=False,
         ),
     )
 }

@@ -41,9 +41,10 @@ CRUMPLE_GRASP_RADIUS = 0.03
 class ClothScene:
     """A garment on the table of a scene, ready to be manipulated. Use as a context manager or close().
 
-    isolated=True (the default on POSIX) runs the physics in a fresh worker process; False runs it in
-    this process, which starts faster but is only bit-reproducible for the first scene with cloth-cloth
-    contact in a process (see clasp_cli/sim/worker.py). `backend` names the engine
+    isolated=True runs the physics in a fresh worker process; False runs it in this process, which starts
+    faster but, with PyBullet, is only bit-reproducible for the first scene with cloth-cloth contact in a
+    process (see clasp_cli/sim/worker.py). The default is the backend's (`Backend.isolate`: PyBullet
+    isolated on POSIX, MuJoCo in this process). `backend` names the engine
     (clasp_cli/sim/backends.py); its time-step rule picks dt unless one is given.
     """
 
@@ -62,6 +63,7 @@ class ClothScene:
         isolated: bool | None = None,
         backend: str = DEFAULT_BACKEND,
         mujoco_params: MujocoParams | None = None,
+        family: str | None = None,
     ):
         self.spec = scene if scene is not None else SceneSpec()
         self.garment = garment
@@ -75,7 +77,8 @@ class ClothScene:
             float(dt) if dt is not None else rule(self.params, garment.area, garment.num_nodes, self.spec)
         )
         self.state_name = initial.check_state(state)
-        self.isolated = (os.name == "posix") if isolated is None else bool(isolated)
+        default = BACKENDS[self.backend].isolate and os.name == "posix"
+        self.isolated = default if isolated is None else bool(isolated)
         rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
         rest = initial.flat_pose(garment.vertices, self.params.margin)
         setup = PhysicsSetup(
@@ -88,7 +91,7 @@ class ClothScene:
             workspace=self.workspace,
             limits=self.limits,
             backend=self.backend,
-            mujoco=mujoco_params or MujocoParams(),
+            mujoco=mujoco_params or MujocoParams().for_family(family),
         )
         self._towel_names: dict[str, str] | None = None  # the towel's current renaming (keypoints_3d)
         self._engine: LocalEngine | RemoteEngine | None = None
