@@ -195,7 +195,9 @@ def run_episode(
         if make_scene is None:
             from clasp_cli.sim import ClothScene
 
-            scene = ClothScene(task.scene, mesh, state_name, seed=spec.seed, backend=spec.backend)
+            scene = ClothScene(
+                task.scene, mesh, state_name, seed=spec.seed, backend=spec.backend, family=task.family
+            )
         else:
             scene = make_scene(task, mesh, state_name, spec.seed)
     try:

@@ -139,7 +139,12 @@ class ClaspEnv(gym.Env):
             else make_garment(self.task.garment, variant, self.resolution)
         )
         self._scene = ClothScene(
-            self.task.scene, self._mesh, self.task.initial_state, seed=episode_seed, backend=self.backend
+            self.task.scene,
+            self._mesh,
+            self.task.initial_state,
+            seed=episode_seed,
+            backend=self.backend,
+            family=self.task.family,
         )
         self._scene.set_gripper_positions(dict(HOME))
         self._observer = make_observer(self.keypoint_source)

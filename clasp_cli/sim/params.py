@@ -11,7 +11,7 @@ nodes are lighter, get a smaller step instead of exploding.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -107,6 +107,11 @@ class MujocoParams:
     solver: str = "CG"  # Newton was 0.46-0.67x slower on folds
     cone: str = "elliptic"  # friction cone: 3 constraint rows a contact, not 4; a folded towel 13% faster
     iterations: int = 30
+    # Solver iterations by task family, where fewer kept the successes (docs/sim.md, "Fewer MuJoCo solver
+    # iterations"): 15 made folding, hanging and placing 10-14% cheaper on the bench's 290 trials of those
+    # families with the same successes; flattening's closed loop needed more cycles at 15 (34 -> 29 of 40
+    # flattened), so it keeps `iterations`.
+    family_iterations: tuple[tuple[str, int], ...] = (("fold", 15), ("hang", 15), ("place", 15))
     grasp_pool: int = 24  # connect equalities per arm: the most nodes one gripper holds at once
     # A grasp's connect equalities: the default impedance (0.9 0.95) let a held T-shirt sag 3.2 cm below
     # its grasp offsets, this one 0.6 mm
@@ -139,3 +144,7 @@ class MujocoParams:
     # table for one step before the contact pushes it out (measured: a towel dropped from 28 cm); the
     # guard allows that dip, not more.
     min_z: float = -0.045
+
+    def for_family(self, family: str | None) -> MujocoParams:
+        """These parameters with the solver iterations of a task family (`family_iterations`)."""
+        return replace(self, iterations=dict(self.family_iterations).get(family or "", self.iterations))
