@@ -123,3 +123,13 @@ def test_a_new_card_takes_the_next_channel_block_and_leaves_the_old_ones_in_plac
     assert layout["towel"] == slice(0, 9) and layout["skirt"] == slice(27, 34)
     assert layout["shorts"].start == 34 and layout["dress"].start == 42
     assert isinstance(all_cards()[0], GarmentCard)
+
+
+def test_the_derived_templates_are_the_tables_the_closed_loop_was_tuned_with():
+    # The four first garments' values as the hand-kept tables had them (mm, and three decimals): the
+    # derivation reproduces them exactly, so no closed-loop decision moved when they were replaced.
+    assert derived.mean_layout("tshirt")["collar"] == (0.0, -0.152)
+    assert derived.mean_layout("trousers")["left leg inner"] == (-0.058, 0.258)
+    assert derived.mean_layout("skirt")["hem middle"] == (0.0, 0.241)
+    factors = {c: derived.area_factor(c) for c in ("towel", "tshirt", "trousers", "skirt")}
+    assert factors == {"towel": 1.0, "tshirt": 1.093, "trousers": 1.024, "skirt": 1.008}

@@ -50,7 +50,8 @@ def mean_layout(category: str) -> dict[str, tuple[float, float]]:
         points[:, 1] *= -1  # the pattern's y runs up the image; the layout's down
         layouts.append(points)
     mean = np.mean(layouts, axis=0)
-    return {n: (round(float(x), 6), round(float(y), 6)) for n, (x, y) in zip(names, mean, strict=True)}
+    # to the millimetre, the precision the closed loop's fits were tuned with (the table this replaced)
+    return {n: (round(float(x), 3), round(float(y), 3)) for n, (x, y) in zip(names, mean, strict=True)}
 
 
 @cache
@@ -87,4 +88,4 @@ def area_factor(category: str) -> float:
         _polygon_area(outline.polygon) / _polygon_area(np.array([outline.keypoints[n] for n in ring]))
         for outline in _train_outlines(category)
     ]
-    return round(float(np.mean(ratios)), 4)
+    return round(float(np.mean(ratios)), 3)
