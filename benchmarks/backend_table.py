@@ -58,26 +58,25 @@ def table(title: str, data: list[tuple], first: str, second: str) -> str:
 
 def table_ii(first_summary: str, second_summary: str, first: str, second: str) -> str:
     """Table II with both backends' columns, from two bench folders' summary.json files."""
-    from clasp_cli.bench.report import label
+    from clasp_cli.bench.report import GROUP_TITLES, label
 
     a, b = (json.load(open(path, encoding="utf-8"))["table_ii"] for path in (first_summary, second_summary))
-    titles = {"unseen_object": "unseen object", "seen_object": "seen object",
-              "unseen_requirement": "unseen requirement (folding)"}  # fmt: skip
     lines = [
         f"| group | task | {first} (%) | 95% CI | {second} (%) | 95% CI | trials | paper CLASP (%) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for group, cells in a.items():
-        other = {c["name"]: c for c in b[group]}
+        other = {c["name"]: c for c in b.get(group, [])}
         for cell in cells:
             twin = other[cell["name"]]
             cols = []
             for c in (cell, twin):
                 low, high = c["ci95"]
                 cols += [f"{100 * c['rate']:.0f}", f"{100 * low:.0f}-{100 * high:.0f}"]
+            paper = "-" if cell["paper"] is None else f"{cell['paper']:.1f}"
             lines.append(
-                f"| {titles[group]} | {label(cell['name'])} | {' | '.join(cols)} | {cell['trials']} "
-                f"| {cell['paper']:.1f} |"
+                f"| {GROUP_TITLES[group]} | {label(cell['name'])} | {' | '.join(cols)} | {cell['trials']} "
+                f"| {paper} |"
             )
     return "\n".join(lines)
 
