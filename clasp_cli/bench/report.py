@@ -97,8 +97,9 @@ def table_ii(records: list[dict], requirements: dict[str, str]) -> dict[str, lis
 def label(cell_name: str) -> str:
     if "-" not in cell_name:
         return cell_name.capitalize()
-    family, garment = cell_name.split("-")[:2]
-    return f"{FAMILY_NAMES[family]} {GARMENT_NAMES[garment]}"
+    family, garment, *suffix = cell_name.split("-")
+    base = f"{FAMILY_NAMES[family]} {GARMENT_NAMES[garment]}"
+    return f"{base} ({' '.join(suffix)})" if suffix else base  # "Folding Trousers (storage)"
 
 
 def summary(records: list[dict], requirements: dict[str, str]) -> dict:
