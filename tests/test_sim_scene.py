@@ -137,7 +137,7 @@ def test_the_in_process_engine_runs_the_same_physics(make_scene, towel):
 
 
 def test_a_dead_physics_worker_fails_the_status_instead_of_raising(make_scene, towel):
-    with make_scene(None, towel) as scene:
+    with make_scene(None, towel, isolated=True) as scene:  # MuJoCo's default is no worker at all
         scene._engine._process.kill()
         status = scene.step(5)
         assert not status.ok and "simulation process died" in status.reason
