@@ -348,18 +348,25 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
     task = spec.task.task
     state = ArmState(positions={a: np.array(p, dtype=float) for a, p in scene.gripper_positions().items()})
     planned_on = observation
-    grounding = targets = Grounding(observation.points, task.scene, flat=estimate.layout())
+    grounding = targets = Grounding(
+        observation.points, task.scene, flat=estimate.layout(), surface=observation.mask_points()
+    )
     for index, step in enumerate(plan.steps):
         if on_step is not None:
             on_step(index, len(plan.steps), step)
-        if spec.reobserve and index > 0 and step.primitive == "grasp" and not state.held:
+        acquires = library[step.primitive].effect == "acquire"
+        if spec.reobserve and index > 0 and acquires and not state.held:
             with clock.stage("observe"):
                 observation = observer.observe(scene)
             estimate.update(observation)
             # contact points from this observation, targets as the plan meant them (loop/plan_frame.py)
             planned = targets_now(planned_on, observation)
             grounding = Grounding(
-                observation.points, task.scene, flat=estimate.layout(), planned_points=planned
+                observation.points,
+                task.scene,
+                flat=estimate.layout(),
+                planned_points=planned,
+                surface=observation.mask_points(),
             )
             targets = Grounding(planned, task.scene, flat=estimate.layout())
         try:

@@ -171,7 +171,12 @@ class ClaspEnv(gym.Env):
             step = self.step_of(action)
         except ValueError as exc:
             return self._obs(), INVALID_REWARD, False, truncated, self._info(invalid=str(exc))
-        grounding = Grounding(self._observation.points, self.task.scene, flat=self._estimate.layout())
+        grounding = Grounding(
+            self._observation.points,
+            self.task.scene,
+            flat=self._estimate.layout(),
+            surface=self._observation.mask_points(),
+        )
         try:
             spec = self.primitives[step.primitive]
             phases = expand_step(step, ExpandContext(spec, grounding, self._state, self.task.family))

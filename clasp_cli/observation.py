@@ -60,6 +60,13 @@ class Observation:
     def visible(self) -> list[str]:
         return list(self.keypoints.visible_names())
 
+    def mask_points(self) -> np.ndarray:
+        """(N, 3) world points (m) of the mask's pixels, back-projected through the camera: the garment's
+        surface as the camera sees it, for primitives that pick points from its shape (grasp_extremes)."""
+        rows, cols = np.nonzero(self.mask)
+        depth = np.asarray(self.depth, dtype=float)[rows, cols]
+        return np.asarray(self.camera.backproject(cols, rows, depth), dtype=float).reshape(-1, 3)
+
 
 class Observer(Protocol):
     def observe(self, scene) -> Observation: ...

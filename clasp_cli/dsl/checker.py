@@ -23,7 +23,12 @@ from clasp_cli.dsl.models import (
     ReceptacleArg,
     Step,
 )
-from clasp_cli.dsl.primitive_spec import PrimitiveLibrary, PrimitiveSpec, default_primitives
+from clasp_cli.dsl.primitive_spec import (
+    PrimitiveLibrary,
+    PrimitiveSpec,
+    default_primitives,
+    unnamed_contact_label,
+)
 from clasp_cli.dsl.scene import RECEPTACLES
 from clasp_cli.garments.ontology import DESCRIPTORS, closest_descriptor
 
@@ -224,11 +229,12 @@ class _Walker:
         held_names = ", ".join(f'"{name}" ({arm} arm)' for arm, name in self.held) or "nothing"
         free = [arm for arm in ARMS if arm not in {h[0] for h in self.held}]
         name = spec.name
-        if spec.requires == "free_arms" and len(step.args) > len(free):
+        arms_used = spec.arms_used(len(step.args))
+        if spec.requires == "free_arms" and arms_used > len(free):
             self.report(
                 "error",
                 "arm-busy",
-                f"{name} needs {len(step.args)} free arm(s) but {held_names} is already held",
+                f"{name} needs {arms_used} free arm(s) but {held_names} is already held",
                 step._span,
                 step._path,
                 "release() first",
@@ -264,12 +270,16 @@ class _Walker:
                     step._path,
                     "give one target per held point, in grasp order",
                 )
-        if spec.effect == "acquire" and len(step.args) <= len(free):
-            self.acquire(step, free)
+        if spec.effect == "acquire" and arms_used <= len(free):
+            self.acquire(step, free, arms_used)
         elif spec.effect == "release":
             self.release(step)
 
-    def acquire(self, step: Step, free: list[str]) -> None:
+    def acquire(self, step: Step, free: list[str], arms_used: int) -> None:
+        if not step.args:  # contact points chosen at run time (e.g. the silhouette's ends)
+            for k, arm in enumerate(free[:arms_used], start=1):
+                self.held.append((arm, unnamed_contact_label(step.primitive, k)))
+            return
         names = [arg.label for arg in step.args]
         xs = None
         kps = self.ctx.keypoints

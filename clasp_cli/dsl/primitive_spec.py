@@ -57,6 +57,11 @@ class ParameterSpec(BaseModel):
     )
 
 
+def unnamed_contact_label(primitive: str, k: int) -> str:
+    """The held label of the k-th (from 1) contact of a step that names none (its spec's `holds`)."""
+    return f"{primitive} point {k}"
+
+
 class PrimitiveSpec(BaseModel):
     """One action primitive of the plan language."""
 
@@ -73,6 +78,13 @@ class PrimitiveSpec(BaseModel):
     effect: Literal["acquire", "release", "keep"] = Field(
         "keep", description="acquire: the arguments become held; release: let go; keep: no change."
     )
+    holds: int | None = Field(
+        None,
+        ge=1,
+        le=2,
+        description="For a step that acquires without naming its contact points (no arguments): how many "
+        "arms it closes on the garment, e.g. grasp_extremes() picks the silhouette's two ends.",
+    )
     example: str = Field(description='A call in the text form, e.g. grasp("top left").')
     # not `dict`: a builtin factory's signature costs the first model build 2.5 ms (models.Step.args)
     parameters: dict[str, ParameterSpec] = Field(default_factory=lambda: {})
@@ -81,6 +93,10 @@ class PrimitiveSpec(BaseModel):
         """The parameter's value; in a task `family` that sets its own (`by_family`), that one."""
         spec = self.parameters[name]
         return next((value for key, value in spec.by_family.items() if key == family), spec.default)
+
+    def arms_used(self, args: int) -> int:
+        """How many arms a step of this primitive with `args` arguments closes or needs free."""
+        return self.holds if self.holds is not None and args == 0 else args
 
     def arity_text(self) -> str:
         a = self.arguments

@@ -21,7 +21,7 @@ def split_cycles(steps: list[Step], library: PrimitiveLibrary) -> list[list[Step
         current.append(step)
         spec = library[step.primitive]
         if spec.effect == "acquire":
-            held += len(step.args)
+            held += spec.arms_used(len(step.args))
         elif spec.effect == "release":
             named = [a for a in step.args if getattr(a, "name", None) in ("left", "right")]
             held = max(0, held - len(named)) if named else 0

@@ -136,6 +136,7 @@ class ClosedLoop:
             self.task.scene,
             flat=self.estimate.layout(),
             trusted=set(observation.visible()),
+            surface=observation.mask_points(),
         )
         if planned_on is not observation:  # the plan is older than this look (plan_frame.py)
             planned = targets_now(planned_on, observation)

@@ -9,12 +9,13 @@ from clasp_cli.dsl.models import Step
 from clasp_cli.primitives.base import ExpandContext, GripperOp, Motion, Phase, PrimitiveError, lifted
 
 
-def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
+def grasp_phases(ctx: ExpandContext, labels: list[str], points: list[np.ndarray]) -> list[Phase]:
+    """Close free arms on `points` (world, m), holding each under its label: approach from above at a
+    safe height, come straight down, close, lift. The arms are assigned so that they do not cross."""
     free = ctx.state.free_arms()
-    if len(step.args) > len(free):
-        raise PrimitiveError(f"grasp needs {len(step.args)} free arm(s); {len(free)} free")
-    points = [ctx.grounding.point(a) for a in step.args]
-    arms = assign_arms([a.label for a in step.args], free, [float(p[0]) for p in points])
+    if len(points) > len(free):
+        raise PrimitiveError(f"{ctx.spec.name} needs {len(points)} free arm(s); {len(free)} free")
+    arms = assign_arms(labels, free, [float(p[0]) for p in points])
     approach, depth = ctx.param("approach_height"), ctx.param("grasp_depth")
     contacts = {arm: lifted(p, max(float(p[2]), 0.0) + depth) for arm, p in zip(arms, points, strict=True)}
     down: dict[str, np.ndarray] = {}
@@ -29,7 +30,12 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     phases += [GripperOp(arm, "close", contacts[arm], radius, stack) for arm in arms]
     lift = ctx.param("lift_height")
     phases.append(Motion({arm: np.array([c, lifted(c, c[2] + lift)]) for arm, c in contacts.items()}, "lift"))
-    for arm, contact, arg in zip(arms, contacts.values(), step.args, strict=True):
+    for arm, contact, label in zip(arms, contacts.values(), labels, strict=True):
         ctx.state.positions[arm] = lifted(contact, contact[2] + lift)
-        ctx.state.held[arm] = arg.label
+        ctx.state.held[arm] = label
     return phases
+
+
+def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
+    points = [ctx.grounding.point(a) for a in step.args]
+    return grasp_phases(ctx, [a.label for a in step.args], points)

@@ -41,6 +41,9 @@ class Grounding:
     # `points`: the keypoints as the plan saw them (clasp_cli/loop/plan_frame.py). A fold since may have
     # moved one of those keypoints, and the same formula over today's names another place on the garment.
     planned_points: dict[str, np.ndarray] | None = None
+    # The garment's surface as the camera sees it, (N, 3) world points of its mask (Observation.mask_points):
+    # what a primitive that picks points from the garment's shape reads (grasp_extremes). None: not given.
+    surface: np.ndarray | None = None
 
     def point(self, arg) -> np.ndarray:
         if isinstance(arg, KeypointArg):

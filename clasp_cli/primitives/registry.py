@@ -5,13 +5,25 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from clasp_cli.dsl.models import Step
-from clasp_cli.primitives import grasp, lay, moveto, press, pull, release, rotate, stretch, unfold
+from clasp_cli.primitives import (
+    grasp,
+    grasp_extremes,
+    lay,
+    moveto,
+    press,
+    pull,
+    release,
+    rotate,
+    stretch,
+    unfold,
+)
 from clasp_cli.primitives.base import ExpandContext, Phase, PrimitiveError
 
 Expander = Callable[[Step, ExpandContext], list[Phase]]
 
 IMPLEMENTATIONS: dict[str, Expander] = {
     "grasp": grasp.expand,
+    "grasp_extremes": grasp_extremes.expand,
     "moveto": moveto.expand,
     "press": press.expand,
     "release": release.expand,

@@ -264,7 +264,9 @@ def _play_whole(plan, observation: Observation, task, executor, estimate, labels
     from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
 
     library = default_primitives()
-    grounding = Grounding(observation.points, task.scene, flat=estimate.layout())
+    grounding = Grounding(
+        observation.points, task.scene, flat=estimate.layout(), surface=observation.mask_points()
+    )
     state = ArmState(positions=executor.positions())
     from clasp_cli.dsl.plan_text import step_text
 

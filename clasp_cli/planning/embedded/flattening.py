@@ -6,7 +6,8 @@ ends are both visible, the best one for the garment (T-shirt shoulders, waists),
 whose ends lie farthest apart (the least bunched, so the grasp holds a real edge), avoiding the edge
 of a previous cycle that made no progress; once a lay-out has gained, its edge again (laying out the
 same edge repeats what worked). Where no edge has both ends visible, the two visible keypoints
-farthest apart (a plan may only grasp visible keypoints).
+farthest apart (a plan may only grasp visible keypoints); where no two lie far enough apart (a tight
+pile), the two ends of the garment's silhouette (grasp_extremes(), from the camera's mask).
 
 When the loop asks for a correction (lay-outs stopped gaining), the cycle instead corrects one leftover
 fold: `unfold` the visible keypoint farthest from where the flat garment, fitted to the other visible
@@ -98,10 +99,15 @@ def flatten_cycle(
     avoid: tuple[tuple[str, str], ...] = (),
     prefer: tuple[str, str] | None = None,
 ) -> tuple[list[Step], str]:
-    """The next lay-out cycle: grasp an edge, stretch(), lay()."""
-    (a, b), why = choose_edge(garment, observation, avoid, prefer)
+    """The next lay-out cycle: grasp an edge, stretch(), lay(); where no two visible keypoints lie far
+    enough apart, grasp the silhouette's two ends instead (grasp_extremes: the mask's geometry)."""
+    try:
+        (a, b), why = choose_edge(garment, observation, avoid, prefer)
+        grasp = Step(primitive="grasp", args=[KeypointArg(name=a), KeypointArg(name=b)])
+    except ValueError as exc:
+        grasp, why = Step(primitive="grasp_extremes", args=[]), f"{exc}: the silhouette's two ends"
     steps = [
-        Step(primitive="grasp", args=[KeypointArg(name=a), KeypointArg(name=b)]),
+        grasp,
         Step(primitive="stretch", args=[]),
         Step(primitive="lay", args=[]),
     ]
