@@ -210,3 +210,25 @@ def test_run_trial_starts_the_episode_in_the_overridden_state(monkeypatch):
     trial = Trial("fold-towel", 0, 1, "towel", 3, "seen")
     record = run_trial(trial, TrialConfig(initial_state="rotated"))
     assert seen == {"state": "rotated"} and record["stage"] == "crash"
+
+
+def test_a_resolution_override_reaches_every_trial_its_identity_and_its_replay_command(monkeypatch):
+    import clasp_cli.episode as episode
+    from clasp_cli.bench.html_report import replay_command
+    from clasp_cli.bench.runner import TrialConfig, run_trial
+    from clasp_cli.bench.trials import Trial
+
+    assert "resolution" not in TrialConfig().identity()  # older benches resume unchanged
+    coarse = TrialConfig(resolution=0.03)
+    assert coarse.identity()["resolution"] == 0.03
+    seen = {}
+
+    def fake_run_episode(spec, **_):
+        seen["resolution"] = spec.resolution
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(episode, "run_episode", fake_run_episode)
+    run_trial(Trial("fold-towel", 0, 1, "towel", 3, "seen"), coarse)
+    assert seen == {"resolution": 0.03}
+    record = {"task": "fold-towel", "seed": 1, "variant": 3, "config": coarse.identity()}
+    assert "--resolution 3" in replay_command(record)  # clasp run takes it in cm

@@ -70,6 +70,8 @@ def replay_command(record: dict) -> str:
         parts += ["--initial-state", str(config["initial_state"])]
     if config.get("max_cycles"):
         parts += ["--max-cycles", str(config["max_cycles"])]
+    if config.get("resolution"):
+        parts += ["--resolution", f"{100 * float(config['resolution']):g}"]
     if config.get("planner") and config["planner"] != "embedded":
         parts += ["--planner", str(config["planner"])]
     return " ".join(parts)

@@ -26,6 +26,7 @@ class TrialConfig:
     backend: str = DEFAULT_BACKEND  # cloth physics engine
     thumbnail_dir: str | None = None  # write each trial's before|after picture here (for the HTML report)
     initial_state: str | None = None  # every task starts so (e.g. rotated) instead of its file's state
+    resolution: float | None = None  # garment node spacing, m (None: the garments' default)
 
     def identity(self) -> dict[str, Any]:
         """What makes two runs' records comparable: stored in every record, checked on --resume. The
@@ -39,6 +40,7 @@ class TrialConfig:
             "max_cycles": self.max_cycles,
             "backend": self.backend,
             **({"initial_state": self.initial_state} if self.initial_state else {}),
+            **({"resolution": self.resolution} if self.resolution is not None else {}),
         }
 
 
@@ -64,6 +66,7 @@ def run_trial(trial: Trial, config: TrialConfig) -> dict:
             audit_coverage=config.audit_coverage,
             backend=config.backend,
             initial_state=config.initial_state,
+            resolution=config.resolution,
         )
         result = run_episode(spec)
         if config.thumbnail_dir is not None:  # a picture for the report; never part of the record

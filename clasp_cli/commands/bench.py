@@ -102,6 +102,13 @@ def bench(
         "--initial-state",
         help="Start every task so (flat, rotated: an arbitrary yaw, crumpled) instead of its file's state.",
     ),
+    resolution: float | None = typer.Option(
+        None,
+        "--resolution",
+        min=1.0,
+        max=6.0,
+        help="Cloth node spacing in cm for every trial (default: the garments' 2.5; coarser is faster).",
+    ),
     report: bool = typer.Option(
         False,
         "--report",
@@ -175,6 +182,7 @@ def bench(
         # absolute: a Ray worker writes the pictures from its own working folder
         thumbnail_dir=str(outdir.resolve() / "thumbs") if report else None,
         initial_state=initial_state,
+        resolution=None if resolution is None else resolution / 100,
     )
     from rich.progress import (
         BarColumn,
