@@ -165,6 +165,7 @@ def run_episode(
     from clasp_cli.loop.flat_estimate import FlatEstimate
     from clasp_cli.observation import make_observer
     from clasp_cli.primitives import HOME
+    from clasp_cli.sim.backends import garment_spacing as backend_spacing
 
     task = spec.task.task
     clock = _Clock()
@@ -185,10 +186,13 @@ def run_episode(
     )
     policy = policy_for(task.family, task.loop, max_cycles=spec.max_cycles)
     with clock.stage("setup"):
+        spacing = spec.resolution
+        if spacing is None:  # the engine's choice for the family, else the garments' default
+            spacing = backend_spacing(spec.backend, task.family)
         mesh = (
             make_garment(task.garment, variant)
-            if spec.resolution is None
-            else make_garment(task.garment, variant, spec.resolution)
+            if spacing is None
+            else make_garment(task.garment, variant, spacing)
         )
         state_name = spec.initial_state or task.initial_state
         scene: ExecutionBackend

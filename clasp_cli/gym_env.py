@@ -133,10 +133,15 @@ class ClaspEnv(gym.Env):
         variant = (options or {}).get("variant")
         if variant is None:
             variant = choose_variant(self.task.garment, self.task.split, episode_seed)
+        spacing = self.resolution
+        if spacing is None:
+            from clasp_cli.sim.backends import garment_spacing
+
+            spacing = garment_spacing(self.backend, self.task.family)
         self._mesh = (
             make_garment(self.task.garment, variant)
-            if self.resolution is None
-            else make_garment(self.task.garment, variant, self.resolution)
+            if spacing is None
+            else make_garment(self.task.garment, variant, spacing)
         )
         self._scene = ClothScene(
             self.task.scene,

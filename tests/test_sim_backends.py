@@ -153,3 +153,33 @@ def test_mujoco_solver_iterations_follow_the_task_family():
     assert params.for_family("fold").iterations == 15 and params.for_family("place").iterations == 15
     assert params.for_family("flatten").iterations == params.iterations == 30  # its loop needs the 30
     assert params.for_family(None).iterations == 30
+
+
+def test_an_engine_may_run_a_task_family_on_its_own_mesh_spacing(monkeypatch):
+    import dataclasses
+
+    from loop_scene import towel
+
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.episode import EpisodeSpec, run_episode
+    from clasp_cli.sim import backends
+    from clasp_cli.sim.backends import garment_spacing
+    from clasp_cli.sim.params import MujocoParams
+
+    assert garment_spacing("pybullet", "fold") is None  # the garments' default
+    assert MujocoParams(family_spacing=(("fold", 0.03),)).spacing_for("fold") == 0.03
+    assert MujocoParams(family_spacing=(("fold", 0.03),)).spacing_for("flatten") is None
+    fold_at_4cm = lambda family: 0.04 if family == "fold" else None  # noqa: E731
+    coarse = dataclasses.replace(BACKENDS["mujoco"], spacing=fold_at_4cm)
+    monkeypatch.setitem(backends.BACKENDS, "mujoco", coarse)
+    seen = []
+
+    def built(task, mesh, state, seed):
+        seen.append(mesh.spacing)
+        return towel().built(task, mesh, state, seed)
+
+    loaded = default_tasks()["fold-towel"]
+    for resolution in (None, 0.05):  # an episode's own resolution wins over the engine's choice
+        spec = EpisodeSpec(loaded, loaded.task.instructions[0], backend="mujoco", resolution=resolution)
+        run_episode(spec, make_scene=built)
+    assert seen == [0.04, 0.05]

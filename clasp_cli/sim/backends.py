@@ -39,6 +39,9 @@ class Backend:
     # MuJoCo need not (a model is self-contained: episodes run one after another in one process give
     # the records of fresh processes, tested), and in-process it saves the worker's start-up.
     isolate: bool = True
+    # The garment node spacing (m) this engine runs a task family at, when the episode does not set one;
+    # None: the garments' default (clasp_cli/garments/mesh.py)
+    spacing: Callable[[str | None], float | None] = lambda family: None
 
 
 def _mujoco_dt(params: ClothParams, area: float, nodes: int, scene: SceneSpec | None) -> float:
@@ -70,6 +73,7 @@ BACKENDS: dict[str, Backend] = {
             _mujoco_dt,
             GuardLimits(min_z=MujocoParams().min_z),
             isolate=False,
+            spacing=lambda family: MujocoParams().spacing_for(family),
         ),
     )
 }
@@ -78,6 +82,12 @@ BACKENDS: dict[str, Backend] = {
 def available(name: str) -> bool:
     """Whether the backend's engine can be imported here."""
     return importlib.util.find_spec(BACKENDS[name].package) is not None
+
+
+def garment_spacing(name: str, family: str | None) -> float | None:
+    """The node spacing (m) the backend `name` runs a task family's garments at; None: the default."""
+    backend = BACKENDS.get(name)
+    return backend.spacing(family) if backend is not None else None
 
 
 def check_backend(name: str) -> Backend:

@@ -112,6 +112,12 @@ class MujocoParams:
     # families with the same successes; flattening's closed loop needed more cycles at 15 (34 -> 29 of 40
     # flattened), so it keeps `iterations`.
     family_iterations: tuple[tuple[str, int], ...] = (("fold", 15), ("hang", 15), ("place", 15))
+    # Garment node spacing (m) by task family where this engine keeps the family's successes on a coarser
+    # mesh than the garments' default (2.5 cm). Flex elasticity is a continuum model (Young's modulus and
+    # thickness, not per-spring constants), so a coarser mesh keeps the cloth's material; a step costs
+    # about the node count (a T-shirt: 476 nodes at 2.5 cm, 333 at 3 cm, 248 at 3.5 cm). Families not
+    # listed use the default. docs/sim.md, "Mesh resolution by family".
+    family_spacing: tuple[tuple[str, float], ...] = ()
     grasp_pool: int = 24  # connect equalities per arm: the most nodes one gripper holds at once
     # A grasp's connect equalities: the default impedance (0.9 0.95) let a held T-shirt sag 3.2 cm below
     # its grasp offsets, this one 0.6 mm
@@ -144,6 +150,10 @@ class MujocoParams:
     # table for one step before the contact pushes it out (measured: a towel dropped from 28 cm); the
     # guard allows that dip, not more.
     min_z: float = -0.045
+
+    def spacing_for(self, family: str | None) -> float | None:
+        """The garment node spacing for a task family (`family_spacing`); None: the garments' default."""
+        return dict(self.family_spacing).get(family or "")
 
     def for_family(self, family: str | None) -> MujocoParams:
         """These parameters with the solver iterations of a task family (`family_iterations`)."""
