@@ -213,6 +213,9 @@ def run_episode(
         observer = make_observer(spec.keypoints)
         with clock.stage("observe"):
             observation = observer.observe(scene)
+        # The task's words name keypoints as the robot first sees them: a towel turned by 90 degrees calls
+        # another corner "top left" (garments/naming.py), and the criterion must mean the same one.
+        names_at_start = scene.keypoint_names()
         result.depth_before, result.keypoints = observation.depth, observation.keypoints
         estimate = FlatEstimate(task.garment)
         estimate.update(observation)
@@ -296,7 +299,7 @@ def run_episode(
             nodes = scene.node_positions()
             flat = mesh.vertices.copy()
             flat[:, 2] = scene.rest_height
-            flat_kps = {k: flat[i] for k, i in mesh.keypoint_vertices.items()}
+            flat_kps = {names_at_start.get(k, k): flat[i] for k, i in mesh.keypoint_vertices.items()}
             outcome = evaluation.evaluate(task, nodes, flat, flat_kps, box_floor_z=scene.box_floor_z)
         result.success, result.reason, result.metric = outcome.success, outcome.reason, outcome.values
         after = observer.observe(scene)

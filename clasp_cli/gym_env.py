@@ -83,6 +83,7 @@ class ClaspEnv(gym.Env):
         )
         self._scene = None
         self._observation = None
+        self._names_at_start: dict[str, str] = {}
         self._steps = 0
 
     # --- the plan step an action names -------------------------------------------------------------
@@ -162,6 +163,7 @@ class ClaspEnv(gym.Env):
         self._executor = Executor(self._scene)
         self._steps = 0
         self._observe()
+        self._names_at_start = self._scene.keypoint_names()  # what the criterion's names mean (episode.py)
         return self._obs(), self._info(variant=variant, seed=episode_seed)
 
     def step(self, action):
@@ -224,7 +226,8 @@ class ClaspEnv(gym.Env):
             return False, f"simulation failed while settling: {self._scene.status.reason}"
         flat = self._mesh.vertices.copy()
         flat[:, 2] = self._scene.rest_height
-        flat_kps = {k: flat[i] for k, i in self._mesh.keypoint_vertices.items()}
+        names = self._names_at_start
+        flat_kps = {names.get(k, k): flat[i] for k, i in self._mesh.keypoint_vertices.items()}
         nodes = self._scene.node_positions()
         outcome = evaluation.evaluate(self.task, nodes, flat, flat_kps, box_floor_z=self._scene.box_floor_z)
         return bool(outcome.success), outcome.reason

@@ -139,6 +139,9 @@ class KinematicTowel:
     def keypoints_3d(self):
         return {n: p.copy() for n, p in self.keypoints.items()}
 
+    def keypoint_names(self):
+        return {n: n for n in self.keypoints}
+
     # ----- particle state: the success criterion's input only -------------------------------------
     def node_positions(self):
         self.log.append(("particles",))

@@ -91,6 +91,9 @@ class RecordingRobot:
     def keypoints_3d(self) -> dict[str, np.ndarray]:
         raise RuntimeError("a real robot has no oracle keypoints: use the detector")
 
+    def keypoint_names(self) -> dict[str, str]:
+        raise RuntimeError("a real robot has no oracle keypoints: use the detector")
+
     def observe(self) -> np.ndarray:
         raise RuntimeError("RecordingRobot does not see: frames come from the camera (robot/frames.py)")
 

@@ -86,6 +86,10 @@ class ExecutionBackend(Protocol):
     def keypoints_3d(self) -> dict[str, np.ndarray]:
         """Each descriptor's 3-D position (the oracle keypoint source)."""
 
+    def keypoint_names(self) -> dict[str, str]:
+        """Mesh-bound descriptor -> the name keypoints_3d gives it now (a towel's corners are named by
+        where they lie: clasp_cli/garments/naming.py); the identity for every other garment."""
+
     def observe(self) -> np.ndarray:
         """A depth image (H, W), metres, from `camera`."""
 

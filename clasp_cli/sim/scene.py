@@ -282,6 +282,16 @@ class ClothScene:
             return named_by_position("towel", points, self._towel_names)
         return named_by_position(self.garment.category, points)
 
+    def keypoint_names(self) -> dict[str, str]:
+        """Mesh-bound descriptor -> the name keypoints_3d gives it now: the towel's renaming as of its last
+        read (kept while the towel is folded), the identity for every other garment."""
+        names = {name: name for name in self.garment.keypoint_vertices}
+        if self.garment.category == "towel":
+            if self._towel_names is None:
+                self.keypoints_3d()
+            names.update(self._towel_names or {})
+        return names
+
     def observe(self) -> np.ndarray:
         """Depth image (H, W) float32, metres, from the scene's camera."""
         return render_depth(self.camera, self._snap.nodes, self.garment.faces, self.spec)
