@@ -13,7 +13,7 @@ from clasp_cli.perception.heatmaps import decode_heatmaps, heatmap_to_image
 from clasp_cli.perception.model import KeypointModel
 
 
-@torch.no_grad()
+@torch.inference_mode()
 def predict(model: KeypointModel, inputs: torch.Tensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Model-input clips (B, T, S, S) -> uv (B, C, 2) pixels, peak (B, C), visibility prob (B, C)."""
     heat, vis = model(inputs.to(next(model.parameters()).device))

@@ -12,6 +12,7 @@ same function, so a real camera's frame reaches the network in the form the netw
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -112,6 +113,12 @@ def fit_table_plane(
     bias of a plane drawn through noisy points). The table lies under everything, and a flat garment
     covering most of the view is a well-supported plane only millimetres above it, so the fit then
     looks for a deeper plane among the points below it and takes it when it has real support.
+
+    Seeded: the same depth gives the same plane, bit for bit that of the first, slower version of this
+    function (kept as the reference in tests/test_perception_latency.py): the speed comes from in-place
+    arithmetic and no copies of the sampled points. The refits stay SVD least squares: the 3 x 3 normal
+    equations are cheaper but move the plane by ~1e-14, enough to change the float32 rounding of a few
+    heights, and so the network's input.
     """
     rng = np.random.default_rng(seed)
     vs, us = np.nonzero(depth > 0)
@@ -126,6 +133,12 @@ def fit_table_plane(
 
     centre = np.array([depth.shape[1] / 2, depth.shape[0] / 2, 1.0])
 
+    def plane_depth(planes: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        """Depth of the plane(s) at the sampled points (all, or `rows`): (N,) or (N, P)."""
+        out = (design if rows is None else design[rows]) @ planes.T
+        np.maximum(out, 1e-6, out=out)
+        return np.divide(1.0, out, out=out)
+
     def hypotheses(among: np.ndarray) -> np.ndarray:
         triples = among[rng.integers(0, among.size, size=(iterations, 3))]
         matrices = design[triples]
@@ -133,9 +146,10 @@ def fit_table_plane(
         return np.linalg.solve(matrices[good], inverse[triples[good]][..., None])[..., 0]  # (P, 3)
 
     def support(planes: np.ndarray, among: np.ndarray | None = None) -> np.ndarray:
-        among = np.arange(z.size) if among is None else among
-        z_planes = 1.0 / np.clip(design[among] @ planes.T, 1e-6, None)
-        return (np.abs(z_planes - z[among, None]) < tolerance).sum(axis=0)
+        residual = plane_depth(planes, among)
+        residual -= (z if among is None else z[among])[:, None]
+        np.abs(residual, out=residual)
+        return np.count_nonzero(residual < tolerance, axis=0)
 
     def centre_depth(plane: np.ndarray) -> float:
         return float(1.0 / max(plane @ centre, 1e-6))
@@ -143,15 +157,15 @@ def fit_table_plane(
     def mode_seek(plane: np.ndarray) -> np.ndarray:
         # A narrow window (+-0.75 mm): a wider one straddles the table and a cloth 3 mm above it and
         # drifts toward the larger of the two, or settles on a tilted compromise.
-        for window in (tolerance / 2,):
-            for _ in range(12):
-                inliers = np.abs(1.0 / np.clip(design @ plane, 1e-6, None) - z) < window
-                if inliers.sum() < 3:
-                    break
-                refit = np.linalg.lstsq(design[inliers], inverse[inliers], rcond=None)[0]
-                if np.allclose(refit, plane, rtol=0, atol=1e-9):
-                    break
-                plane = refit
+        window = tolerance / 2
+        for _ in range(12):
+            inliers = np.abs(plane_depth(plane) - z) < window
+            if np.count_nonzero(inliers) < 3:
+                break
+            refit = np.linalg.lstsq(design[inliers], inverse[inliers], rcond=None)[0]
+            if np.abs(refit - plane).max() <= 1e-9:
+                break
+            plane = refit
         return plane
 
     planes = hypotheses(np.arange(z.size))
@@ -161,7 +175,7 @@ def fit_table_plane(
     best = int(counts.max())
     plane = mode_seek(planes[np.argmax(counts)])
     for _ in range(3):  # a deeper plane with real support is the table under a flat garment
-        deeper = np.nonzero(z > 1.0 / np.clip(design @ plane, 1e-6, None) + tolerance)[0]
+        deeper = np.nonzero(z > plane_depth(plane) + tolerance)[0]
         if deeper.size < 0.1 * z.size:
             break
         planes = hypotheses(deeper)
@@ -178,9 +192,19 @@ def fit_table_plane(
     return plane
 
 
-def table_depth(plane: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+@lru_cache(maxsize=8)
+def _pixel_grid(shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """(v, u) float pixel coordinates of an image of `shape` (read-only, cached: every frame of a
+    camera has the same shape)."""
     vs, us = np.mgrid[0 : shape[0], 0 : shape[1]].astype(float)
-    return 1.0 / np.clip(plane[0] * us + plane[1] * vs + plane[2], 1e-6, None)
+    vs.flags.writeable = False
+    us.flags.writeable = False
+    return vs, us
+
+
+def table_depth(plane: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    vs, us = _pixel_grid((int(shape[0]), int(shape[1])))
+    return 1.0 / np.maximum(plane[0] * us + plane[1] * vs + plane[2], 1e-6)
 
 
 def encode_height(height: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -214,8 +238,9 @@ def prepare_depth(
     mask = height > MIN_GARMENT_HEIGHT
     mask = cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8)) > 0
     count, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    keep = [i for i in range(1, count) if stats[i, cv2.CC_STAT_AREA] >= 30]
-    mask = np.isin(labels, keep)
+    keep = stats[:, cv2.CC_STAT_AREA] >= 30  # components of 30 pixels or more
+    keep[0] = False  # label 0: the background
+    mask = keep[labels]
     if mask.sum() < MIN_GARMENT_PIXELS:
         raise DepthError(
             "no garment found: nothing stands more than "

@@ -69,8 +69,9 @@ class KeypointModel(nn.Module):
         )
 
     def forward(self, clip: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        heat, vis, _ = self.forward_all(clip)
-        return heat, vis
+        """Heatmaps and visibility logits (B, K, h, w) (forward_all without the orientation read-out)."""
+        tokens = self.encoder(clip)
+        return self.head(tokens[:, -(self.config.grid**2) :], clip[:, -1])
 
     def forward_all(self, clip: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
         """Heatmaps, visibility logits and, with the orientation head, (B, 2) (cos, sin) estimates."""
