@@ -116,8 +116,10 @@ class MujocoParams:
     # mesh than the garments' default (2.5 cm). Flex elasticity is a continuum model (Young's modulus and
     # thickness, not per-spring constants), so a coarser mesh keeps the cloth's material; a step costs
     # about the node count (a T-shirt: 476 nodes at 2.5 cm, 333 at 3 cm, 248 at 3.5 cm). Families not
-    # listed use the default. docs/sim.md, "Mesh resolution by family".
-    family_spacing: tuple[tuple[str, float], ...] = ()
+    # listed use the default. docs/sim.md, "Mesh resolution by family": 10 trials a task on the bench
+    # seeds, flattening 52/50 of 60 at 3/3.5 cm (52 at 2.5 cm), placing 59/59 (59); folding lost 5 of 115
+    # and hanging 2 of 30 at 3 cm, so they keep 2.5 cm.
+    family_spacing: tuple[tuple[str, float], ...] = (("flatten", 0.03), ("place", 0.035))
     grasp_pool: int = 24  # connect equalities per arm: the most nodes one gripper holds at once
     # A grasp's connect equalities: the default impedance (0.9 0.95) let a held T-shirt sag 3.2 cm below
     # its grasp offsets, this one 0.6 mm
