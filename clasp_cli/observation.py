@@ -84,6 +84,30 @@ class OracleObserver:
         )
 
 
+# A pixel whose depth is within this of the bare receptacle's shows the receptacle, not cloth lying on it
+# (a cloth layer adds 3 mm or more, its collision margin).
+RECEPTACLE_TOL_M = 0.002
+
+
+def without_receptacles(depth: np.ndarray, camera, scene_spec) -> np.ndarray:
+    """`depth` with the scene's known rigid parts (the box, the hanger) shown as bare table wherever
+    nothing lies on them: the detector learnt garments on a bare table, and a box in view drew its
+    keypoints onto the box's walls (issue 14, rotated starts). The parts' poses are the scene's (a real
+    robot's workspace file declares them too); cloth on or in a part stays, being nearer the camera."""
+    if scene_spec is None or (scene_spec.box is None and scene_spec.hanger is None):
+        return depth
+    from clasp_cli.sim.render import rigid_depth
+
+    rigid = np.asarray(rigid_depth(camera, scene_spec), dtype=float)
+    table = float(camera.camera_height)
+    bare = (rigid < table - 1e-6) & (np.asarray(depth, dtype=float) >= rigid - RECEPTACLE_TOL_M)
+    if not bare.any():
+        return depth
+    out = np.array(depth, copy=True)
+    out[bare] = table
+    return out
+
+
 class ModelObserver:
     """The shipped (or a given) keypoint detector on the scene's depth image."""
 
@@ -96,8 +120,9 @@ class ModelObserver:
         from clasp_cli.perception.preprocess import DepthError
 
         depth = scene.observe()
+        seen = without_receptacles(depth, scene.camera, getattr(scene, "spec", None))
         try:
-            keypoints = self.detector.detect(depth, scene.garment.category, scene.camera)
+            keypoints = self.detector.detect(seen, scene.garment.category, scene.camera)
         except DepthError as exc:
             # Nothing lies on the table where the detector looks (the garment hangs on the bar, or is in
             # the box): an observation with no keypoint seen, which the loop reads as "nothing to grasp",
