@@ -94,6 +94,10 @@ def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
         direction = toward
     yaw = np.radians(box.yaw_deg)
     box_x, box_y = np.array([np.cos(yaw), np.sin(yaw), 0.0]), np.array([-np.sin(yaw), np.cos(yaw), 0.0])
+    # Lay the garment along the box's axis nearest its own: the held edge is turned while carried, so a
+    # garment grasped at an angle (a turned start) is not laid across the box's corner and over a wall
+    # (measured on rotated trousers: 5-23% of the particles outside the box).
+    direction = max((box_x, -box_x, box_y, -box_y), key=lambda axis: float(np.dot(axis, direction)))
     half_depth = 0.5 * (
         abs(float(np.dot(direction, box_x))) * box.inner_size[0]
         + abs(float(np.dot(direction, box_y))) * box.inner_size[1]
@@ -112,7 +116,8 @@ def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     side = np.cross(np.array([0.0, 0.0, 1.0]), direction)
     out: dict[str, np.ndarray] = {}
     for arm, start in zip(arms, starts, strict=True):
-        offset = side * float(np.dot(start - mid, side))
+        along = float(np.dot(start - mid, side))  # which side of the held edge's middle this arm keeps
+        offset = side * np.copysign(float(np.linalg.norm((start - mid)[:2])), along)
         over = lifted(entry + offset, max(top, touch))
         down = lifted(over, touch)
         rest = lifted(entry + offset + direction * lay, floor + ctx.param("box_drop_height"))
