@@ -13,6 +13,21 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / n if n > 1e-9 else np.zeros_like(v)
 
 
+def _turned_offsets(starts: np.ndarray, axis: np.ndarray) -> list[np.ndarray]:
+    """Each gripper's offset from the held edge's middle once the edge is turned along `axis`, at the
+    edge's full length (a projection onto the axis shortened the edge of a garment grasped at an angle,
+    down to nothing at right angles); each arm keeps its side of the middle, the first one the negative
+    side when the edge stands at right angles to the axis."""
+    mid = starts.mean(axis=0)
+    offsets = []
+    for k, start in enumerate(starts):
+        half = float(np.linalg.norm((start - mid)[:2]))
+        along = float(np.dot(start - mid, axis))
+        sign = np.sign(along) if abs(along) > 1e-9 else (-1.0 if k == 0 else 1.0)
+        offsets.append(axis * sign * half)
+    return offsets
+
+
 def _to_points(step: Step, ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     """A fold: each held edge point travels on an arc and is laid just above its target."""
     place = ctx.param("place_height")
@@ -51,8 +66,11 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     # Lay half of the garment's length (measured across the bar, as it will hang) over the far side, so
     # that it balances; never lower than the table allows.
     points = np.array(list(ctx.grounding.points.values()), dtype=float)
-    # (its extent across the bar: the grasped edge is one end of it, wherever the grippers are now)
-    length = float(np.ptp(points @ across)) if len(points) else 0.3
+    # (its extent away from the held edge, which is carried along the bar: the grasped edge is one end of
+    # it, wherever the grippers are now and however the garment is turned on the table)
+    edge = (starts[-1] - starts[0]) * np.array([1.0, 1.0, 0.0])
+    away = _unit(np.array([-edge[1], edge[0], 0.0])) if np.linalg.norm(edge) > 1e-6 else across
+    length = float(np.ptp(points @ away)) if len(points) else 0.3
     drop = min(length / 2 * ctx.param("hang_stretch"), bar_top - 0.05)
     # Cross so high that the bar meets the hanging garment below its middle: the grippers then go down
     # the far side and the cloth drapes over the bar by itself. Crossing lower, the bar caught the cloth
@@ -64,8 +82,7 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
         max(bar_top + hanging / 2 + ctx.param("hang_cross_margin"), hanging + 0.05, bar_top + 0.08), 0.95
     )
     out: dict[str, np.ndarray] = {}
-    for arm, start in zip(arms, starts, strict=True):
-        offset = along * float(np.dot(start - mid, along))
+    for arm, start, offset in zip(arms, starts, _turned_offsets(starts, along), strict=True):
         near = lifted(foot + offset - across * 0.10, above)
         over = lifted(foot + offset + across * ctx.param("hang_clearance"), above)
         down = lifted(over, bar_top - drop)
@@ -115,9 +132,7 @@ def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     touch = floor + hanging + 0.01  # the hanging end just above the floor, well inside the near wall
     side = np.cross(np.array([0.0, 0.0, 1.0]), direction)
     out: dict[str, np.ndarray] = {}
-    for arm, start in zip(arms, starts, strict=True):
-        along = float(np.dot(start - mid, side))  # which side of the held edge's middle this arm keeps
-        offset = side * np.copysign(float(np.linalg.norm((start - mid)[:2])), along)
+    for arm, start, offset in zip(arms, starts, _turned_offsets(starts, side), strict=True):
         over = lifted(entry + offset, max(top, touch))
         down = lifted(over, touch)
         rest = lifted(entry + offset + direction * lay, floor + ctx.param("box_drop_height"))
