@@ -22,6 +22,9 @@ def main(argv: list[str] | None = None) -> int:
         "--instances", type=int, default=3, help="garment instances per task (train and test)"
     )
     parser.add_argument("--tasks", default="*", help="task id pattern")
+    parser.add_argument(
+        "--max-tilt", type=float, default=None, help="largest tool lean, degrees (default: the workspace's)"
+    )
     parser.add_argument("--json", default=None, help="write the per-instance records here")
     args = parser.parse_args(argv)
     import fnmatch
@@ -30,7 +33,6 @@ def main(argv: list[str] | None = None) -> int:
     from clasp_cli.garments import variants
     from clasp_cli.motion import MotionLimits
     from clasp_cli.robot.joint_space import RobotMotionError, to_joint_space
-    from clasp_cli.robot.kinematics import DualArm
     from clasp_cli.robot.reach import example_chunks
     from clasp_cli.robot.workspace import load_workspace
 
@@ -38,7 +40,9 @@ def main(argv: list[str] | None = None) -> int:
     library = default_tasks()
     records, total_ok, total = [], 0, 0
     started = time.perf_counter()
-    with DualArm(workspace.mounts()) as arms:
+    if args.max_tilt is not None:
+        workspace = workspace.model_copy(update={"max_tool_tilt_deg": args.max_tilt})
+    with workspace.dual_arm() as arms:
         for task_id in [t for t in library.ids() if fnmatch.fnmatch(t, args.tasks)]:
             loaded = library[task_id]
             pool = variants(loaded.task.garment, "train")[: (args.instances + 1) // 2]

@@ -8,7 +8,6 @@ import pytest
 
 from clasp_cli.motion import MotionLimits
 from clasp_cli.robot.joint_space import RobotMotionError, to_joint_space
-from clasp_cli.robot.kinematics import DualArm
 from clasp_cli.robot.reach import example_chunks
 from clasp_cli.robot.transforms import apply
 from clasp_cli.robot.workspace import Workspace
@@ -27,7 +26,7 @@ def solve(task_id: str, variant: int, workspace: Workspace | None = None):
 
     workspace = workspace or Workspace()
     chunks, labels = example_chunks(default_tasks()[task_id], workspace, variant)
-    with DualArm(workspace.mounts()) as arms:
+    with workspace.dual_arm() as arms:
         plan = to_joint_space(chunks, labels, arms, workspace.base_from_table(), MotionLimits.uniform())
         return chunks, plan, arms.arms
 
@@ -71,7 +70,7 @@ def test_the_tool_is_where_the_cartesian_plan_puts_it_at_every_gripper_command()
     cartesian = ArmPlan.concat(chunks)
     workspace = Workspace()
     assert [(e.arm, e.action) for e in plan.events] == [(e.arm, e.action) for e in cartesian.events]
-    with DualArm(workspace.mounts()) as arms:
+    with workspace.dual_arm() as arms:
         for joint_event, event in zip(plan.events, cartesian.events, strict=True):
             traj = plan.trajectories[event.arm]
             k = int(round(joint_event.time / plan.dt))
@@ -113,7 +112,7 @@ def test_arms_that_would_collide_are_refused():
     state = ArmState(positions=robot.gripper_positions())
     step = parse_plan_text('garment towel\ngrasp("top left", "top right")\n').steps[0]
     executor.play(expand_step(step, ExpandContext(default_primitives()["grasp"], grounding, state)))
-    with DualArm(workspace.mounts()) as arms, pytest.raises(RobotMotionError, match="collide"):
+    with workspace.dual_arm() as arms, pytest.raises(RobotMotionError, match="collide"):
         to_joint_space(
             executor.record, ["step 1"] * len(executor.record), arms, np.eye(4), MotionLimits.uniform()
         )

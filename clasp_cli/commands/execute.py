@@ -211,9 +211,7 @@ def execute(
         cycles_dir.mkdir(parents=True, exist_ok=True)
     arms = None
     if joints:
-        from clasp_cli.robot.kinematics import DualArm
-
-        arms = DualArm(workspace.mounts())
+        arms = workspace.dual_arm()
     import contextlib
 
     # whole-plan mode is one long computation (detection, planning, IK at every centimetre): say what it

@@ -188,12 +188,19 @@ def _wrap_half(angle: float) -> float:
 
 
 def _fill_free(yaw: np.ndarray) -> np.ndarray:
-    """NaN runs (free travel) interpolated between the yaws around them; leading/trailing runs held."""
+    """NaN runs (free travel) turned from the yaw before them to the yaw after them within the run's first
+    half, then held, so the hand arrives at its grasp already turned (two hands closing on points close
+    together are narrow along the line between them only once turned); leading/trailing runs held."""
     known = np.flatnonzero(np.isfinite(yaw))
     if not len(known):
         return np.zeros_like(yaw)
-    index = np.arange(len(yaw))
-    return np.interp(index, known, yaw[known])
+    index = np.arange(len(yaw), dtype=float)
+    out = np.interp(index, known, yaw[known])
+    for k0, k1 in zip(known[:-1], known[1:], strict=True):
+        if k1 - k0 > 1:
+            share = np.minimum(1.0, (index[k0 + 1 : k1] - k0) / ((k1 - k0) / 2.0))
+            out[k0 + 1 : k1] = yaw[k0] + (yaw[k1] - yaw[k0]) * share
+    return out
 
 
 def tool_rotation(yaw: float) -> np.ndarray:

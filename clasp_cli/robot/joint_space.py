@@ -21,6 +21,9 @@ from clasp_cli.robot.formats import gripper_yaws, held_masks, tool_rotation
 from clasp_cli.robot.transforms import apply
 
 KNOT_SPACING_M = 0.01  # IK knots along a move; the joint spline between them stays within ~0.1 mm
+# Where the spline between 1 cm knots leaves the path (the joints turn fast near the edge of reach or
+# while the tool leans), the move is solved again with knots this much closer, and then closer still
+KNOT_REFINEMENTS = (4, 16)
 MAX_TRACKING_ERROR_M = 0.002  # the tool may leave the Cartesian path by this between knots
 MIN_CLEARANCE_M = 0.01  # the arms' links never closer than this
 LIMIT_MARGIN = 0.95  # TOPP-RA gets 95% of each joint limit: round-off never lands on the limit itself
@@ -119,14 +122,39 @@ def to_joint_space(
 
 def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips, limits,
            label, last_knot):  # fmt: skip
-    """One rest-to-rest move: IK at the knots, one TOPP-RA run over [joints..., tool xyz...]."""
+    """One rest-to-rest move: IK at the knots, one TOPP-RA run over [joints..., tool xyz...]; where the
+    tool would leave the path between the knots, the move is solved again with denser knots."""
+    start = ({arm: q.copy() for arm, q in seeds.items()}, dict(flips), list(last_knot))
+    for density in (1, *KNOT_REFINEMENTS):
+        seeds.update({arm: q.copy() for arm, q in start[0].items()})
+        flips.update(start[1])
+        last_knot[:] = start[2]
+        try:
+            return _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table,
+                                seeds, flips, limits, label, last_knot, KNOT_SPACING_M / density)  # fmt: skip
+        except _OffPath as exc:
+            off = exc
+    raise RobotMotionError(
+        f"{label}: the arms would leave the path by {off.error * 1000:.1f} mm (a change of posture "
+        "mid-move: the target is at the edge of what the arm can reach in one posture)"
+    )
+
+
+class _OffPath(Exception):
+    def __init__(self, error: float):
+        super().__init__(error)
+        self.error = error
+
+
+def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips,
+                 limits, label, last_knot, spacing):  # fmt: skip
     from clasp_cli.motion import make_path, time_parameterize
 
     positions = {arm: apply(base_from_table, chunk.positions(arm)[a : b + 1]) for arm in arms}
     # carrying cloth during this move (the masks of the whole plan: a grasp closes in an earlier chunk)
     held = {arm: bool(holding[arm][offset + a : offset + b].any()) for arm in arms}
     travel = max(float(np.linalg.norm(np.diff(positions[arm], axis=0), axis=1).sum()) for arm in arms)
-    count = max(2, int(np.ceil(travel / KNOT_SPACING_M)) + 1)
+    count = max(2, int(np.ceil(travel / spacing)) + 1)
     index = np.unique(np.linspace(0, b - a, count).round().astype(int))
     up = base_from_table[:3, :3]
     knots, gap = [], np.inf
@@ -140,16 +168,21 @@ def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table
             yaw = float(yaws[arm][offset + a + k]) + flips[arm] * np.pi
             # along the move: keep the posture (the seed alone); the gripper is the same turned half
             # round, so that is tried next; a free arm may then change posture (anything else jumps)
-            solution = kinematics.ik(arm, target, up @ tool_rotation(yaw), seeds[arm], restarts=False)
+            # near the edge of reach the fingers lean outward; near the other gripper, away from it
+            others = [positions[o][k] for o in arms if o != arm]
+            lean = kinematics.lean(arm, target, up[:, 2], others[0] if others else None)
+            solution = kinematics.ik(arm, target, lean @ up @ tool_rotation(yaw), seeds[arm], restarts=False)
             if not solution.ok:
                 other = kinematics.ik(
-                    arm, target, up @ tool_rotation(yaw + np.pi), seeds[arm], restarts=False
+                    arm, target, lean @ up @ tool_rotation(yaw + np.pi), seeds[arm], restarts=False
                 )
                 if other.ok:
                     solution, flips[arm] = other, 1 - flips[arm]
             if not solution.ok and (not held[arm] or k == 0):
                 for turn in (0, 1):
-                    other = kinematics.ik(arm, target, up @ tool_rotation(yaw + turn * np.pi), seeds[arm])
+                    other = kinematics.ik(
+                        arm, target, lean @ up @ tool_rotation(yaw + turn * np.pi), seeds[arm]
+                    )
                     if other.ok:
                         solution, flips[arm] = other, (flips[arm] + turn) % 2
                         break
@@ -177,10 +210,7 @@ def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table
     timed = time_parameterize(path, limits)
     tracking = _tracking_error(timed, arms, kinematics, [arm for arm in arms if held[arm]])
     if tracking > MAX_TRACKING_ERROR_M:
-        raise RobotMotionError(
-            f"{label}: the arms would leave the path by {tracking * 1000:.1f} mm (a change of posture "
-            "mid-move: the target is at the edge of what the arm can reach in one posture)"
-        )
+        raise _OffPath(tracking)
     return timed, tracking, gap
 
 

@@ -32,6 +32,12 @@ class ArmDescription:
     rest: tuple[float, ...]  # the null-space posture IK leans toward (elbow up, wrist down)
     finger_joints: tuple[int, ...] = ()
     finger_open: float = 0.04  # m per finger
+    # The reach model the tool's lean is chosen with (DualArm.lean): the shoulder (the second joint's
+    # axis) this high above the base, the wrist this far behind the tool point along the tool's z, and
+    # the wrist comfortably this far from the shoulder (short of the arm stretched straight)
+    shoulder_height: float = 0.333
+    wrist_to_tool: float = 0.212
+    comfortable_reach: float = 0.62
 
     @property
     def dof(self) -> int:
@@ -58,6 +64,9 @@ RANDOM_RESTARTS = 12  # random postures tried after the seeds (only when they mi
 REFINE_ITERATIONS = 30  # damped Newton steps after PyBullet's IK (they converge in 3-6 where reachable)
 FD_STEP = 1e-6  # rad: finite-difference step of the Jacobian
 DAMPING = 1e-3  # damped least squares: keeps steps bounded near singular postures
+# Two grippers closer than this lean apart (DualArm.lean): a Panda hand is 20 cm across its fingers
+APART_RANGE_M = 0.25
+APART_TILT_RAD = float(np.radians(25.0))
 
 
 @dataclass(frozen=True)
@@ -79,7 +88,7 @@ class IKSolution:
 class DualArm:
     """Both arms in one kinematic world whose frame is the robot's base frame."""
 
-    def __init__(self, mounts: dict[str, tuple[ArmDescription, np.ndarray]]):
+    def __init__(self, mounts: dict[str, tuple[ArmDescription, np.ndarray]], max_tilt_deg: float = 0.0):
         import pybullet as p
         import pybullet_data
 
@@ -88,7 +97,9 @@ class DualArm:
         # restarts for targets the posture seeds miss (near the base, at the edge of reach): seeded, so
         # the same plan always gets the same joint path
         self._rng = np.random.default_rng(0)
+        self.max_tilt = float(np.radians(max_tilt_deg))
         self.arms: dict[str, ArmDescription] = {}
+        self.bases: dict[str, np.ndarray] = {}
         self.bodies: dict[str, int] = {}
         self.lower: dict[str, np.ndarray] = {}
         self.upper: dict[str, np.ndarray] = {}
@@ -98,7 +109,7 @@ class DualArm:
                 f"{pybullet_data.getDataPath()}/{desc.urdf}", base[:3, 3].tolist(), list(quat),
                 useFixedBase=True, physicsClientId=self.client,
             )  # fmt: skip
-            self.arms[arm], self.bodies[arm] = desc, body
+            self.arms[arm], self.bodies[arm], self.bases[arm] = desc, body, np.asarray(base, float)
             info = [p.getJointInfo(body, j, physicsClientId=self.client) for j in desc.joints]
             self.lower[arm] = np.array([i[8] for i in info])
             self.upper[arm] = np.array([i[9] for i in info])
@@ -116,6 +127,67 @@ class DualArm:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+    def lean(
+        self, arm: str, target: np.ndarray, up: np.ndarray, other: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The rotation (base frame) that leans a straight-down tool at `target` away from the arm.
+
+        A hand pointing straight down puts the wrist `wrist_to_tool` above the tool point, which is
+        out of reach for a high lift beyond the table's middle (over a hanger bar, into a box) or a far
+        corner on the table. Leaning the fingers outward, about the horizontal axis across the line from
+        the shoulder, brings the wrist closer. The lean is the smallest (up to the workspace's
+        `max_tilt_deg`) that keeps the wrist within `comfortable_reach` of the shoulder: zero wherever
+        straight down is comfortable, and a continuous function of the target, so a path keeps its
+        posture as the lean grows. Identity when no lean is allowed or none is needed.
+
+        With `other` (where the other gripper is at the same moment) closer than `APART_RANGE_M`, the
+        hand also leans away from it (the fingertips toward it), more the closer it is (up to
+        `APART_TILT_RAD`): two hands pointing straight down at points a hand's width apart touch above the
+        fingers; leaning apart, they do not."""
+        return self._apart(target, up, other) @ self._reach_lean(arm, target, up)
+
+    def _apart(self, target: np.ndarray, up: np.ndarray, other: np.ndarray | None) -> np.ndarray:
+        if other is None or self.max_tilt <= 0.0:
+            return np.eye(3)
+        away = np.asarray(target, float) - np.asarray(other, float)
+        away = away - up * float(away @ up)
+        gap = float(np.linalg.norm(away))
+        if gap >= APART_RANGE_M or gap < 1e-9:
+            return np.eye(3)
+        tilt = min(self.max_tilt, APART_TILT_RAD) * (1.0 - gap / APART_RANGE_M)
+        # the fingers lean toward the other gripper, so the hand above them leans away from its hand
+        return _axis_rotation(np.cross(-up, -away / gap), tilt)
+
+    def _reach_lean(self, arm: str, target: np.ndarray, up: np.ndarray) -> np.ndarray:
+        desc, base = self.arms[arm], self.bases[arm]
+        up = np.asarray(up, float)
+        shoulder = base[:3, 3] + base[:3, :3] @ np.array([0.0, 0.0, desc.shoulder_height])
+        out = np.asarray(target, float) - shoulder
+        out = out - up * float(out @ up)
+        length = float(np.linalg.norm(out))
+        if self.max_tilt <= 0.0 or length < 1e-9:
+            return np.eye(3)
+        u = out / length
+
+        def excess(t: float) -> float:
+            wrist = target + desc.wrist_to_tool * (np.cos(t) * up - np.sin(t) * u)
+            return float(np.linalg.norm(wrist - shoulder)) - desc.comfortable_reach
+
+        if excess(0.0) <= 0.0:
+            return np.eye(3)
+        grid = np.linspace(0.0, self.max_tilt, 46)
+        values = [excess(float(t)) for t in grid]
+        first = next((i for i, v in enumerate(values) if v <= 0.0), None)
+        if first is None:
+            tilt = float(grid[int(np.argmin(values))])
+        else:  # bisection between the last uncomfortable and the first comfortable grid angle
+            lo, hi = float(grid[first - 1]), float(grid[first])
+            for _ in range(30):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (lo, mid) if excess(mid) <= 0.0 else (mid, hi)
+            tilt = hi
+        return _axis_rotation(np.cross(-up, u), tilt)
 
     # ----- kinematics ------------------------------------------------------------------------------
     def set(self, arm: str, q: np.ndarray) -> None:
@@ -238,6 +310,13 @@ class DualArm:
         a, b = (self.bodies[arm] for arm in ("left", "right"))
         points = self._p.getClosestPoints(a, b, within, physicsClientId=self.client)
         return min((pt[8] for pt in points), default=within)
+
+
+def _axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rodrigues: the rotation by `angle` about the unit vector `axis`."""
+    k = np.asarray(axis, float) / np.linalg.norm(axis)
+    cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * cross + (1.0 - np.cos(angle)) * cross @ cross
 
 
 def _rotation_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:

@@ -124,6 +124,11 @@ class Workspace(_Strict):
         default_factory=lambda: BoxSpec(position=(0.0, 0.58), inner_size=(0.62, 0.58), wall_height=0.10),
         description="An open box, in the task frame (null: the cell has none).",
     )
+    max_tool_tilt_deg: float = Field(
+        45.0, ge=0.0, le=75.0,
+        description="How far a gripper may lean from pointing straight down, degrees: near the edge of "
+        "an arm's reach the fingers lean outward so the wrist stays within reach (0: always straight down).",
+    )  # fmt: skip
     control_rate_hz: float = Field(120.0, gt=0, le=2000, description="Trajectory samples per second.")
     clearance_m: float = Field(
         0.004, gt=0, le=0.05, description="Depth closer than the table by more than this is cloth (mm noise)."
@@ -141,6 +146,12 @@ class Workspace(_Strict):
         from clasp_cli.robot.kinematics import ARM_MODELS
 
         return {arm: (ARM_MODELS[m.model], m.base.transform()) for arm, m in self.arms.items()}
+
+    def dual_arm(self):
+        """The two arms' kinematics (robot/kinematics.py DualArm) as this workspace mounts them."""
+        from clasp_cli.robot.kinematics import DualArm
+
+        return DualArm(self.mounts(), self.max_tool_tilt_deg)
 
     def base_from_table(self) -> np.ndarray:
         return self.table.transform()
