@@ -116,3 +116,71 @@ def test_arms_that_would_collide_are_refused():
         to_joint_space(
             executor.record, ["step 1"] * len(executor.record), arms, np.eye(4), MotionLimits.uniform()
         )
+
+
+# ----- the tool's lean --------------------------------------------------------------------------------
+def _tilt(rotation: np.ndarray) -> float:
+    """Degrees between a lean (applied to a straight-down tool) and straight down."""
+    down = rotation @ np.array([0.0, 0.0, -1.0])
+    return float(np.degrees(np.arccos(np.clip(-down[2], -1.0, 1.0))))
+
+
+def test_a_tool_near_the_middle_of_its_arms_reach_points_straight_down():
+    with Workspace().dual_arm() as arms:
+        # 20 cm in front of the left arm's base, on the table: comfortable
+        assert np.allclose(
+            arms.lean("left", np.array([-0.3, 0.0, 0.01]), np.array([0.0, 0.0, 1.0])), np.eye(3)
+        )
+
+
+def test_near_the_edge_of_reach_the_fingers_lean_outward_more_the_farther_and_never_past_the_limit():
+    up = np.array([0.0, 0.0, 1.0])
+    with Workspace().dual_arm() as arms:
+        tilts = [_tilt(arms.lean("left", np.array([-0.5 + r, 0.2, 0.6]), up)) for r in (0.2, 0.4, 0.5, 0.7)]
+        assert tilts[0] == 0.0 < tilts[1] < tilts[2] < tilts[3] <= 45.0 + 1e-6, tilts
+        lean = arms.lean("left", np.array([-0.1, 0.2, 0.8]), up)
+        fingers = lean @ np.array([0.0, 0.0, -1.0])
+        assert fingers[0] > 0.0  # away from the left arm (at x = -0.5): the wrist comes back toward it
+        # continuous: a millimetre further, a fraction of a degree more
+        a, b = (_tilt(arms.lean("left", np.array([x, 0.2, 0.6]), up)) for x in (-0.1, -0.099))
+        assert abs(a - b) < 0.5
+    with Workspace(max_tool_tilt_deg=0).dual_arm() as arms:
+        assert np.allclose(arms.lean("left", np.array([-0.1, 0.2, 0.8]), up), np.eye(3))
+
+
+def test_a_high_far_lift_is_reachable_only_with_the_lean():
+    from clasp_cli.robot.formats import tool_rotation
+
+    target, up = np.array([-0.2, 0.42, 0.85]), np.array([0.0, 0.0, 1.0])  # over the hanger bar
+    with Workspace(max_tool_tilt_deg=0).dual_arm() as arms:
+        assert not arms.ik("left", target, tool_rotation(0.0)).ok
+    with Workspace().dual_arm() as arms:
+        assert arms.ik("left", target, arms.lean("left", target, up) @ tool_rotation(0.0)).ok
+
+
+def test_two_hands_close_together_lean_apart_so_their_hands_clear():
+    up = np.array([0.0, 0.0, 1.0])
+    left, right = np.array([0.0, 0.0, 0.05]), np.array([0.12, 0.0, 0.05])
+    with Workspace().dual_arm() as arms:
+        lean = arms.lean("left", left, up, other=right)
+        fingers = lean @ np.array([0.0, 0.0, -1.0])
+        assert fingers[0] > 0.0  # the fingertips toward the other gripper, the hand above away from it
+        assert 0.0 < _tilt(lean) <= 25.0
+        far = arms.lean("left", left, up, other=np.array([0.4, 0.0, 0.05]))
+        assert np.allclose(far, np.eye(3))
+
+
+def test_a_fold_whose_second_grasp_closes_two_hands_17_cm_apart_is_played():
+    # fold-towel-twice's step 4 grasps "bottom middle" and "bottom right" of the folded towel: straight
+    # down and turned late, the hands met above the fingers (links -0.9 cm apart)
+    _check_reach(("fold-towel-twice",))
+
+
+def test_a_free_gripper_is_turned_to_its_grasp_yaw_by_the_middle_of_its_travel():
+    from clasp_cli.robot.formats import _fill_free
+
+    yaw = np.array([0.0, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan, 1.0])
+    filled = _fill_free(yaw)
+    assert filled[0] == 0.0 and filled[-1] == 1.0
+    assert np.all(np.diff(filled) >= 0.0)
+    assert filled[4] == 1.0 and 0.0 < filled[2] < 1.0  # turned by the middle, held after

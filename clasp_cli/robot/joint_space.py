@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from clasp_cli.motion import ArmPlan, GripperEvent, MotionLimits, Trajectory
+from clasp_cli.motion.errors import InfeasibleMotion
 from clasp_cli.robot.formats import gripper_yaws, held_masks, tool_rotation
 from clasp_cli.robot.transforms import apply
 
@@ -134,6 +135,12 @@ def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table
                                 seeds, flips, limits, label, last_knot, KNOT_SPACING_M / density)  # fmt: skip
         except _OffPath as exc:
             off = exc
+        except InfeasibleMotion as exc:  # the joint spline through these knots cannot be timed
+            off = exc
+    if isinstance(off, InfeasibleMotion):
+        raise RobotMotionError(
+            f"{label}: no timing of this move keeps the arms within their joint limits ({off})"
+        )
     raise RobotMotionError(
         f"{label}: the arms would leave the path by {off.error * 1000:.1f} mm (a change of posture "
         "mid-move: the target is at the edge of what the arm can reach in one posture)"
