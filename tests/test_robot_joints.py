@@ -136,26 +136,31 @@ def test_a_tool_near_the_middle_of_its_arms_reach_points_straight_down():
 def test_near_the_edge_of_reach_the_fingers_lean_outward_more_the_farther_and_never_past_the_limit():
     up = np.array([0.0, 0.0, 1.0])
     with Workspace().dual_arm() as arms:
-        tilts = [_tilt(arms.lean("left", np.array([-0.5 + r, 0.2, 0.6]), up)) for r in (0.2, 0.4, 0.5, 0.7)]
+        # on the table: up to the table's 45 degrees
+        tilts = [_tilt(arms.lean("left", np.array([-0.55 + r, 0.2, 0.6]), up)) for r in (0.2, 0.4, 0.5, 0.7)]
         assert tilts[0] == 0.0 < tilts[1] < tilts[2] < tilts[3] <= 45.0 + 1e-6, tilts
-        lean = arms.lean("left", np.array([-0.1, 0.2, 0.8]), up)
+        # far across, lifted: up to 75 degrees; a point as far on the table gets at most 45
+        assert 45.0 < _tilt(arms.lean("left", np.array([0.4, 0.2, 0.9]), up, height=0.9)) <= 75.0 + 1e-6
+        assert _tilt(arms.lean("left", np.array([0.4, 0.2, 0.01]), up, height=0.01)) <= 45.0 + 1e-6
+        lean = arms.lean("left", np.array([-0.1, 0.2, 0.8]), up, height=0.8)
         fingers = lean @ np.array([0.0, 0.0, -1.0])
         assert fingers[0] > 0.0  # away from the left arm (at x = -0.5): the wrist comes back toward it
         # continuous: a millimetre further, a fraction of a degree more
         a, b = (_tilt(arms.lean("left", np.array([x, 0.2, 0.6]), up)) for x in (-0.1, -0.099))
         assert abs(a - b) < 0.5
-    with Workspace(max_tool_tilt_deg=0).dual_arm() as arms:
-        assert np.allclose(arms.lean("left", np.array([-0.1, 0.2, 0.8]), up), np.eye(3))
+    with Workspace(max_tool_tilt_deg=0, max_lifted_tilt_deg=0).dual_arm() as arms:
+        assert np.allclose(arms.lean("left", np.array([-0.1, 0.2, 0.8]), up, height=0.8), np.eye(3))
 
 
 def test_a_high_far_lift_is_reachable_only_with_the_lean():
     from clasp_cli.robot.formats import tool_rotation
 
     target, up = np.array([-0.2, 0.42, 0.85]), np.array([0.0, 0.0, 1.0])  # over the hanger bar
-    with Workspace(max_tool_tilt_deg=0).dual_arm() as arms:
+    with Workspace(max_tool_tilt_deg=0, max_lifted_tilt_deg=0).dual_arm() as arms:
         assert not arms.ik("left", target, tool_rotation(0.0)).ok
     with Workspace().dual_arm() as arms:
-        assert arms.ik("left", target, arms.lean("left", target, up) @ tool_rotation(0.0)).ok
+        lean = arms.lean("left", target, up, height=float(target[2]))
+        assert arms.ik("left", target, lean @ tool_rotation(0.0)).ok
 
 
 def test_two_hands_close_together_lean_apart_so_their_hands_clear():

@@ -177,7 +177,8 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
             # round, so that is tried next; a free arm may then change posture (anything else jumps)
             # near the edge of reach the fingers lean outward; near the other gripper, away from it
             others = [positions[o][k] for o in arms if o != arm]
-            lean = kinematics.lean(arm, target, up[:, 2], others[0] if others else None)
+            height = float(chunk.positions(arm)[a + k][2])  # the task frame's z: over the table
+            lean = kinematics.lean(arm, target, up[:, 2], others[0] if others else None, height)
             solution = kinematics.ik(arm, target, lean @ up @ tool_rotation(yaw), seeds[arm], restarts=False)
             if not solution.ok:
                 other = kinematics.ik(

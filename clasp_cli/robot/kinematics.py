@@ -67,6 +67,8 @@ DAMPING = 1e-3  # damped least squares: keeps steps bounded near singular postur
 # Two grippers closer than this lean apart (DualArm.lean): a Panda hand is 20 cm across its fingers
 APART_RANGE_M = 0.25
 APART_TILT_RAD = float(np.radians(25.0))
+# Heights over the table (m) between which the lean allowed grows from the table's to the lifted one
+LIFTED_HEIGHTS_M = (0.2, 0.5)
 
 
 @dataclass(frozen=True)
@@ -88,7 +90,12 @@ class IKSolution:
 class DualArm:
     """Both arms in one kinematic world whose frame is the robot's base frame."""
 
-    def __init__(self, mounts: dict[str, tuple[ArmDescription, np.ndarray]], max_tilt_deg: float = 0.0):
+    def __init__(
+        self,
+        mounts: dict[str, tuple[ArmDescription, np.ndarray]],
+        max_tilt_deg: float = 0.0,
+        lifted_tilt_deg: float | None = None,
+    ):
         import pybullet as p
         import pybullet_data
 
@@ -97,7 +104,10 @@ class DualArm:
         # restarts for targets the posture seeds miss (near the base, at the edge of reach): seeded, so
         # the same plan always gets the same joint path
         self._rng = np.random.default_rng(0)
+        # the lean allowed at the table, and (growing with the height) in the air: near the table the
+        # fingers must reach the cloth without the hand touching the table; lifted, nothing is in the way
         self.max_tilt = float(np.radians(max_tilt_deg))
+        self.lifted_tilt = float(np.radians(max_tilt_deg if lifted_tilt_deg is None else lifted_tilt_deg))
         self.arms: dict[str, ArmDescription] = {}
         self.bases: dict[str, np.ndarray] = {}
         self.bodies: dict[str, int] = {}
@@ -129,7 +139,12 @@ class DualArm:
         self.close()
 
     def lean(
-        self, arm: str, target: np.ndarray, up: np.ndarray, other: np.ndarray | None = None
+        self,
+        arm: str,
+        target: np.ndarray,
+        up: np.ndarray,
+        other: np.ndarray | None = None,
+        height: float = 0.0,
     ) -> np.ndarray:
         """The rotation (base frame) that leans a straight-down tool at `target` away from the arm.
 
@@ -137,7 +152,9 @@ class DualArm:
         out of reach for a high lift beyond the table's middle (over a hanger bar, into a box) or a far
         corner on the table. Leaning the fingers outward, about the horizontal axis across the line from
         the shoulder, brings the wrist closer. The lean is the smallest (up to the workspace's
-        `max_tilt_deg`) that keeps the wrist within `comfortable_reach` of the shoulder: zero wherever
+        `max_tilt_deg` at the table; from `LIFTED_HEIGHTS_M[0]` above it, `height`, the limit grows to
+        `lifted_tilt_deg` at `LIFTED_HEIGHTS_M[1]`) that keeps the wrist within `comfortable_reach` of
+        the shoulder: zero wherever
         straight down is comfortable, and a continuous function of the target, so a path keeps its
         posture as the lean grows. Identity when no lean is allowed or none is needed.
 
@@ -145,7 +162,8 @@ class DualArm:
         hand also leans away from it (the fingertips toward it), more the closer it is (up to
         `APART_TILT_RAD`): two hands pointing straight down at points a hand's width apart touch above the
         fingers; leaning apart, they do not."""
-        return self._apart(target, up, other) @ self._reach_lean(arm, target, up)
+        limit = float(np.interp(height, LIFTED_HEIGHTS_M, (self.max_tilt, self.lifted_tilt)))
+        return self._apart(target, up, other) @ self._reach_lean(arm, target, up, limit)
 
     def _apart(self, target: np.ndarray, up: np.ndarray, other: np.ndarray | None) -> np.ndarray:
         if other is None or self.max_tilt <= 0.0:
@@ -159,14 +177,14 @@ class DualArm:
         # the fingers lean toward the other gripper, so the hand above them leans away from its hand
         return _axis_rotation(np.cross(-up, -away / gap), tilt)
 
-    def _reach_lean(self, arm: str, target: np.ndarray, up: np.ndarray) -> np.ndarray:
+    def _reach_lean(self, arm: str, target: np.ndarray, up: np.ndarray, limit: float) -> np.ndarray:
         desc, base = self.arms[arm], self.bases[arm]
         up = np.asarray(up, float)
         shoulder = base[:3, 3] + base[:3, :3] @ np.array([0.0, 0.0, desc.shoulder_height])
         out = np.asarray(target, float) - shoulder
         out = out - up * float(out @ up)
         length = float(np.linalg.norm(out))
-        if self.max_tilt <= 0.0 or length < 1e-9:
+        if limit <= 0.0 or length < 1e-9:
             return np.eye(3)
         u = out / length
 
@@ -176,7 +194,7 @@ class DualArm:
 
         if excess(0.0) <= 0.0:
             return np.eye(3)
-        grid = np.linspace(0.0, self.max_tilt, 46)
+        grid = np.linspace(0.0, limit, 46)
         values = [excess(float(t)) for t in grid]
         first = next((i for i, v in enumerate(values) if v <= 0.0), None)
         if first is None:

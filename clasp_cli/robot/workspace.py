@@ -98,12 +98,12 @@ class ArmMount(_Strict):
 
 
 def _default_arms() -> dict[str, ArmMount]:
-    """Two Pandas on the table 0.5 m either side of the garment's centre, facing each other: the
-    mounting that played the most of the shipped tasks' example plans of the 14 tried
-    (benchmarks/robot_reach.py; docs/robot.md)."""
+    """Two Pandas on the table 0.55 m either side of the garment's centre, facing each other: the
+    mounting that played the most of the shipped tasks' example plans of those tried
+    (benchmarks/robot_reach.py; docs/robot.md, "What two Pandas beside the table reach")."""
     return {
-        "left": ArmMount(base=Pose(translation=(-0.5, 0.0, 0.0), rpy_deg=(0, 0, 0.0))),
-        "right": ArmMount(base=Pose(translation=(0.5, 0.0, 0.0), rpy_deg=(0, 0, 180.0))),
+        "left": ArmMount(base=Pose(translation=(-0.55, 0.0, 0.0), rpy_deg=(0, 0, 0.0))),
+        "right": ArmMount(base=Pose(translation=(0.55, 0.0, 0.0), rpy_deg=(0, 0, 180.0))),
     }
 
 
@@ -126,8 +126,14 @@ class Workspace(_Strict):
     )
     max_tool_tilt_deg: float = Field(
         45.0, ge=0.0, le=75.0,
-        description="How far a gripper may lean from pointing straight down, degrees: near the edge of "
-        "an arm's reach the fingers lean outward so the wrist stays within reach (0: always straight down).",
+        description="How far a gripper may lean from pointing straight down at the table, degrees: near "
+        "the edge of an arm's reach the fingers lean outward so the wrist stays within reach (0: always "
+        "straight down).",
+    )  # fmt: skip
+    max_lifted_tilt_deg: float = Field(
+        75.0, ge=0.0, le=85.0,
+        description="The same 0.5 m or more above the table (growing from max_tool_tilt_deg at 0.2 m): "
+        "lifted, the hand has no table to touch, and the high lifts over a hanger bar need the lean.",
     )  # fmt: skip
     control_rate_hz: float = Field(120.0, gt=0, le=2000, description="Trajectory samples per second.")
     clearance_m: float = Field(
@@ -151,7 +157,7 @@ class Workspace(_Strict):
         """The two arms' kinematics (robot/kinematics.py DualArm) as this workspace mounts them."""
         from clasp_cli.robot.kinematics import DualArm
 
-        return DualArm(self.mounts(), self.max_tool_tilt_deg)
+        return DualArm(self.mounts(), self.max_tool_tilt_deg, self.max_lifted_tilt_deg)
 
     def base_from_table(self) -> np.ndarray:
         return self.table.transform()
