@@ -11,11 +11,16 @@ from clasp_cli.primitives.base import ExpandContext, GripperOp, Motion, Phase, P
 
 def grasp_phases(ctx: ExpandContext, labels: list[str], points: list[np.ndarray]) -> list[Phase]:
     """Close free arms on `points` (world, m), holding each under its label: approach from above at a
-    safe height, come straight down, close, lift. The arms are assigned so that they do not cross."""
+    safe height, come straight down, close, lift. The arms are assigned so that they do not cross: in x
+    order (clasp_cli/dsl/arms.py), swapped where the x order would cross their ways to the points."""
     free = ctx.state.free_arms()
     if len(points) > len(free):
         raise PrimitiveError(f"{ctx.spec.name} needs {len(points)} free arm(s); {len(free)} free")
     arms = assign_arms(labels, free, [float(p[0]) for p in points])
+    if len(arms) == 2 and _paths_cross(
+        *(ctx.state.positions[a][:2] for a in arms), points[0][:2], points[1][:2]
+    ):
+        arms = arms[::-1]  # points side by side along y: the x order alone would cross the arms' paths
     approach, depth = ctx.param("approach_height"), ctx.param("grasp_depth")
     contacts = {arm: lifted(p, max(float(p[2]), 0.0) + depth) for arm, p in zip(arms, points, strict=True)}
     down: dict[str, np.ndarray] = {}
@@ -34,6 +39,18 @@ def grasp_phases(ctx: ExpandContext, labels: list[str], points: list[np.ndarray]
         ctx.state.positions[arm] = lifted(contact, contact[2] + lift)
         ctx.state.held[arm] = label
     return phases
+
+
+def _paths_cross(a0: np.ndarray, b0: np.ndarray, a1: np.ndarray, b1: np.ndarray) -> bool:
+    """Whether the straight ways a0 -> a1 and b0 -> b1 (seen from above) cross each other. The arms
+    take the points in x order, left arm to the left point, which keeps their ways apart unless the
+    two points lie nearly one behind the other (a garment's shoulder and hem on one side): going in x
+    order there, the two grippers pass through each other, which two real arms cannot."""
+
+    def side(p: np.ndarray, q: np.ndarray, r: np.ndarray) -> float:
+        return float((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
+
+    return side(a0, a1, b0) * side(a0, a1, b1) < 0.0 and side(b0, b1, a0) * side(b0, b1, a1) < 0.0
 
 
 def expand(step: Step, ctx: ExpandContext) -> list[Phase]:

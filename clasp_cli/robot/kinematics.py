@@ -101,9 +101,6 @@ class DualArm:
 
         self._p = p
         self.client = p.connect(p.DIRECT)
-        # restarts for targets the posture seeds miss (near the base, at the edge of reach): seeded, so
-        # the same plan always gets the same joint path
-        self._rng = np.random.default_rng(0)
         # the lean allowed at the table, and (growing with the height) in the air: near the table the
         # fingers must reach the cloth without the hand touching the table; lifted, nothing is in the way
         self.max_tilt = float(np.radians(max_tilt_deg))
@@ -276,7 +273,11 @@ class DualArm:
         local = quaternion_matrix(base[1]).T @ (position - np.array(base[0]))
         turned = np.array(self.arms[arm].rest, dtype=float)
         turned[0] = np.clip(np.arctan2(local[1], local[0]), self.lower[arm][0], self.upper[arm][0])
-        restarts = [self._rng.uniform(self.lower[arm], self.upper[arm]) for _ in range(RANDOM_RESTARTS)]
+        # seeded by the target itself, so a pose gets the same restarts whatever was solved before it
+        # (in one process, a plan's joints do not depend on the plans solved earlier)
+        key = np.round(np.asarray(position, float) * 1e4).astype(np.int64)
+        rng = np.random.default_rng([int(k) % (2**32) for k in key])
+        restarts = [rng.uniform(self.lower[arm], self.upper[arm]) for _ in range(RANDOM_RESTARTS)]
         return [seed, turned, np.array(self.arms[arm].rest, dtype=float), *restarts]
 
     def _refine(self, arm: str, q: np.ndarray, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
