@@ -139,8 +139,8 @@ def test_near_the_edge_of_reach_the_fingers_lean_outward_more_the_farther_and_ne
         # on the table: up to the table's 45 degrees
         tilts = [_tilt(arms.lean("left", np.array([-0.55 + r, 0.2, 0.6]), up)) for r in (0.2, 0.4, 0.5, 0.7)]
         assert tilts[0] == 0.0 < tilts[1] < tilts[2] < tilts[3] <= 45.0 + 1e-6, tilts
-        # far across, lifted: up to 75 degrees; a point as far on the table gets at most 45
-        assert 45.0 < _tilt(arms.lean("left", np.array([0.4, 0.2, 0.9]), up, height=0.9)) <= 75.0 + 1e-6
+        # far across, lifted: up to 85 degrees; a point as far on the table gets at most 45
+        assert 45.0 < _tilt(arms.lean("left", np.array([0.4, 0.2, 0.9]), up, height=0.9)) <= 85.0 + 1e-6
         assert _tilt(arms.lean("left", np.array([0.4, 0.2, 0.01]), up, height=0.01)) <= 45.0 + 1e-6
         lean = arms.lean("left", np.array([-0.1, 0.2, 0.8]), up, height=0.8)
         fingers = lean @ np.array([0.0, 0.0, -1.0])

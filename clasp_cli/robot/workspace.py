@@ -131,9 +131,10 @@ class Workspace(_Strict):
         "straight down).",
     )  # fmt: skip
     max_lifted_tilt_deg: float = Field(
-        75.0, ge=0.0, le=85.0,
+        85.0, ge=0.0, le=90.0,
         description="The same 0.5 m or more above the table (growing from max_tool_tilt_deg at 0.2 m): "
-        "lifted, the hand has no table to touch, and the high lifts over a hanger bar need the lean.",
+        "lifted, the hand has no table to touch, and the lifts over a hanger bar or a box wall (up to "
+        "0.95 m) need the lean: the fingers point out nearly level there.",
     )  # fmt: skip
     control_rate_hz: float = Field(120.0, gt=0, le=2000, description="Trajectory samples per second.")
     clearance_m: float = Field(
