@@ -12,13 +12,20 @@ from clasp_cli.robot.reach import example_chunks
 from clasp_cli.robot.transforms import apply
 from clasp_cli.robot.workspace import Workspace
 
-# What the built-in workspace's arms reach (docs/robot.md, `python benchmarks/robot_reach.py`); the
-# rest of the shipped tasks need more reach than two Pandas beside the table have.
-REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel")
-REACHABLE = ("flatten-skirt", "flatten-towel", "flatten-trousers", "flatten-tshirt", "fold-towel",
-             "fold-towel-bottom-to-top", "fold-towel-diagonal", "fold-towel-diagonal-other",
-             "fold-towel-margin", "fold-towel-quarter", "fold-towel-quarters", "fold-towel-right-to-left",
-             "fold-towel-third", "fold-towel-top-to-bottom", "fold-tshirt-left-to-right")  # fmt: skip
+# What the built-in workspace's arms play on both instances benchmarks/robot_reach.py tries (docs/robot.md,
+# "What two Pandas beside the table reach"); the other five tasks are refused on one or both.
+REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "place-towel")
+# The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
+# says why: the arms' elbows or hands would meet, or a held move at the edge of reach changes posture).
+# Every other shipped task, a new one included, must be playable.
+REFUSED = frozenset({"fold-towel-three-times", "fold-tshirt", "fold-tshirt-right-to-left",
+                     "fold-tshirt-storage", "place-trousers"})  # fmt: skip
+
+
+def _playable_tasks() -> list[str]:
+    from clasp_cli.dsl.task_library import default_tasks
+
+    return [task_id for task_id in default_tasks().ids() if task_id not in REFUSED]
 
 
 def solve(task_id: str, variant: int, workspace: Workspace | None = None):
@@ -31,24 +38,25 @@ def solve(task_id: str, variant: int, workspace: Workspace | None = None):
         return chunks, plan, arms.arms
 
 
-def _check_reach(task_ids):
+def _check_reach(task_ids, splits=("train",)):
     from clasp_cli.dsl.task_library import default_tasks
     from clasp_cli.garments import variants
 
     library = default_tasks()
     for task_id in task_ids:
-        variant = int(variants(library[task_id].task.garment, "train")[0])
-        _, plan, _ = solve(task_id, variant)
-        assert plan.tracking_error_m < 2e-3 and plan.min_clearance_m >= 0.01
+        for split in splits:  # the first instance of each split, as benchmarks/robot_reach.py tries
+            variant = int(variants(library[task_id].task.garment, split)[0])
+            _, plan, _ = solve(task_id, variant)
+            assert plan.tracking_error_m < 2e-3 and plan.min_clearance_m >= 0.01, (task_id, variant)
 
 
-def test_the_built_in_arms_play_a_fold_and_a_flattening():
+def test_the_built_in_arms_play_a_fold_a_flattening_a_hanging_and_a_placing():
     _check_reach(REACHABLE_FAST)
 
 
 @pytest.mark.slow
-def test_the_built_in_arms_play_every_task_docs_robot_md_lists_as_reachable():
-    _check_reach(REACHABLE)
+def test_the_built_in_arms_play_every_shipped_task_but_the_refused_ones():
+    _check_reach(_playable_tasks(), splits=("train", "test"))
 
 
 def test_joint_velocities_and_accelerations_stay_within_the_limits_at_every_sample():
@@ -127,9 +135,9 @@ def _tilt(rotation: np.ndarray) -> float:
 
 def test_a_tool_near_the_middle_of_its_arms_reach_points_straight_down():
     with Workspace().dual_arm() as arms:
-        # 20 cm in front of the left arm's base, on the table: comfortable
+        # 40 cm in front of the left arm's base, on the table: comfortable
         assert np.allclose(
-            arms.lean("left", np.array([-0.3, 0.0, 0.01]), np.array([0.0, 0.0, 1.0])), np.eye(3)
+            arms.lean("left", np.array([-0.15, 0.0, 0.01]), np.array([0.0, 0.0, 1.0])), np.eye(3)
         )
 
 
@@ -189,3 +197,11 @@ def test_a_free_gripper_is_turned_to_its_grasp_yaw_by_the_middle_of_its_travel()
     assert filled[0] == 0.0 and filled[-1] == 1.0
     assert np.all(np.diff(filled) >= 0.0)
     assert filled[4] == 1.0 and 0.0 < filled[2] < 1.0  # turned by the middle, held after
+
+
+def test_close_in_front_of_its_base_the_fingers_lean_inward():
+    up = np.array([0.0, 0.0, 1.0])
+    with Workspace().dual_arm() as arms:
+        lean = arms.lean("left", np.array([-0.4, 0.05, 0.15]), up, height=0.15)
+        fingers = lean @ np.array([0.0, 0.0, -1.0])
+        assert fingers[0] < 0.0 and _tilt(lean) <= 45.0 + 1e-6  # toward the base at x = -0.55

@@ -34,10 +34,12 @@ class ArmDescription:
     finger_open: float = 0.04  # m per finger
     # The reach model the tool's lean is chosen with (DualArm.lean): the shoulder (the second joint's
     # axis) this high above the base, the wrist this far behind the tool point along the tool's z, and
-    # the wrist comfortably this far from the shoulder (short of the arm stretched straight)
+    # the wrist comfortably this far from the shoulder (short of the arm stretched straight) and no nearer
+    # than closest_comfortable
     shoulder_height: float = 0.333
     wrist_to_tool: float = 0.212
     comfortable_reach: float = 0.62
+    closest_comfortable: float = 0.3  # nearer, the elbow folds toward its limit
 
     @property
     def dof(self) -> int:
@@ -185,13 +187,24 @@ class DualArm:
             return np.eye(3)
         u = out / length
 
-        def excess(t: float) -> float:
+        def distance(t: float) -> float:
             wrist = target + desc.wrist_to_tool * (np.cos(t) * up - np.sin(t) * u)
-            return float(np.linalg.norm(wrist - shoulder)) - desc.comfortable_reach
+            return float(np.linalg.norm(wrist - shoulder))
 
-        if excess(0.0) <= 0.0:
+        if distance(0.0) > desc.comfortable_reach:  # far: the fingers lean outward
+
+            def excess(t: float) -> float:
+                return distance(t) - desc.comfortable_reach
+
+            grid = np.linspace(0.0, limit, 46)
+        elif distance(0.0) < desc.closest_comfortable:  # close in: inward, the wrist goes out
+
+            def excess(t: float) -> float:
+                return desc.closest_comfortable - distance(t)
+
+            grid = np.linspace(0.0, -limit, 46)
+        else:
             return np.eye(3)
-        grid = np.linspace(0.0, limit, 46)
         values = [excess(float(t)) for t in grid]
         first = next((i for i, v in enumerate(values) if v <= 0.0), None)
         if first is None:

@@ -13,11 +13,13 @@ camera:
 arms:                      # pybullet_data's Franka Panda on the table, either side of the garment, facing each other
   left:
     model: panda
-    base: {translation: [-0.5, 0.0, 0.0], rpy_deg: [0, 0, 0]}
+    base: {translation: [-0.55, 0.0, 0.0], rpy_deg: [0, 0, 0]}
   right:
     model: panda
-    base: {translation: [0.5, 0.0, 0.0], rpy_deg: [0, 0, 180]}
+    base: {translation: [0.55, 0.0, 0.0], rpy_deg: [0, 0, 180]}
 hanger: {position: [0.0, 0.42, 0.55], yaw_deg: 0, length: 0.8, radius: 0.01}
 box: {position: [0.0, 0.58], inner_size: [0.62, 0.58], wall_height: 0.10, wall_thickness: 0.04}
+max_tool_tilt_deg: 45      # how far a hand may lean from straight down at the table, near the edge of reach
+max_lifted_tilt_deg: 85    # and lifted 0.5 m or more (from 0.2 m the limit grows): over the bar, into the box
 control_rate_hz: 120       # trajectory samples per second
 clearance_m: 0.0015        # depth this much above the table is cloth (raise it for a noisy camera)
