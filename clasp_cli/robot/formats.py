@@ -155,8 +155,8 @@ def gripper_yaws(plan: ArmPlan) -> dict[str, np.ndarray]:
 
     While both arms hold the cloth, each gripper's fingers close across the held edge: the yaw is the
     edge's direction (left gripper to right gripper), so a `rotate` turns the wrists with the garment.
-    A gripper holding alone keeps the yaw it grasped with; a free one turns evenly from its last yaw
-    to the yaw of its next grasp while it travels. The gripper is symmetric under a half turn, so the
+    A gripper holding alone keeps the yaw it grasped with; a free one turns from its last yaw to the
+    yaw of its next grasp in the first half of its travel. The gripper is symmetric under a half turn, so the
     edge's direction is taken modulo pi, nearest to the last yaw (no flips). Zero before anything.
     """
     held = held_masks(plan)
