@@ -16,10 +16,9 @@ from clasp_cli.robot.workspace import Workspace
 # "What two Pandas beside the table reach"); the other five tasks are refused on one or both.
 REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "place-towel")
 # The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
-# says why: the arms' elbows or hands would meet, or a held move at the edge of reach changes posture).
+# says why: the arms would meet over the table's middle, or a held wrist would have to turn round).
 # Every other shipped task, a new one included, must be playable.
-REFUSED = frozenset({"fold-towel-three-times", "fold-tshirt", "fold-tshirt-right-to-left",
-                     "fold-tshirt-storage", "place-trousers"})  # fmt: skip
+REFUSED = frozenset({"fold-towel-three-times", "fold-tshirt", "fold-tshirt-storage"})
 
 
 def _playable_tasks() -> list[str]:
@@ -205,3 +204,19 @@ def test_close_in_front_of_its_base_the_fingers_lean_inward():
         lean = arms.lean("left", np.array([-0.4, 0.05, 0.15]), up, height=0.15)
         fingers = lean @ np.array([0.0, 0.0, -1.0])
         assert fingers[0] < 0.0 and _tilt(lean) <= 45.0 + 1e-6  # toward the base at x = -0.55
+
+
+def test_a_free_hand_takes_the_half_turn_that_leaves_its_wrist_room_for_the_held_move():
+    # the trousers carried into the box turn the held edge further than the wrist's range allowed from
+    # the half turn the hand happened to arrive with (7 mm off the path, a posture change mid-move)
+    from clasp_cli.garments import variants
+
+    _, plan, _ = solve("place-trousers", int(variants("trousers", "test")[0]))
+    assert plan.tracking_error_m < 2e-3
+
+
+def test_a_held_wrist_that_would_have_to_turn_round_is_refused_saying_so():
+    from clasp_cli.garments import variants
+
+    with pytest.raises(RobotMotionError, match=r"step 2 .*wrist would have to turn half round"):
+        solve("fold-tshirt", int(variants("tshirt", "test")[0]))

@@ -28,6 +28,7 @@ KNOT_REFINEMENTS = (4, 16)
 MAX_TRACKING_ERROR_M = 0.002  # the tool may leave the Cartesian path by this between knots
 MIN_CLEARANCE_M = 0.01  # the arms' links never closer than this
 LIMIT_MARGIN = 0.95  # TOPP-RA gets 95% of each joint limit: round-off never lands on the limit itself
+WRIST_MARGIN_RAD = 0.5  # a free hand turns half round only for a wrist this much nearer mid-range
 REST_SPEED = 1e-9  # m/s: a sample this slow is a stop between two straight moves
 
 
@@ -173,19 +174,27 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
         for arm in arms:
             target = positions[arm][k]
             yaw = float(yaws[arm][offset + a + k]) + flips[arm] * np.pi
-            # along the move: keep the posture (the seed alone); the gripper is the same turned half
-            # round, so that is tried next; a free arm may then change posture (anything else jumps)
+            # along the move: keep the posture (the seed alone); a free gripper is the same turned half
+            # round, so that is tried next, and it may then change posture (anything else jumps)
             # near the edge of reach the fingers lean outward; near the other gripper, away from it
             others = [positions[o][k] for o in arms if o != arm]
             height = float(chunk.positions(arm)[a + k][2])  # the task frame's z: over the table
             lean = kinematics.lean(arm, target, up[:, 2], others[0] if others else None, height)
             solution = kinematics.ik(arm, target, lean @ up @ tool_rotation(yaw), seeds[arm], restarts=False)
-            if not solution.ok:
+            if not solution.ok and not (held[arm] and k > 0):  # holding: never turn the wrist round
                 other = kinematics.ik(
                     arm, target, lean @ up @ tool_rotation(yaw + np.pi), seeds[arm], restarts=False
                 )
                 if other.ok:
                     solution, flips[arm] = other, 1 - flips[arm]
+            if solution.ok and not held[arm]:
+                # a free hand takes the half turn that leaves its wrist nearer the middle of its range:
+                # holding, it must not turn the wrist round (that would twist the cloth), so the turns a
+                # held move needs come out of that margin
+                turned = _wrist_turned(kinematics, arm, target, lean @ up @ tool_rotation(yaw + np.pi),
+                                       solution.q)  # fmt: skip
+                if turned is not None:
+                    solution, flips[arm] = turned, 1 - flips[arm]
             if not solution.ok and (not held[arm] or k == 0):
                 for turn in (0, 1):
                     other = kinematics.ik(
@@ -197,6 +206,12 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
             if not solution.ok:
                 why = ("past a joint limit" if not solution.within_limits else
                        f"out of reach ({solution.position_error * 100:.1f} cm short)")  # fmt: skip
+                if held[arm] and k > 0:
+                    turned = kinematics.ik(
+                        arm, target, lean @ up @ tool_rotation(yaw + np.pi), seeds[arm], restarts=False
+                    )
+                    if turned.ok:  # the pose is in reach: only the wrist's range ends
+                        why = "its wrist would have to turn half round while it holds the cloth"
                 where = ", ".join(f"{c:.3f}" for c in target)
                 raise RobotMotionError(
                     f"{label}: the {arm} arm cannot reach ({where}) in the base frame: {why}"
@@ -220,6 +235,22 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
     if tracking > MAX_TRACKING_ERROR_M:
         raise _OffPath(tracking)
     return timed, tracking, gap
+
+
+def _wrist_turned(kinematics, arm, target, rotation, q):
+    """The solution for the gripper turned half round from posture `q` (the last joint turned by pi
+    toward the middle of its range, the rest refined), when it leaves the wrist nearer that middle by
+    more than `WRIST_MARGIN_RAD`; else None (no flip-flopping between two equally good halves)."""
+    lower, upper = kinematics.lower[arm][-1], kinematics.upper[arm][-1]
+    middle = 0.5 * (lower + upper)
+    seed = np.array(q, dtype=float)
+    seed[-1] += -np.pi if seed[-1] > middle else np.pi
+    if not lower <= seed[-1] <= upper:
+        return None
+    turned = kinematics.ik(arm, target, rotation, seed, restarts=False)
+    if turned.ok and abs(turned.q[-1] - middle) + WRIST_MARGIN_RAD < abs(q[-1] - middle):
+        return turned
+    return None
 
 
 def _tracking_error(timed: Trajectory, arms, kinematics, checked) -> float:
