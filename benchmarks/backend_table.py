@@ -57,26 +57,39 @@ def table(title: str, data: list[tuple], first: str, second: str) -> str:
 
 
 def table_ii(first_summary: str, second_summary: str, first: str, second: str) -> str:
-    """Table II with both backends' columns, from two bench folders' summary.json files."""
+    """Table II with both backends' columns, from two bench folders' summary.json files. Where the two
+    ran different numbers of trials (a 120-trial run beside a 10-trial one), each column says its own."""
     from clasp_cli.bench.report import GROUP_TITLES, label
 
     a, b = (json.load(open(path, encoding="utf-8"))["table_ii"] for path in (first_summary, second_summary))
-    lines = [
-        f"| group | task | {first} (%) | 95% CI | {second} (%) | 95% CI | trials | paper CLASP (%) |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
+    twins = {group: {c["name"]: c for c in b.get(group, [])} for group in a}
+    per_column = any(
+        cell["trials"] != twins[group][cell["name"]]["trials"] for group, cells in a.items() for cell in cells
+    )
+    if per_column:
+        lines = [
+            f"| group | task | {first} (%) | 95% CI | trials | {second} (%) | 95% CI | trials "
+            "| paper CLASP (%) |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+    else:
+        lines = [
+            f"| group | task | {first} (%) | 95% CI | {second} (%) | 95% CI | trials | paper CLASP (%) |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
     for group, cells in a.items():
-        other = {c["name"]: c for c in b.get(group, [])}
         for cell in cells:
-            twin = other[cell["name"]]
+            twin = twins[group][cell["name"]]
             cols = []
             for c in (cell, twin):
                 low, high = c["ci95"]
                 cols += [f"{100 * c['rate']:.0f}", f"{100 * low:.0f}-{100 * high:.0f}"]
+                if per_column:
+                    cols.append(str(c["trials"]))
             paper = "-" if cell["paper"] is None else f"{cell['paper']:.1f}"
+            trials = "" if per_column else f" {cell['trials']} |"
             lines.append(
-                f"| {GROUP_TITLES[group]} | {label(cell['name'])} | {' | '.join(cols)} | {cell['trials']} "
-                f"| {paper} |"
+                f"| {GROUP_TITLES[group]} | {label(cell['name'])} | {' | '.join(cols)} |{trials} {paper} |"
             )
     return "\n".join(lines)
 
