@@ -41,6 +41,17 @@ def test_grasp_descends_closes_and_lifts_with_uncrossed_arms():
     assert list(state.held) == ["right", "left"]  # in grasp order: moveto targets match it
 
 
+def test_two_points_one_behind_the_other_are_taken_so_the_grippers_ways_do_not_cross():
+    # the left gripper waits at the back, the right at the front; the points lie one behind the other
+    # with the back one a hair to the right, so x order alone would send the grippers through each other
+    points = {"top right": np.array([0.201, 0.2, 0.003]), "bottom right": np.array([0.2, -0.25, 0.003])}
+    grounding = Grounding(points, SceneSpec())
+    state = ArmState(positions={"left": np.array([0.05, 0.2, 0.1]), "right": np.array([0.05, -0.25, 0.1])})
+    step = parse_plan_text('garment towel\ngrasp("top right", "bottom right")\n').steps[0]
+    expand_step(step, ExpandContext(default_primitives()["grasp"], grounding, state))
+    assert state.held == {"left": "top right", "right": "bottom right"}
+
+
 def test_fold_lays_each_held_point_over_its_target_along_an_arc():
     phases, state = expand_plan(
         'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'

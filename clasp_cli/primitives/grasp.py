@@ -17,10 +17,10 @@ def grasp_phases(ctx: ExpandContext, labels: list[str], points: list[np.ndarray]
     if len(points) > len(free):
         raise PrimitiveError(f"{ctx.spec.name} needs {len(points)} free arm(s); {len(free)} free")
     arms = assign_arms(labels, free, [float(p[0]) for p in points])
-    if len(arms) == 2 and _paths_cross(
-        *(ctx.state.positions[a][:2] for a in arms), points[0][:2], points[1][:2]
-    ):
-        arms = arms[::-1]  # points side by side along y: the x order alone would cross the arms' paths
+    if len(arms) == 2:
+        first, second = (ctx.state.positions[a][:2] for a in arms)
+        if _paths_cross(first, second, points[0][:2], points[1][:2]):
+            arms = arms[::-1]  # points one behind the other: the x order would cross the arms' ways
     approach, depth = ctx.param("approach_height"), ctx.param("grasp_depth")
     contacts = {arm: lifted(p, max(float(p[2]), 0.0) + depth) for arm, p in zip(arms, points, strict=True)}
     down: dict[str, np.ndarray] = {}
