@@ -347,6 +347,7 @@ def first_plan(spec: EpisodeSpec, planner, policy, observation):
 def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clock, on_step) -> str:
     """The paper's execution: every step in order; a fresh observation grounds each new grasp. Returns
     why it stopped early ('' when the plan ran to its end)."""
+    from clasp_cli.dsl.models import KeypointArg
     from clasp_cli.execution import ExecutionFailed
     from clasp_cli.loop.plan_frame import targets_now
     from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
@@ -358,6 +359,7 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
     grounding = targets = Grounding(
         observation.points, task.scene, flat=estimate.layout(), surface=observation.mask_points()
     )
+    carried: set[str] = set()  # keypoints grasped so far: moved by the plan itself (loop/plan_frame.py)
     for index, step in enumerate(plan.steps):
         if on_step is not None:
             on_step(index, len(plan.steps), step)
@@ -367,7 +369,7 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
                 observation = observer.observe(scene)
             estimate.update(observation)
             # contact points from this observation, targets as the plan meant them (loop/plan_frame.py)
-            planned = targets_now(planned_on, observation)
+            planned = targets_now(planned_on, observation, carried)
             grounding = Grounding(
                 observation.points,
                 task.scene,
@@ -376,6 +378,8 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
                 surface=observation.mask_points(),
             )
             targets = Grounding(planned, task.scene, flat=estimate.layout())
+        if acquires:
+            carried.update(a.name for a in step.args if isinstance(a, KeypointArg))
         try:
             use = targets if step.primitive == "moveto" else grounding
             phases = expand_step(step, ExpandContext(library[step.primitive], use, state, task.family))

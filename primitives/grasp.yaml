@@ -11,7 +11,17 @@ effect: acquire
 example: grasp("top left", "top right")
 parameters:
   approach_height: {default: 0.08, unit: m, description: Height above the contact point to approach from.}
-  lift_height: {default: 0.10, unit: m, description: Height the held points are lifted to after closing.}
+  lift_height:
+    default: 0.10
+    unit: m
+    description: >-
+      Height the held points are lifted to after closing. Folds lift only a little: the moveto arc
+      then turns the edge about the fold line, while 10 cm straight up first dragged the unmoved part
+      of a small folded stack 4.3 cm toward the fold (the towel's third fold; 10 trials a fold task on
+      MuJoCo with the stack grasp by faces: 0.10 -> 0.035 took folding 223 -> 228 of 230, the towel
+      three times 7 -> 10; 0.02 lost a trousers storage fold, docs/bench.md "Folds that keep their
+      stack").
+    by_family: {fold: 0.035}
   grasp_radius: {default: 0.025, unit: m, description: Cloth nodes within this distance of the point are held.}
   grasp_depth: {default: 0.002, unit: m, description: Height above the table at which the gripper closes.}
   stack_radius:

@@ -191,6 +191,24 @@ def test_a_folded_towel_keeps_its_names():
     assert towel_renaming(turned, first)["top left"] == "bottom right"
 
 
+def test_a_towel_folded_into_a_pile_keeps_its_names():
+    """Folded twice, a landscape towel's four corners lay within 3 cm of one another (MuJoCo, variant 29):
+    against their own spread the closest two (1 cm) looked apart and the towel was renamed by a quarter
+    turn; against the flat towel's diagonal they are stacked, and the names are kept."""
+    from clasp_cli.garments.naming import flat_diagonal
+
+    mesh = make_garment("towel", 29)
+    flat = mesh.keypoint_positions(mesh.vertices)
+    first = towel_renaming(flat)
+    piled = dict(flat)
+    for name, xy in {"top left": (0.19, 0.12), "top right": (0.181, 0.125), "bottom right": (0.189, 0.1),
+                     "bottom left": (0.191, 0.131)}.items():  # fmt: skip
+        piled[name] = np.array([*xy, 0.01])
+    assert not corners_stacked(piled)  # the farthest corners are no reference on a pile
+    assert corners_stacked(piled, flat_diagonal(flat))
+    assert towel_renaming(piled, first, flat_diagonal(flat)) == first
+
+
 def test_other_garments_keep_their_canonical_names_when_turned():
     mesh = make_garment("tshirt", 1)
     turned = _turned(mesh.keypoint_positions(mesh.vertices), np.pi)

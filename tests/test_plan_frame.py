@@ -49,6 +49,41 @@ def test_a_folded_garment_that_slid_moves_its_targets_with_it():
     assert np.allclose(shift, [0.03, 0.0], atol=1e-6)
 
 
+def _folded_twice(points):
+    """Left onto right (x = 0), then bottom onto top (y = 0): the bottom-left quarter has been reflected
+    twice, which is a half turn about the centre; the top-right quarter stayed (its centre 2.3 cm off, as
+    a dragging fold left it on MuJoCo, fold-towel-three-times variant 29)."""
+
+    def place(name):
+        x, y, z = points[name]
+        return np.array([abs(x), abs(y), z])
+
+    folded = {name: place(name) + [0.01, 0.01, 0.006] for name in points}  # the folded layers slid 1 cm
+    for name in ("top right", "top middle", "right middle"):
+        folded[name] = np.array(points[name], dtype=float)
+    folded["center"] = np.array([0.012, 0.019, 0.003])
+    return folded
+
+
+def test_two_folds_at_right_angles_are_not_taken_for_a_half_turn():
+    """Two reflections make a rotation: the twice-folded quarter's keypoints agree on a half turn, and
+    they outnumber the unmoved quarter's; what the plan grasped is left out of the fit, so the garment
+    has not moved."""
+    folded = _folded_twice(POINTS)
+    rotation, _ = garment_motion(POINTS, folded)
+    assert np.isclose(abs(np.degrees(np.arctan2(rotation[1, 0], rotation[0, 0]))), 180.0, atol=5.0)
+    carried = {"top left", "bottom left", "bottom middle", "bottom right"}
+    rotation, shift = garment_motion(POINTS, folded, carried=carried)
+    assert np.allclose(rotation, np.eye(2), atol=1e-6) and np.allclose(shift, 0.0, atol=1e-6)
+
+
+def test_the_carried_keypoints_are_used_when_too_few_others_remain():
+    shifted = _turned(POINTS, 0.0, np.array([0.03, 0.0]))
+    carried = set(POINTS) - {"center", "top middle"}
+    _, shift = garment_motion(POINTS, shifted, carried=carried)
+    assert np.allclose(shift, [0.03, 0.0], atol=1e-6)
+
+
 def test_a_second_fold_aims_where_the_plan_meant_not_where_the_formula_now_points():
     """Cycle 1 lays the left corners on the vertical midline, moving "top left"; cycle 2 carries the bottom
     right corner to `between("top left", "top right", 0.5)`, which the plan meant as the top middle of the

@@ -155,6 +155,22 @@ def test_mujoco_solver_iterations_follow_the_task_family():
     assert params.for_family(None).iterations == 30
 
 
+def test_pybullet_flattening_runs_without_self_collision_and_folding_with_it():
+    """PyBullet's experimental deformable self-collision threw nodes through the table in flattening
+    (clasp_cli/sim/params.py); folded layers need it, and a scene given explicit parameters keeps them."""
+    from clasp_cli.garments import make_garment
+    from clasp_cli.sim.params import ClothParams
+    from clasp_cli.sim.scene import ClothScene
+
+    assert ClothParams().for_family("flatten").self_collision is False
+    assert all(ClothParams().for_family(f).self_collision for f in ("fold", "hang", "place", None))
+    mesh = make_garment("towel", 0, resolution=0.05)
+    with ClothScene(None, mesh, family="flatten", isolated=False) as scene:
+        assert scene.params.self_collision is False
+    with ClothScene(None, mesh, family="flatten", params=ClothParams(), isolated=False) as scene:
+        assert scene.params.self_collision is True
+
+
 def test_an_engine_may_run_a_task_family_on_its_own_mesh_spacing(monkeypatch):
     import dataclasses
 

@@ -9,8 +9,11 @@ its image direction (image top = world +y, image left = world -x), and carries t
 Once the towel is folded its corners are stacked, and their image directions no longer say which corner
 is which: after two folds the best-scoring symmetry was a different one, and a third fold grasped the
 wrong edge (issue 12). So names are kept: given the renaming used before, a towel whose corners are not
-spread out (the closest two nearer than STACKED_RATIO of the farthest two) keeps it. Folding does not
-rename a corner; turning the flat towel does.
+spread out (the closest two nearer than STACKED_RATIO of the flat towel's diagonal) keeps it. Folding
+does not rename a corner; turning the flat towel does. The flat diagonal is the reference, not the
+current farthest corners: folded twice, all four corners lie within 3 cm of one another, and against
+their own spread the closest pair (1 cm of 3.1) looked apart; a landscape towel (v29) was then renamed
+by a quarter turn and its third fold grasped "right middle" for "top middle" (fold error 11.4%).
 """
 
 from __future__ import annotations
@@ -39,17 +42,34 @@ _MIDDLE = {
 STACKED_RATIO = 0.3
 
 
-def corners_stacked(points: dict[str, np.ndarray]) -> bool:
-    """Whether some corners lie (nearly) on others: the towel is folded, its pose ambiguous."""
+def _corner_gaps(points: dict[str, np.ndarray]) -> list[float]:
     xy = np.array([np.asarray(points[name], dtype=float)[:2] for name in CORNERS])
-    gaps = [float(np.linalg.norm(xy[i] - xy[j])) for i in range(4) for j in range(i + 1, 4)]
-    return min(gaps) < STACKED_RATIO * max(max(gaps), 1e-9)
+    return [float(np.linalg.norm(xy[i] - xy[j])) for i in range(4) for j in range(i + 1, 4)]
 
 
-def towel_renaming(points: dict[str, np.ndarray], previous: dict[str, str] | None = None) -> dict[str, str]:
+def flat_diagonal(points: dict[str, np.ndarray]) -> float:
+    """The towel's diagonal in `points`, its flat (rest) keypoints: the farthest two corners."""
+    return max(_corner_gaps(points))
+
+
+def corners_stacked(points: dict[str, np.ndarray], diagonal: float | None = None) -> bool:
+    """Whether some corners lie (nearly) on others: the towel is folded, its pose ambiguous. `diagonal`:
+    the flat towel's (flat_diagonal); without it, the farthest two corners now stand in for it, which
+    misses a towel folded into a pile with all four corners close together."""
+    gaps = _corner_gaps(points)
+    reference = diagonal if diagonal is not None else max(gaps)
+    return min(gaps) < STACKED_RATIO * max(reference, 1e-9)
+
+
+def towel_renaming(
+    points: dict[str, np.ndarray],
+    previous: dict[str, str] | None = None,
+    diagonal: float | None = None,
+) -> dict[str, str]:
     """Mesh-bound towel descriptor -> the descriptor its current (x, y) position calls it; `previous`
-    (the renaming used before) is kept while the corners are stacked."""
-    if previous is not None and corners_stacked(points):
+    (the renaming used before) is kept while the corners are stacked (judged against `diagonal`, the
+    flat towel's, where given)."""
+    if previous is not None and corners_stacked(points, diagonal):
         return dict(previous)
     xy = {name: np.asarray(points[name], dtype=float)[:2] for name in CORNERS}
     centre = np.mean(list(xy.values()), axis=0)

@@ -48,6 +48,8 @@ class ClosedLoop:
         # ArmState.over_bar of a snagged cycle
         self._still_over_bar: tuple[np.ndarray, np.ndarray, float] | None = None
         self._drapes_seen = 0  # executor drape readings already in a cycle record
+        # per plan observation, the keypoints its cycles have grasped: moved by the plan itself
+        self._carried: list[tuple[Observation, set[str]]] = []
 
     # ----- the loop -------------------------------------------------------------------------------
     def run(self, plan: Plan, observation: Observation) -> str:
@@ -138,8 +140,9 @@ class ClosedLoop:
             trusted=set(observation.visible()),
             surface=observation.mask_points(),
         )
+        carried = self._carried_since(planned_on)
         if planned_on is not observation:  # the plan is older than this look (plan_frame.py)
-            planned = targets_now(planned_on, observation)
+            planned = targets_now(planned_on, observation, carried)
             grounding.planned_points = planned
             if self._target_grounding is None:
                 self._target_grounding = Grounding(planned, self.task.scene, flat=self.estimate.layout())
@@ -156,6 +159,8 @@ class ClosedLoop:
             if self.on_step is not None:
                 self.on_step(index, len(steps), step)
             use = grounding
+            if self.library[step.primitive].effect == "acquire":
+                carried.update(a.name for a in step.args if isinstance(a, KeypointArg))
             if step.primitive == "moveto":
                 use = target_grounding
                 for label, arg in zip(list(arm_state.held.values()), step.args, strict=False):
@@ -173,6 +178,14 @@ class ClosedLoop:
                 self._still_held, self._still_over_bar = held_before, over_bar_before
                 raise
         return {label: (target, opened[label]) for label, target in targets.items() if label in opened}
+
+    def _carried_since(self, planned_on: Observation) -> set[str]:
+        """The keypoints grasped by the cycles played so far on the plan made on `planned_on`."""
+        for observation, names in self._carried:
+            if observation is planned_on:
+                return names
+        self._carried.append((planned_on, set()))
+        return self._carried[-1][1]
 
     def _observe(self) -> Observation:
         with self.clock.stage("observe"):

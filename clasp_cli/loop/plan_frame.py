@@ -39,13 +39,24 @@ def _rigid_2d(src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 
 def garment_motion(
-    before: dict[str, np.ndarray], after: dict[str, np.ndarray], tolerance: float = INLIER_TOLERANCE
+    before: dict[str, np.ndarray],
+    after: dict[str, np.ndarray],
+    tolerance: float = INLIER_TOLERANCE,
+    carried: frozenset[str] | set[str] = frozenset(),
 ) -> tuple[np.ndarray, np.ndarray]:
     """The garment's rigid motion on the table (2x2 rotation, 2-vector shift) from `before` to `after`
     keypoints (name -> world point), fitted to the keypoints that moved together; identity when too few
     agree. A fold moves part of the keypoints: they are outliers, and among equally good fits the one
-    closest to no motion wins (a fold's moved half can look like a motion of its own)."""
+    closest to no motion wins (a fold's moved half can look like a motion of its own).
+
+    `carried`: keypoints the plan's own grasps have moved since `before`; they are left out of the fit
+    (while at least MIN_INLIERS others remain). Two folds at right angles are two reflections, which
+    together are a rotation by a half turn: the towel's corner folded twice has turned rigidly, and its
+    four keypoints outvoted the three of the unmoved quarter (one 2.3 cm off) after a fold that dragged
+    it; the third fold was then carried to the far side of the table (issue 12)."""
     names = [n for n in before if n in after]
+    if len([n for n in names if n not in carried]) >= MIN_INLIERS:
+        names = [n for n in names if n not in carried]
     identity = (np.eye(2), np.zeros(2))
     if len(names) < MIN_INLIERS:
         return identity
@@ -73,10 +84,12 @@ def garment_motion(
     return _rigid_2d(src[keep], dst[keep])
 
 
-def targets_now(plan_observation, observation) -> dict[str, np.ndarray]:
+def targets_now(
+    plan_observation, observation, carried: frozenset[str] | set[str] = frozenset()
+) -> dict[str, np.ndarray]:
     """The plan-time keypoint positions moved by the garment's rigid motion since (heights as they were):
-    what `moveto` targets are grounded on."""
-    rotation, shift = garment_motion(plan_observation.points, observation.points)
+    what `moveto` targets are grounded on. `carried`: the keypoints the plan has grasped since."""
+    rotation, shift = garment_motion(plan_observation.points, observation.points, carried=carried)
     out: dict[str, np.ndarray] = {}
     for name, point in plan_observation.points.items():
         xy = rotation @ np.asarray(point[:2], dtype=float) + shift

@@ -58,9 +58,13 @@ class Hands(Protocol):
 class Grippers:
     """Both arms' positions and held nodes; the engine's Hands make them physical."""
 
-    def __init__(self, hands: Hands, workspace: Workspace, edges: np.ndarray):
+    def __init__(
+        self, hands: Hands, workspace: Workspace, edges: np.ndarray, faces: np.ndarray | None = None
+    ):
         self._hands = hands
         self._edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+        # triangles, for the stack grasp: every layer whose cloth lies under the fingers
+        self._faces = None if faces is None else np.asarray(faces, dtype=np.int64).reshape(-1, 3)
         self.workspace = workspace
         self.positions = {arm: np.array(HOME[arm], dtype=float) for arm in ARMS}
         self.held: dict[str, list[int]] = {arm: [] for arm in ARMS}
@@ -119,6 +123,8 @@ class Grippers:
         if stack_radius > 0:
             reach = np.linalg.norm(nodes[:, :2] - point[:2], axis=1) <= stack_radius
             reach[order[0]] = True  # the nearest node is always in the fingers
+            if self._faces is not None:  # every layer whose cloth is under the fingers, node or not
+                reach[layers_under(nodes, self._faces, point, stack_radius)] = True
         else:
             reach = distance <= radius
         reach[self.held[_other(arm)]] = False  # a node held by the other arm stays with it
@@ -176,3 +182,36 @@ def _patch(seed: int, allowed: np.ndarray, edges: np.ndarray) -> np.ndarray:
 
 def _other(arm: str) -> str:
     return ARMS[1 - ARMS.index(arm)]
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from the 2-D point p to each segment a[i]-b[i] ((F, 2) arrays)."""
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18), 0, 1)
+    return np.linalg.norm(a + t[:, None] * ab - p, axis=1)
+
+
+def layers_under(nodes: np.ndarray, faces: np.ndarray, point: np.ndarray, reach: float) -> np.ndarray:
+    """For every triangle whose top-down outline comes within `reach` of `point` (horizontally), its
+    vertex nearest the point: one node of each layer of a stack under the fingers.
+
+    Why faces and not only nodes: the nodes of a 2.5 cm mesh are sparse under a 1.5 cm finger column. On a
+    towel folded twice, the column at a folded corner held 1-2 of its 8 nodes (two of the four layers),
+    and the third fold carried those layers and left the rest (fold error 8-10%, issue 12). A layer lies
+    between the fingers when its cloth does, whether or not one of its nodes happens to."""
+    p = np.asarray(point, dtype=float)[:2]
+    tri = nodes[faces][:, :, :2]  # (F, 3, 2)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+
+    # inside: the point is on the same side of all three edges (either winding)
+    def side(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return (v[:, 0] - u[:, 0]) * (p[1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (p[0] - u[:, 0])
+
+    s1, s2, s3 = side(a, b), side(b, c), side(c, a)
+    inside = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
+    gap = np.minimum.reduce([_segment_distance(p, u, v) for u, v in ((a, b), (b, c), (c, a))])
+    near = np.flatnonzero(inside | (gap <= reach))
+    if not len(near):
+        return np.zeros(0, dtype=np.int64)
+    corner = np.argmin(np.linalg.norm(tri[near] - p, axis=2), axis=1)
+    return np.unique(faces[near, corner])

@@ -31,11 +31,25 @@ class ClothParams:
     table_friction: float = 2.0
     margin: float = 0.003  # collisionMargin; the cloth rests this high; 0.006 explodes after 4.5 s
     self_collision: bool = True
+    # Task families whose scenes run without PyBullet's self-collision. Its deformable self-collision is
+    # experimental upstream (bullet3 issue 3005: "still experimental/unsupported"), and in flattening it
+    # is what exploded: on the 11 bench trials that failed in their first cycle (seed 0, 10 trials a
+    # task) a calm cloth (fastest node 0.4 m/s) had one node thrown 1.2 m through the table in a single
+    # step while a laid edge was dragged or laid back; with it off 9 of the 11 flattened, with it on and
+    # half the time step 5 (at 3x the cost), and face contact off changed nothing (docs/sim.md,
+    # "Self-collision in flattening"). Folding keeps it: its layers must lie on each other, and
+    # MuJoCo's flex collides with itself in every family.
+    family_self_collision: tuple[tuple[str, bool], ...] = (("flatten", False),)
     face_contact: bool = True
     gravity: float = -9.81
 
     def node_mass(self, area: float, nodes: int) -> float:
         return self.density * area / max(nodes, 1)
+
+    def for_family(self, family: str | None) -> ClothParams:
+        """These parameters with a task family's self-collision (`family_self_collision`)."""
+        value = dict(self.family_self_collision).get(family or "", self.self_collision)
+        return replace(self, self_collision=value)
 
 
 # Largest dt * sqrt(stiffness / node mass) accepted. Measured: 0.65-0.88 stable in every scene (floor,

@@ -41,6 +41,7 @@ class PhysicsSetup:
     mujoco: MujocoParams = field(default_factory=MujocoParams)  # used by the mujoco backend only
     workspace: Workspace = field(default_factory=Workspace)
     limits: GuardLimits = field(default_factory=GuardLimits)
+    faces: np.ndarray | None = None  # (F, 3) mesh triangles, for grasping every layer of a stack
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,7 @@ class ClothPhysics:
         self._speed_watch = SpeedWatch(setup.limits)
 
     def _ready(self, hands: Hands) -> None:
-        self._grippers = Grippers(hands, self.setup.workspace, self.setup.edges)
+        self._grippers = Grippers(hands, self.setup.workspace, self.setup.edges, self.setup.faces)
         self._nodes = self._read_nodes()
         self._velocities = np.zeros_like(self._nodes)
 

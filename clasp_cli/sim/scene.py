@@ -18,7 +18,7 @@ import numpy as np
 
 from clasp_cli.dsl.scene import SceneSpec
 from clasp_cli.garments.mesh import GarmentMesh
-from clasp_cli.garments.naming import CORNERS, named_by_position, towel_renaming
+from clasp_cli.garments.naming import CORNERS, flat_diagonal, named_by_position, towel_renaming
 from clasp_cli.garments.topology import edge_list
 from clasp_cli.sim import DEFAULT_BACKEND, initial
 from clasp_cli.sim.backends import BACKENDS, check_backend
@@ -67,7 +67,7 @@ class ClothScene:
     ):
         self.spec = scene if scene is not None else SceneSpec()
         self.garment = garment
-        self.params = params or ClothParams()
+        self.params = params or ClothParams().for_family(family)  # an explicit one is used as given
         self.camera = camera or Camera()
         self.workspace = workspace or Workspace()
         self.backend = check_backend(backend).name
@@ -85,6 +85,7 @@ class ClothScene:
             obj_text=garment.to_obj(rest),
             mass=self.params.density * garment.area,
             edges=edge_list(garment.faces),
+            faces=np.asarray(garment.faces),
             parts=[table_part(), *scene_parts(self.spec)],
             params=self.params,
             dt=self.dt,
@@ -94,6 +95,7 @@ class ClothScene:
             mujoco=mujoco_params or MujocoParams().for_family(family),
         )
         self._towel_names: dict[str, str] | None = None  # the towel's current renaming (keypoints_3d)
+        self._towel_diagonal: float | None = None
         self._engine: LocalEngine | RemoteEngine | None = None
         if self.isolated:
             from clasp_cli.sim.worker import RemoteEngine
@@ -278,7 +280,9 @@ class ClothScene:
         points = self.garment.keypoint_positions(self._snap.nodes)
         if self.garment.category == "towel" and all(c in points for c in CORNERS):
             # names stay as they were while the towel is folded (garments/naming.py)
-            self._towel_names = towel_renaming(points, self._towel_names)
+            if self._towel_diagonal is None:  # the flat towel's, from the mesh's rest shape
+                self._towel_diagonal = flat_diagonal(self.garment.keypoint_positions(self.garment.vertices))
+            self._towel_names = towel_renaming(points, self._towel_names, self._towel_diagonal)
             return named_by_position("towel", points, self._towel_names)
         return named_by_position(self.garment.category, points)
 
