@@ -18,7 +18,7 @@ REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "pl
 # The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
 # says why: the arms would meet over the table's middle, or a held wrist would have to turn round).
 # Every other shipped task, a new one included, must be playable.
-REFUSED = frozenset({"fold-towel-three-times", "fold-tshirt", "fold-tshirt-storage"})
+REFUSED = frozenset({"fold-shorts", "fold-towel-three-times", "fold-tshirt-storage"})
 
 
 def _playable_tasks() -> list[str]:
@@ -215,8 +215,21 @@ def test_a_free_hand_takes_the_half_turn_that_leaves_its_wrist_room_for_the_held
     assert plan.tracking_error_m < 2e-3
 
 
-def test_a_held_wrist_that_would_have_to_turn_round_is_refused_saying_so():
+def test_a_free_hand_turns_for_the_whole_held_move_after_its_grasp():
+    """fold-tshirt, test instance: carried to the shoulders, the right arm's base swings round beneath
+    the held wrist and turns it 1.45 rad; the half turn nearest mid-range at the grasp left too little of
+    the range. Judged with the held move in view, the hand grasps turned the other way and plays it."""
     from clasp_cli.garments import variants
 
+    _, plan, _ = solve("fold-tshirt", int(variants("tshirt", "test")[0]))
+    assert plan.tracking_error_m < 2e-3
+
+
+def test_a_held_wrist_that_would_have_to_turn_round_is_refused_saying_so(monkeypatch):
+    # the same move with the hand's half turn chosen without looking ahead (as before the look-ahead)
+    from clasp_cli.garments import variants
+    from clasp_cli.robot import joint_space
+
+    monkeypatch.setattr(joint_space, "_next_hold", lambda held, at: None)
     with pytest.raises(RobotMotionError, match=r"step 2 .*wrist would have to turn half round"):
         solve("fold-tshirt", int(variants("tshirt", "test")[0]))

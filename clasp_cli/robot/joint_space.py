@@ -29,6 +29,7 @@ MAX_TRACKING_ERROR_M = 0.002  # the tool may leave the Cartesian path by this be
 MIN_CLEARANCE_M = 0.01  # the arms' links never closer than this
 LIMIT_MARGIN = 0.95  # TOPP-RA gets 95% of each joint limit: round-off never lands on the limit itself
 WRIST_MARGIN_RAD = 0.5  # a free hand turns half round only for a wrist this much nearer mid-range
+HELD_LOOKAHEAD = 6  # points of the next held move a free hand's half turn is judged on
 REST_SPEED = 1e-9  # m/s: a sample this slow is a stop between two straight moves
 
 
@@ -81,6 +82,9 @@ def to_joint_space(
     limits = MotionLimits(v_max=(*v_joint, *(cartesian.v_max * len(arms))),
                           a_max=(*a_joint, *(cartesian.a_max * len(arms))))  # fmt: skip
     seeds = {arm: np.array(descs[arm].rest, dtype=float) for arm in arms}
+    # every sample's tool point in the base frame and height over the table: what a free hand's choice
+    # of half turn looks ahead at (the held move after its grasp)
+    ahead = {arm: (apply(base_from_table, whole.positions(arm)), whole.positions(arm)[:, 2]) for arm in arms}
     last_knot: list[np.ndarray] = []  # the last knot solved: the next move starts from it exactly
     if start is not None:
         seeds = {arm: np.asarray(start[arm], dtype=float) for arm in arms}
@@ -96,7 +100,8 @@ def to_joint_space(
         chunk_out = 0.0
         for a, b in zip(cuts[:-1], cuts[1:], strict=True) if len(cuts) > 1 else []:
             piece, err, gap = _piece(chunk, a, b, offset_in, yaws, holding, arms, kinematics,
-                                     base_from_table, seeds, flips, limits, label, last_knot)  # fmt: skip
+                                     base_from_table, seeds, flips, limits, label, last_knot,
+                                     ahead)  # fmt: skip
             tracking, clearance = max(tracking, err), min(clearance, gap)
             pieces.append(piece)
             chunk_out += piece.duration
@@ -123,7 +128,7 @@ def to_joint_space(
 
 
 def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips, limits,
-           label, last_knot):  # fmt: skip
+           label, last_knot, ahead):  # fmt: skip
     """One rest-to-rest move: IK at the knots, one TOPP-RA run over [joints..., tool xyz...]; where the
     tool would leave the path between the knots, the move is solved again with denser knots."""
     start = ({arm: q.copy() for arm, q in seeds.items()}, dict(flips), list(last_knot))
@@ -133,7 +138,8 @@ def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table
         last_knot[:] = start[2]
         try:
             return _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table,
-                                seeds, flips, limits, label, last_knot, KNOT_SPACING_M / density)  # fmt: skip
+                                seeds, flips, limits, label, last_knot, KNOT_SPACING_M / density,
+                                ahead)  # fmt: skip
         except _OffPath as exc:
             off = exc
         except InfeasibleMotion as exc:  # the joint spline through these knots cannot be timed
@@ -155,7 +161,7 @@ class _OffPath(Exception):
 
 
 def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips,
-                 limits, label, last_knot, spacing):  # fmt: skip
+                 limits, label, last_knot, spacing, ahead):  # fmt: skip
     from clasp_cli.motion import make_path, time_parameterize
 
     positions = {arm: apply(base_from_table, chunk.positions(arm)[a : b + 1]) for arm in arms}
@@ -166,6 +172,7 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
     index = np.unique(np.linspace(0, b - a, count).round().astype(int))
     up = base_from_table[:3, :3]
     knots, gap = [], np.inf
+    preferred: dict[str, int] = {}  # a free hand's half turns for this move, judged at its first knot
     for k in index:
         if k == 0 and last_knot:  # where the previous move ended: the same joints, bit for bit
             knots.append(last_knot[0])
@@ -191,8 +198,22 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
                 # a free hand takes the half turn that leaves its wrist nearer the middle of its range:
                 # holding, it must not turn the wrist round (that would twist the cloth), so the turns a
                 # held move needs come out of that margin
-                turned = _wrist_turned(kinematics, arm, target, lean @ up @ tool_rotation(yaw + np.pi),
-                                       solution.q)  # fmt: skip
+                hold = _next_hold(holding[arm], offset + a + k)
+                half = lean @ up @ tool_rotation(yaw + np.pi)
+                if hold is None:
+                    turned = _wrist_turned(kinematics, arm, target, half, solution.q)
+                else:  # decided once a move, with the held move after the grasp in view
+                    if arm not in preferred:
+
+                        def margin(q, flip, arm=arm, hold=hold):
+                            return _held_wrist_margin(kinematics, arm, q, flip, hold, yaws, ahead, up, arms)
+
+                        turned = _wrist_turned(kinematics, arm, target, half, solution.q, margin, flips[arm])
+                        preferred[arm] = flips[arm] if turned is None else 1 - flips[arm]
+                    else:
+                        turned = None
+                        if preferred[arm] != flips[arm]:  # not turned yet where that was out of reach
+                            turned = _turn_half(kinematics, arm, target, half, solution.q)
                 if turned is not None:
                     solution, flips[arm] = turned, 1 - flips[arm]
             if not solution.ok and (not held[arm] or k == 0):
@@ -237,20 +258,66 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
     return timed, tracking, gap
 
 
-def _wrist_turned(kinematics, arm, target, rotation, q):
-    """The solution for the gripper turned half round from posture `q` (the last joint turned by pi
-    toward the middle of its range, the rest refined), when it leaves the wrist nearer that middle by
-    more than `WRIST_MARGIN_RAD`; else None (no flip-flopping between two equally good halves)."""
+def _next_hold(held: np.ndarray, at: int) -> tuple[int, int] | None:
+    """The samples [start, stop) of the arm's next hold of the cloth after sample `at`; None: none."""
+    ahead = np.flatnonzero(held[at:])
+    if not len(ahead):
+        return None
+    start = at + int(ahead[0])
+    ends = np.flatnonzero(~held[start:])
+    return start, start + (int(ends[0]) if len(ends) else len(held) - start)
+
+
+def _held_wrist_margin(kinematics, arm, q, flip, hold, yaws, ahead, up, arms) -> float:
+    """How far the arm's wrist joint stays from its limits over the held move `hold` (samples), solved
+    from posture `q` with the gripper turned `flip` half turns, at HELD_LOOKAHEAD points along it;
+    -inf where a point is out of reach. A held wrist never turns round, so this is what decides the
+    half turn before the grasp: nearest mid-range at the grasp left fold-tshirt's right wrist at -1.5
+    rad, and the carry to the shoulders turned it 1.45 rad more (the base swings round beneath it)."""
     lower, upper = kinematics.lower[arm][-1], kinematics.upper[arm][-1]
-    middle = 0.5 * (lower + upper)
+    positions, heights = ahead[arm]
+    others = [ahead[o][0] for o in arms if o != arm]
+    seed, lo, hi = np.array(q, dtype=float), np.inf, -np.inf
+    for j in np.unique(np.linspace(hold[0], hold[1] - 1, HELD_LOOKAHEAD).round().astype(int)):
+        target = positions[j]
+        lean = kinematics.lean(arm, target, up[:, 2], others[0][j] if others else None, float(heights[j]))
+        rotation = lean @ up @ tool_rotation(float(yaws[arm][j]) + flip * np.pi)
+        solution = kinematics.ik(arm, target, rotation, seed, restarts=False)
+        if not solution.ok:
+            return -np.inf
+        seed = solution.q
+        lo, hi = min(lo, float(seed[-1])), max(hi, float(seed[-1]))
+    return min(lo - lower, upper - hi)
+
+
+def _turn_half(kinematics, arm, target, rotation, q):
+    """The solution for `rotation` (the gripper turned half round) from posture `q` with the last joint
+    turned by pi toward the middle of its range, the rest refined; None where that is out of range."""
+    lower, upper = kinematics.lower[arm][-1], kinematics.upper[arm][-1]
     seed = np.array(q, dtype=float)
-    seed[-1] += -np.pi if seed[-1] > middle else np.pi
+    seed[-1] += -np.pi if seed[-1] > 0.5 * (lower + upper) else np.pi
     if not lower <= seed[-1] <= upper:
         return None
     turned = kinematics.ik(arm, target, rotation, seed, restarts=False)
-    if turned.ok and abs(turned.q[-1] - middle) + WRIST_MARGIN_RAD < abs(q[-1] - middle):
-        return turned
-    return None
+    return turned if turned.ok else None
+
+
+def _wrist_turned(kinematics, arm, target, rotation, q, margin=None, flip: int = 0):
+    """The solution for the gripper turned half round from posture `q` (the last joint turned by pi
+    toward the middle of its range, the rest refined), when it leaves the wrist farther from its limits
+    by more than `WRIST_MARGIN_RAD`; else None (no flip-flopping between two equally good halves).
+
+    `margin(q, flip)`: the wrist's margin over the arm's next held move from posture q with `flip`
+    half turns (_held_wrist_margin); without it, the margin here and now (nearer mid-range)."""
+    lower, upper = kinematics.lower[arm][-1], kinematics.upper[arm][-1]
+    turned = _turn_half(kinematics, arm, target, rotation, q)
+    if turned is None:
+        return None
+    if margin is None:
+        now, then = (min(w - lower, upper - w) for w in (float(q[-1]), float(turned.q[-1])))
+    else:
+        now, then = margin(q, flip), margin(turned.q, 1 - flip)
+    return turned if then > now + WRIST_MARGIN_RAD else None
 
 
 def _tracking_error(timed: Trajectory, arms, kinematics, checked) -> float:
