@@ -18,7 +18,7 @@ REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "pl
 # The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
 # says why: the arms would meet over the table's middle, or a held wrist would have to turn round).
 # Every other shipped task, a new one included, must be playable.
-REFUSED = frozenset({"fold-shorts", "fold-towel-three-times", "fold-tshirt-storage"})
+REFUSED = frozenset({"fold-towel-three-times", "fold-tshirt-storage"})
 
 
 def _playable_tasks() -> list[str]:
@@ -233,3 +233,33 @@ def test_a_held_wrist_that_would_have_to_turn_round_is_refused_saying_so(monkeyp
     monkeypatch.setattr(joint_space, "_next_hold", lambda held, at: None)
     with pytest.raises(RobotMotionError, match=r"step 2 .*wrist would have to turn half round"):
         solve("fold-tshirt", int(variants("tshirt", "test")[0]))
+
+
+def test_elbows_closing_in_swing_apart_with_the_tools_where_they_were():
+    """fold-shorts, first instance: both grippers carry one side of the shorts across, 30 cm apart one
+    behind the other, and the arms' links came 0.8 cm apart; swung apart in the null space of the tool
+    poses they clear, and the tools stay on the Cartesian path."""
+    from clasp_cli.garments import variants
+
+    _, plan, _ = solve("fold-shorts", int(variants("shorts", "train")[0]))
+    assert plan.min_clearance_m >= 0.01 and plan.tracking_error_m < 2e-3
+
+
+def test_parting_keeps_both_tool_poses_and_widens_the_gap():
+    up = np.array([0.0, 0.0, 1.0])
+    with Workspace().dual_arm() as arms:
+        down = np.diag([1.0, -1.0, -1.0])  # fingers pointing down
+        q = {}
+        for arm, x in (("left", -0.05), ("right", 0.05)):
+            target = np.array([x, 0.25, 0.15])
+            solution = arms.ik(arm, target, arms.lean(arm, target, up) @ down)
+            assert solution.ok
+            q[arm] = solution.q
+        before = arms.clearance(q, within=0.15)
+        poses = {arm: arms.fk(arm, q[arm]) for arm in q}
+        parted = arms.part(q)
+        assert arms.clearance(parted, within=0.15) >= before
+        for arm in q:
+            at, rot = arms.fk(arm, parted[arm])
+            turned = np.arccos(np.clip((np.trace(rot.T @ poses[arm][1]) - 1.0) / 2.0, -1.0, 1.0))
+            assert np.linalg.norm(at - poses[arm][0]) < 5e-4 and turned < 0.01  # the IK's own tolerances

@@ -19,6 +19,7 @@ import numpy as np
 from clasp_cli.motion import ArmPlan, GripperEvent, MotionLimits, Trajectory
 from clasp_cli.motion.errors import InfeasibleMotion
 from clasp_cli.robot.formats import gripper_yaws, held_masks, tool_rotation
+from clasp_cli.robot.kinematics import PART_BELOW_M
 from clasp_cli.robot.transforms import apply
 
 KNOT_SPACING_M = 0.01  # IK knots along a move; the joint spline between them stays within ~0.1 mm
@@ -240,7 +241,13 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
             seeds[arm] = solution.q
             q_all.append(solution.q)
             cart.append(target)
-        gap = min(gap, kinematics.clearance({arm: seeds[arm] for arm in arms}))
+        here = kinematics.clearance({arm: seeds[arm] for arm in arms})
+        if here < PART_BELOW_M and len(arms) == 2:  # elbows closing in: swing them apart, tools kept
+            parted = kinematics.part({arm: seeds[arm] for arm in arms})
+            seeds.update(parted)
+            q_all = [parted[arm] for arm in arms]
+            here = kinematics.clearance(parted)
+        gap = min(gap, here)
         if gap < MIN_CLEARANCE_M:
             raise RobotMotionError(f"{label}: the arms would collide (links {gap * 100:.1f} cm apart)")
         knots.append(np.concatenate([*q_all, *cart]))

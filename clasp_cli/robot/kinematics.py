@@ -66,6 +66,14 @@ RANDOM_RESTARTS = 12  # random postures tried after the seeds (only when they mi
 REFINE_ITERATIONS = 30  # damped Newton steps after PyBullet's IK (they converge in 3-6 where reachable)
 FD_STEP = 1e-6  # rad: finite-difference step of the Jacobian
 DAMPING = 1e-3  # damped least squares: keeps steps bounded near singular postures
+# DualArm.part: arms closer than PART_BELOW_M at a knot swing their elbows apart in the null space of the
+# tool poses, up to PART_STEPS steps of at most PART_STEP_RAD a joint (a step a knot keeps the posture
+# change gradual along a path); the clearance gradient by PART_PROBE_RAD differences, seen to PART_WITHIN_M
+PART_BELOW_M = 0.03
+PART_STEPS = 3
+PART_STEP_RAD = 0.05
+PART_PROBE_RAD = 0.01
+PART_WITHIN_M = 0.15
 # Two grippers closer than this lean apart (DualArm.lean): a Panda hand is 20 cm across its fingers
 APART_RANGE_M = 0.25
 APART_TILT_RAD = float(np.radians(25.0))
@@ -334,6 +342,57 @@ class DualArm:
         orientation_error = float(np.arccos(np.clip(cos, -1.0, 1.0)))
         within = bool(np.all(q >= self.lower[arm] - 1e-6) and np.all(q <= self.upper[arm] + 1e-6))
         return IKSolution(q, position_error, orientation_error, within)
+
+    def _jacobian(self, arm: str, q: np.ndarray) -> np.ndarray:
+        """The tool pose's (6, dof) Jacobian at q by finite differences of forward kinematics."""
+        at, rot = self.fk(arm, q)
+        jac = np.empty((6, len(q)))
+        for j in range(len(q)):
+            dq = q.copy()
+            dq[j] += FD_STEP
+            at_j, rot_j = self.fk(arm, dq)
+            jac[:3, j] = (at_j - at) / FD_STEP
+            jac[3:, j] = _rotation_error(rot, rot_j) / FD_STEP
+        return jac
+
+    def part(self, q: dict[str, np.ndarray], steps: int = PART_STEPS) -> dict[str, np.ndarray]:
+        """Postures with the same tool poses and the arms' links farther apart: each arm's joints move in
+        the null space of its tool pose (a 7-joint arm swings its elbow about the shoulder-wrist line) up
+        the gradient of the arms' clearance, at most PART_STEP_RAD a joint a step, each step refined back
+        onto the pose and kept only if the arms moved apart. What two real arms do when their elbows
+        would meet over the table between them: the tools stay where the plan puts them."""
+        q = {arm: np.array(v, dtype=float) for arm, v in q.items()}
+        poses = {arm: self.fk(arm, q[arm]) for arm in q}  # every step is refined back onto these
+        gap = self.clearance(q, within=PART_WITHIN_M)
+        for _ in range(steps):
+            moved = False
+            for arm in q:
+                at, rot = poses[arm]
+                grad = np.empty(len(q[arm]))
+                for j in range(len(q[arm])):
+                    trial = dict(q)
+                    trial[arm] = q[arm].copy()
+                    trial[arm][j] += PART_PROBE_RAD
+                    grad[j] = (self.clearance(trial, within=PART_WITHIN_M) - gap) / PART_PROBE_RAD
+                jac = self._jacobian(arm, q[arm])
+                pinv = jac.T @ np.linalg.inv(jac @ jac.T + DAMPING**2 * np.eye(6))
+                null = np.eye(len(q[arm])) - pinv @ jac
+                step = null @ grad
+                size = float(np.abs(step).max())
+                if size < 1e-9:
+                    continue
+                candidate = np.clip(q[arm] + step * (PART_STEP_RAD / size), self.lower[arm], self.upper[arm])
+                candidate = self._refine(arm, candidate, at, rot)
+                if not self._checked(arm, candidate, at, rot).ok:
+                    continue
+                trial = dict(q)
+                trial[arm] = candidate
+                wider = self.clearance(trial, within=PART_WITHIN_M)
+                if wider > gap:
+                    q, gap, moved = trial, wider, True
+            if not moved:
+                break
+        return q
 
     def clearance(self, q: dict[str, np.ndarray], within: float = 0.05) -> float:
         """The smallest distance between the two arms at joint positions `q` (capped at `within`)."""
