@@ -315,13 +315,7 @@ class DualArm:
                 best, best_error = q, size
             if np.linalg.norm(error[:3]) < 1e-7 and np.linalg.norm(error[3:]) < 1e-6:
                 break
-            jac = np.empty((6, len(q)))
-            for j in range(len(q)):
-                dq = q.copy()
-                dq[j] += FD_STEP
-                at_j, rot_j = self.fk(arm, dq)
-                jac[:3, j] = (at_j - at) / FD_STEP
-                jac[3:, j] = _rotation_error(rot, rot_j) / FD_STEP
+            jac = self._jacobian(arm, q, (at, rot))
             step = jac.T @ np.linalg.solve(jac @ jac.T + DAMPING**2 * np.eye(6), error)
             q = np.clip(q + step, self.lower[arm], self.upper[arm])
         return best  # out of reach, the steps wander: the closest pose tried
@@ -343,9 +337,12 @@ class DualArm:
         within = bool(np.all(q >= self.lower[arm] - 1e-6) and np.all(q <= self.upper[arm] + 1e-6))
         return IKSolution(q, position_error, orientation_error, within)
 
-    def _jacobian(self, arm: str, q: np.ndarray) -> np.ndarray:
-        """The tool pose's (6, dof) Jacobian at q by finite differences of forward kinematics."""
-        at, rot = self.fk(arm, q)
+    def _jacobian(
+        self, arm: str, q: np.ndarray, pose: tuple[np.ndarray, np.ndarray] | None = None
+    ) -> np.ndarray:
+        """The tool pose's (6, dof) Jacobian at q by finite differences of forward kinematics (`pose`: the
+        tool's pose at q, when already known)."""
+        at, rot = pose if pose is not None else self.fk(arm, q)
         jac = np.empty((6, len(q)))
         for j in range(len(q)):
             dq = q.copy()
