@@ -257,8 +257,8 @@ def test_parting_keeps_both_tool_poses_and_widens_the_gap():
             q[arm] = solution.q
         before = arms.clearance(q, within=0.15)
         poses = {arm: arms.fk(arm, q[arm]) for arm in q}
-        parted = arms.part(q)
-        assert arms.clearance(parted, within=0.15) >= before
+        parted, gap = arms.part(q)
+        assert gap == arms.clearance(parted, within=0.15) >= before
         for arm in q:
             at, rot = arms.fk(arm, parted[arm])
             turned = np.arccos(np.clip((np.trace(rot.T @ poses[arm][1]) - 1.0) / 2.0, -1.0, 1.0))

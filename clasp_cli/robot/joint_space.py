@@ -28,6 +28,7 @@ KNOT_SPACING_M = 0.01  # IK knots along a move; the joint spline between them st
 KNOT_REFINEMENTS = (4, 16)
 MAX_TRACKING_ERROR_M = 0.002  # the tool may leave the Cartesian path by this between knots
 MIN_CLEARANCE_M = 0.01  # the arms' links never closer than this
+CLEARANCE_SEEN_M = 0.05  # DualArm.clearance's default reach: farther apart reads as this
 LIMIT_MARGIN = 0.95  # TOPP-RA gets 95% of each joint limit: round-off never lands on the limit itself
 WRIST_MARGIN_RAD = 0.5  # a free hand turns half round only for a wrist this much nearer mid-range
 HELD_LOOKAHEAD = 6  # points of the next held move a free hand's half turn is judged on
@@ -196,9 +197,9 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
                 if other.ok:
                     solution, flips[arm] = other, 1 - flips[arm]
             if solution.ok and not held[arm]:
-                # a free hand takes the half turn that leaves its wrist nearer the middle of its range:
-                # holding, it must not turn the wrist round (that would twist the cloth), so the turns a
-                # held move needs come out of that margin
+                # a free hand takes the half turn that leaves its wrist the most room: holding, it must not
+                # turn the wrist round (that would twist the cloth), so the turns a held move needs come
+                # out of that room; judged over the next held move when there is one, else here
                 hold = _next_hold(holding[arm], offset + a + k)
                 half = lean @ up @ tool_rotation(yaw + np.pi)
                 if hold is None:
@@ -243,10 +244,10 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
             cart.append(target)
         here = kinematics.clearance({arm: seeds[arm] for arm in arms})
         if here < PART_BELOW_M and len(arms) == 2:  # elbows closing in: swing them apart, tools kept
-            parted = kinematics.part({arm: seeds[arm] for arm in arms})
+            parted, parted_gap = kinematics.part({arm: seeds[arm] for arm in arms})
             seeds.update(parted)
             q_all = [parted[arm] for arm in arms]
-            here = kinematics.clearance(parted)
+            here = min(parted_gap, CLEARANCE_SEEN_M)  # as clearance() reports it
         gap = min(gap, here)
         if gap < MIN_CLEARANCE_M:
             raise RobotMotionError(f"{label}: the arms would collide (links {gap * 100:.1f} cm apart)")

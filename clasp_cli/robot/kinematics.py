@@ -352,12 +352,13 @@ class DualArm:
             jac[3:, j] = _rotation_error(rot, rot_j) / FD_STEP
         return jac
 
-    def part(self, q: dict[str, np.ndarray], steps: int = PART_STEPS) -> dict[str, np.ndarray]:
+    def part(self, q: dict[str, np.ndarray], steps: int = PART_STEPS) -> tuple[dict[str, np.ndarray], float]:
         """Postures with the same tool poses and the arms' links farther apart: each arm's joints move in
         the null space of its tool pose (a 7-joint arm swings its elbow about the shoulder-wrist line) up
         the gradient of the arms' clearance, at most PART_STEP_RAD a joint a step, each step refined back
         onto the pose and kept only if the arms moved apart. What two real arms do when their elbows
-        would meet over the table between them: the tools stay where the plan puts them."""
+        would meet over the table between them: the tools stay where the plan puts them. Returns the
+        postures and their clearance (seen to PART_WITHIN_M)."""
         q = {arm: np.array(v, dtype=float) for arm, v in q.items()}
         poses = {arm: self.fk(arm, q[arm]) for arm in q}  # every step is refined back onto these
         gap = self.clearance(q, within=PART_WITHIN_M)
@@ -389,7 +390,7 @@ class DualArm:
                     q, gap, moved = trial, wider, True
             if not moved:
                 break
-        return q
+        return q, gap
 
     def clearance(self, q: dict[str, np.ndarray], within: float = 0.05) -> float:
         """The smallest distance between the two arms at joint positions `q` (capped at `within`)."""
