@@ -20,10 +20,14 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     touch = float(np.clip(hanging + ctx.param("touch_clearance"), low, top))  # lowest point just clear
     back = (touch - low) * ctx.param("back_ratio")
     drag = ctx.param("drag_distance")
-    # Where lowering starts, so that the edge ends, after laying back and dragging, half the garment's
-    # extent before the table's centre: the laid garment is centred on the table.
+    # Where lowering starts: the hanging end touches the table first and friction keeps it there while
+    # the rest is laid back over `back` and the edge dragged (measured: a trousers' legs stayed where they
+    # touched, the drag stretched the cloth, which sprang back on release). So the touch point goes half
+    # the laid length beyond the table's centre, and the garment ends centred in the camera's view. (It
+    # went back + drag - hang/2 beyond, on the assumption that the drag carries the whole garment: laid
+    # trousers then lay 30-38% outside the image, and the coverage estimate read 0.62 at a true 0.95.)
     centre = table_centre(ctx)
-    shift = centre - BACK * (back + drag - edge.hang / 2)
+    shift = centre - BACK * (back / 2)
     speed = ctx.param("speed")
     over = {arm: np.array([start[arm], start[arm] + (shift - centre) * [0.0, 1.0, 0.0]]) for arm in edge.arms}
     down = {arm: np.array([over[arm][-1], lifted(over[arm][-1], touch)]) for arm in edge.arms}
