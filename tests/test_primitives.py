@@ -68,6 +68,20 @@ def test_fold_lays_each_held_point_over_its_target_along_an_arc():
     assert state.held == {}
 
 
+def test_a_released_hand_lifts_off_and_then_parks_at_its_own_side():
+    phases, state = expand_plan(
+        'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
+    )
+    spec = default_primitives()["release"]
+    retreat = next(p for p in phases[2] if isinstance(p, Motion))
+    for arm, side in (("left", -1.0), ("right", 1.0)):
+        start, up, parked = retreat.waypoints[arm]
+        assert up[2] - start[2] == pytest.approx(spec.param("retreat_height"))  # straight up first
+        np.testing.assert_allclose(up[:2], start[:2])
+        assert (parked[0] - up[0]) * side == pytest.approx(spec.param("park_distance"))  # then out
+        np.testing.assert_allclose(state.positions[arm], parked)
+
+
 def test_between_target_interpolates():
     phases, _ = expand_plan(
         'garment towel\ngrasp("top left")\nmoveto(between("top left", "top right", 0.25))\n'

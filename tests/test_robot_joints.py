@@ -18,7 +18,7 @@ REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "pl
 # The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
 # says why: the arms would meet over the table's middle, or a held wrist would have to turn round).
 # Every other shipped task, a new one included, must be playable.
-REFUSED = frozenset({"fold-towel-three-times", "fold-tshirt-storage"})
+REFUSED: frozenset[str] = frozenset()  # every shipped task plays (the last two since the release parks)
 
 
 def _playable_tasks() -> list[str]:
@@ -196,6 +196,25 @@ def test_a_free_gripper_is_turned_to_its_grasp_yaw_by_the_middle_of_its_travel()
     assert filled[0] == 0.0 and filled[-1] == 1.0
     assert np.all(np.diff(filled) >= 0.0)
     assert filled[4] == 1.0 and 0.0 < filled[2] < 1.0  # turned by the middle, held after
+
+
+def test_a_free_hand_turns_only_once_the_grippers_are_apart():
+    """Two hands that let go of one edge 18 cm apart and turned at once met (fold-towel-three-times)."""
+    from clasp_cli.robot.formats import _fill_free
+
+    yaw = np.array([0.0, *[np.nan] * 9, 1.0])
+    clear = np.array([False] * 5 + [True] * 6)  # apart from sample 5 on
+    filled = _fill_free(yaw, clear)
+    assert np.all(filled[:5] == 0.0)  # still side by side: no turn
+    assert 0.0 < filled[6] < 1.0 and filled[8] == 1.0  # then turned half way from there to the grasp
+    assert np.array_equal(_fill_free(yaw, np.ones(11, dtype=bool)), _fill_free(yaw))  # apart all along
+
+
+def test_the_two_plans_whose_hands_met_are_played():
+    """fold-towel-three-times (hands turning side by side after the second fold) and fold-tshirt-storage
+    (the second sleeve carried under the hand that had laid the first): refused until the release parked
+    the free hand at its own side and the hands turned only once apart."""
+    _check_reach(("fold-towel-three-times", "fold-tshirt-storage"))
 
 
 def test_close_in_front_of_its_base_the_fingers_lean_inward():

@@ -1,4 +1,4 @@
-"""release: open one or both grippers, retreat upward, let the cloth settle."""
+"""release: open one or both grippers, retreat upward and out to the arm's own side, let the cloth settle."""
 
 from __future__ import annotations
 
@@ -19,11 +19,16 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
         )
         ctx.state.over_bar = None
     phases += [GripperOp(arm, "open", ctx.state.positions[arm].copy()) for arm in arms]
-    retreat = ctx.param("retreat_height")
+    retreat, park = ctx.param("retreat_height"), ctx.param("park_distance")
     moves = {}
     for arm in arms:
         start = ctx.state.positions[arm]
-        moves[arm] = np.array([start, lifted(start, start[2] + retreat)])
+        up = lifted(start, start[2] + retreat)
+        # Then out to the arm's own side (left -x, right +x): a free hand left hovering where it let go
+        # stood over the fold line the other hand carried the next edge to (docs/robot.md). Free travel:
+        # the simulator does not step it while nothing is held, so the cloth is none the wiser.
+        out = up + np.array([-park if arm == "left" else park, 0.0, 0.0])
+        moves[arm] = np.array([start, up, out]) if park > 0 else np.array([start, up])
         ctx.state.positions[arm] = moves[arm][-1]
         del ctx.state.held[arm]
     if moves:

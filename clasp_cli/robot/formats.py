@@ -28,6 +28,9 @@ WAYPOINTS_FORMAT = "clasp-waypoints/1"
 JOINT_FORMAT = "clasp-joint-trajectory/1"
 SIMPLIFY_TOLERANCE_M = 0.001  # waypoints keep the sampled path to within a millimetre
 FINGER_GAP = {"open": 0.08, "close": 0.0}  # metres between the fingers (a Franka hand's range)
+# A free hand turns its yaw only once the grippers are this far apart (or from the start of its travel if
+# they never are): a Franka hand is about 20 cm across its fingers, so two turning closer than that meet.
+TURN_CLEARANCE_M = 0.25
 
 
 class _Doc(BaseModel):
@@ -168,6 +171,10 @@ def gripper_yaws(plan: ArmPlan) -> dict[str, np.ndarray]:
     if both.any() and {"left", "right"} <= set(plan.arms):
         d = plan.positions("right")[:, :2] - plan.positions("left")[:, :2]
         edge = np.arctan2(d[:, 1], d[:, 0])
+    clear = np.ones(n, dtype=bool)  # the grippers far enough apart for a hand to turn
+    if {"left", "right"} <= set(plan.arms):
+        gap = np.linalg.norm(plan.positions("right")[:, :2] - plan.positions("left")[:, :2], axis=1)
+        clear = gap >= TURN_CLEARANCE_M
     out = {}
     for arm in plan.arms:
         yaw = np.full(n, np.nan)
@@ -178,7 +185,7 @@ def gripper_yaws(plan: ArmPlan) -> dict[str, np.ndarray]:
                 yaw[k] = last
             elif held[arm][k]:
                 yaw[k] = last
-        out[arm] = _fill_free(yaw)
+        out[arm] = _fill_free(yaw, clear)
     return out
 
 
@@ -187,10 +194,13 @@ def _wrap_half(angle: float) -> float:
     return (angle + math.pi / 2) % math.pi - math.pi / 2
 
 
-def _fill_free(yaw: np.ndarray) -> np.ndarray:
-    """NaN runs (free travel) turned from the yaw before them to the yaw after them within the run's first
-    half, then held, so the hand arrives at its grasp already turned (two hands closing on points close
-    together are narrow along the line between them only once turned); leading/trailing runs held."""
+def _fill_free(yaw: np.ndarray, clear: np.ndarray | None = None) -> np.ndarray:
+    """NaN runs (free travel) turned from the yaw before them to the yaw after them, then held, so the
+    hand arrives at its grasp already turned (two hands closing on points close together are narrow along
+    the line between them only once turned); leading/trailing runs held. The turn starts at the run's
+    first sample where `clear` (the grippers TURN_CLEARANCE_M apart) holds, or at its start where it never
+    does, and ends half way from there to the grasp: two hands that let go of one edge 18 cm apart and
+    turned at once met, each 20 cm wide across its fingers."""
     known = np.flatnonzero(np.isfinite(yaw))
     if not len(known):
         return np.zeros_like(yaw)
@@ -198,7 +208,11 @@ def _fill_free(yaw: np.ndarray) -> np.ndarray:
     out = np.interp(index, known, yaw[known])
     for k0, k1 in zip(known[:-1], known[1:], strict=True):
         if k1 - k0 > 1:
-            share = np.minimum(1.0, (index[k0 + 1 : k1] - k0) / ((k1 - k0) / 2.0))
+            free = np.arange(k0 + 1, k1)
+            start = k0
+            if clear is not None and clear[free].any():
+                start = int(free[np.argmax(clear[free])]) - 1
+            share = np.clip((index[k0 + 1 : k1] - start) / ((k1 - start) / 2.0), 0.0, 1.0)
             out[k0 + 1 : k1] = yaw[k0] + (yaw[k1] - yaw[k0]) * share
     return out
 
