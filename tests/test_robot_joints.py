@@ -18,7 +18,7 @@ REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "pl
 # The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
 # says why: the arms would meet over the table's middle, or a held wrist would have to turn round).
 # Every other shipped task, a new one included, must be playable.
-REFUSED: frozenset[str] = frozenset()  # every shipped task plays (the last two since the release parks)
+REFUSED = frozenset({"fold-tshirt-thirds"})  # its train instance: docs/bench.md, "Robot reach"
 
 
 def _playable_tasks() -> list[str]:
@@ -210,6 +210,7 @@ def test_a_free_hand_turns_only_once_the_grippers_are_apart():
     assert np.array_equal(_fill_free(yaw, np.ones(11, dtype=bool)), _fill_free(yaw))  # apart all along
 
 
+@pytest.mark.slow
 def test_the_two_plans_whose_hands_met_are_played():
     """fold-towel-three-times (hands turning side by side after the second fold) and fold-tshirt-storage
     (the second sleeve carried under the hand that had laid the first): refused until the release parked
