@@ -52,6 +52,28 @@ def test_two_points_one_behind_the_other_are_taken_so_the_grippers_ways_do_not_c
     assert state.held == {"left": "top right", "right": "bottom right"}
 
 
+def test_two_points_one_behind_the_other_go_to_the_nearer_hands_even_where_the_ways_would_not_cross():
+    # the hands parked at either side after the T-shirt's first third: the x order (a 1 mm tie) sent the
+    # left arm 55 cm across to the front point past the right hand beside it, the right arm to the back
+    points = {"top right": np.array([0.196, 0.222, 0.003]), "bottom right": np.array([0.195, -0.255, 0.003])}
+    grounding = Grounding(points, SceneSpec())
+    state = ArmState(
+        positions={"left": np.array([-0.085, 0.222, 0.1]), "right": np.array([0.215, -0.255, 0.1])}
+    )
+    step = parse_plan_text('garment towel\ngrasp("top right", "bottom right")\n').steps[0]
+    expand_step(step, ExpandContext(default_primitives()["grasp"], grounding, state))
+    assert state.held == {"left": "top right", "right": "bottom right"}
+
+
+def test_points_side_by_side_keep_the_x_order():
+    points = {"top left": np.array([-0.2, 0.2, 0.003]), "top right": np.array([0.2, 0.2, 0.003])}
+    grounding = Grounding(points, SceneSpec())
+    state = ArmState()  # both at home, in front of the garment
+    step = parse_plan_text('garment towel\ngrasp("top right", "top left")\n').steps[0]
+    expand_step(step, ExpandContext(default_primitives()["grasp"], grounding, state))
+    assert state.held == {"right": "top right", "left": "top left"}
+
+
 def test_fold_lays_each_held_point_over_its_target_along_an_arc():
     phases, state = expand_plan(
         'garment towel\ngrasp("top left", "bottom left")\nmoveto("top right", "bottom right")\nrelease()\n'
