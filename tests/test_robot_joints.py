@@ -18,7 +18,7 @@ REACHABLE_FAST = ("fold-towel-bottom-to-top", "flatten-towel", "hang-towel", "pl
 # The shipped tasks the built-in arms refuse on one or both of those instances (benchmarks/robot_reach.py
 # says why: the arms would meet over the table's middle, or a held wrist would have to turn round).
 # Every other shipped task, a new one included, must be playable.
-REFUSED = frozenset({"fold-tshirt-thirds"})  # its train instance: docs/bench.md, "Robot reach"
+REFUSED: frozenset[str] = frozenset()  # every shipped task plays (docs/bench.md, "Robot reach")
 
 
 def _playable_tasks() -> list[str]:
