@@ -5,7 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 from clasp_cli.dsl.models import ArmArg, Step
-from clasp_cli.primitives.base import DrapeCheck, ExpandContext, GripperOp, Motion, Phase, Settle, lifted
+from clasp_cli.primitives.base import (
+    HOME,
+    DrapeCheck,
+    ExpandContext,
+    GripperOp,
+    Motion,
+    Phase,
+    Settle,
+    lifted,
+)
 
 
 def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
@@ -24,10 +33,10 @@ def expand(step: Step, ctx: ExpandContext) -> list[Phase]:
     for arm in arms:
         start = ctx.state.positions[arm]
         up = lifted(start, start[2] + retreat)
-        # Then out to the arm's own side (left -x, right +x): a free hand left hovering where it let go
-        # stood over the fold line the other hand carried the next edge to (docs/robot.md). Free travel:
-        # the simulator does not step it while nothing is held, so the cloth is none the wiser.
-        out = up + np.array([-park if arm == "left" else park, 0.0, 0.0])
+        # Then out to the arm's own side, where its home is (left -x, right +x): a free hand left hovering
+        # where it let go stood over the fold line the other hand carried the next edge to
+        # (docs/robot.md). Free travel: the simulator does not step it while nothing is held.
+        out = up + np.array([np.sign(HOME[arm][0]) * park, 0.0, 0.0])
         moves[arm] = np.array([start, up, out]) if park > 0 else np.array([start, up])
         ctx.state.positions[arm] = moves[arm][-1]
         del ctx.state.held[arm]
