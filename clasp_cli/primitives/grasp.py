@@ -24,7 +24,7 @@ def grasp_phases(ctx: ExpandContext, labels: list[str], points: list[np.ndarray]
     arms = assign_arms(labels, free, [float(p[0]) for p in points])
     if len(arms) == 2:
         first, second = (ctx.state.positions[a][:2] for a in arms)
-        if _paths_cross(first, second, points[0][:2], points[1][:2]) or _swap_is_shorter(
+        if _paths_cross(first, second, points[0][:2], points[1][:2]) or _swap_travels_much_less(
             first, second, points[0][:2], points[1][:2]
         ):
             arms = arms[::-1]  # points one behind the other: the x order would cross or lengthen the ways
@@ -60,7 +60,7 @@ def _paths_cross(a0: np.ndarray, b0: np.ndarray, a1: np.ndarray, b1: np.ndarray)
     return side(a0, a1, b0) * side(a0, a1, b1) < 0.0 and side(b0, b1, a0) * side(b0, b1, a1) < 0.0
 
 
-def _swap_is_shorter(a0: np.ndarray, b0: np.ndarray, a1: np.ndarray, b1: np.ndarray) -> bool:
+def _swap_travels_much_less(a0: np.ndarray, b0: np.ndarray, a1: np.ndarray, b1: np.ndarray) -> bool:
     """Whether the grippers at a0 and b0, going to a1 and b1, travel (seen from above) more than
     SWAP_TRAVEL_RATIO times as far in all as going to b1 and a1. Where two points lie one behind the
     other their x order is a tie a millimetre decides: after the T-shirt's first third, the hands parked

@@ -159,8 +159,9 @@ def gripper_yaws(plan: ArmPlan) -> dict[str, np.ndarray]:
     While both arms hold the cloth, each gripper's fingers close across the held edge: the yaw is the
     edge's direction (left gripper to right gripper), so a `rotate` turns the wrists with the garment.
     A gripper holding alone keeps the yaw it grasped with; a free one turns from its last yaw to the
-    yaw of its next grasp in the first half of its travel. The gripper is symmetric under a half turn, so the
-    edge's direction is taken modulo pi, nearest to the last yaw (no flips). Zero before anything.
+    yaw of its next grasp (_fill_free: once the grippers are apart, by half way). The gripper is
+    symmetric under a half turn, so the edge's direction is taken modulo pi, nearest to the last yaw (no
+    flips). Zero before anything.
     """
     held = held_masks(plan)
     n = len(plan.times)
@@ -168,13 +169,12 @@ def gripper_yaws(plan: ArmPlan) -> dict[str, np.ndarray]:
     for arm in ("left", "right"):
         both &= held.get(arm, np.zeros(n, dtype=bool))
     edge = np.zeros(n)
-    if both.any() and {"left", "right"} <= set(plan.arms):
-        d = plan.positions("right")[:, :2] - plan.positions("left")[:, :2]
-        edge = np.arctan2(d[:, 1], d[:, 0])
     clear = np.ones(n, dtype=bool)  # the grippers far enough apart for a hand to turn
     if {"left", "right"} <= set(plan.arms):
-        gap = np.linalg.norm(plan.positions("right")[:, :2] - plan.positions("left")[:, :2], axis=1)
-        clear = gap >= TURN_CLEARANCE_M
+        d = plan.positions("right")[:, :2] - plan.positions("left")[:, :2]  # left gripper to right
+        if both.any():
+            edge = np.arctan2(d[:, 1], d[:, 0])
+        clear = np.linalg.norm(d, axis=1) >= TURN_CLEARANCE_M
     out = {}
     for arm in plan.arms:
         yaw = np.full(n, np.nan)
