@@ -70,6 +70,10 @@ class EpisodeResult:
     keypoints_after: KeypointSet | None = None
     frames: list[np.ndarray] = field(default_factory=list)
     frame_captions: list[str] = field(default_factory=list)  # the step each frame was taken during
+    frame_times: list[float] = field(default_factory=list)  # each frame's time on the motion's clock
+    motion: list[Any] = field(default_factory=list)  # the ArmPlan of each primitive phase played, in order
+    motion_labels: list[str] = field(default_factory=list)  # the plan step each of them belongs to
+    camera: Any = None  # the simulator's camera (sim/camera.py) the frames were taken with
     trajectory: Any = None  # motion.ArmPlan of what was played
     sim_steps: int = 0
     stage: str = "done"  # where it ended: setup, plan, validate, execute, evaluate, done
@@ -129,9 +133,17 @@ class _Clock:
                 self.timings[parent] = self.timings.get(parent, 0.0) - elapsed
 
 
-def _record_motion(result: EpisodeResult, executor) -> None:
+def _label_motion(result: EpisodeResult, executor, label: str) -> None:
+    """Name the phases played since the last call after the plan step they were played for (the
+    phases themselves are taken at the end: a gripper op still adds its event to the last one)."""
+    result.motion_labels.extend([label] * (len(executor.record) - len(result.motion_labels)))
+
+
+def _record_motion(result: EpisodeResult, executor, label: str = "") -> None:
     """What was played: simulation steps and the trajectory to export (None if it cannot be joined)."""
     result.sim_steps = executor.sim_steps
+    _label_motion(result, executor, label)
+    result.motion = list(executor.record)
     try:
         result.trajectory = executor.exported_plan()
     except ValueError:  # a gripper held back by the workspace leaves a gap the export format cannot hold
@@ -251,20 +263,24 @@ def run_episode(
         def take_frame() -> None:
             frames.append(scene.observe())
             result.frame_captions.append(now["step"])
+            result.frame_times.append(executor.clock)
 
         executor = Executor(
             scene,
             frame_every=spec.frame_every if spec.record_frames else 0,
             on_frame=take_frame if spec.record_frames else None,
         )
+        result.camera = getattr(scene, "camera", None)
         if spec.record_frames:
             frames.append(observation.depth)
             result.frame_captions.append(now["step"])
+            result.frame_times.append(0.0)
         user_on_step = on_step
 
         def on_step(index, total, step):  # noqa: F811 - the caller's callback, plus the caption
             from clasp_cli.dsl.plan_text import step_text
 
+            _label_motion(result, executor, now["step"])  # what was played so far, by the step before
             now["step"] = f"step {index + 1}/{total}: {step_text(step)}"
             if user_on_step is not None:
                 user_on_step(index, total, step)
@@ -283,7 +299,7 @@ def run_episode(
                     spec, plan, scene, observation, observer, executor, estimate, clock, on_step
                 )
                 result.loop = {"mode": "open"}
-            _record_motion(result, executor)
+            _record_motion(result, executor, now["step"])
             if failure:
                 result.stage, result.reason = "execute", failure
                 return result

@@ -18,10 +18,12 @@ def write_gif(
     fps: int = 10,
     max_frames: int = 80,
     captions: list[str] | None = None,
+    arms: list[dict] | None = None,
 ) -> None:
     """Animated GIF of depth frames on one colour scale for the whole episode (the same height is the
     same colour in every frame), each captioned with the step it was taken during (Pillow ships with
-    matplotlib). At most `max_frames` frames, evenly spaced, at the camera's resolution."""
+    matplotlib). At most `max_frames` frames, evenly spaced, at the camera's resolution. `arms`: per
+    frame, the robot's arms to draw over it (robot/arm_frames.py ArmFrames.pixels)."""
     import io
 
     from PIL import Image
@@ -31,7 +33,9 @@ def write_gif(
     keep = np.unique(np.linspace(0, len(frames) - 1, min(len(frames), max_frames)).round().astype(int))
     scale = DepthScale.of(*[frames[i] for i in keep])
     texts = captions if captions is not None and len(captions) == len(frames) else [""] * len(frames)
-    images = [Image.fromarray(depth_picture(frames[i], None, scale, upscale=1, text=texts[i], lines=2))
+    overlays = arms if arms is not None and len(arms) == len(frames) else [None] * len(frames)
+    images = [Image.fromarray(depth_picture(frames[i], None, scale, upscale=1, text=texts[i], lines=2,
+                                            arms=overlays[i]))
               for i in keep]  # fmt: skip
     buffer = io.BytesIO()
     images[0].save(
@@ -61,11 +65,22 @@ def episode_pictures(result: EpisodeResult) -> dict[str, np.ndarray]:
     return out
 
 
-EPISODE_FILES = ("plan.clasp", "keypoints.json", "before.png", "after.png", "episode.gif", "result.json")
+EPISODE_FILES = (
+    "plan.clasp",
+    "keypoints.json",
+    "before.png",
+    "after.png",
+    "episode.gif",
+    "joints.json",
+    "result.json",
+)
 
 
-def write_episode(result: EpisodeResult, outdir: Path, export: Path | None = None) -> dict[str, Path]:
-    """Write the episode's files into `outdir`, so that it ends up holding this episode's files only.
+def write_episode(
+    result: EpisodeResult, outdir: Path, export: Path | None = None, arms=None
+) -> dict[str, Path]:
+    """Write the episode's files into `outdir`, so that it ends up holding this episode's files only
+    (`arms`, robot/arm_frames.py ArmFrames: drawn in the GIF, and their joint trajectory, joints.json).
 
     They are written into a staging folder inside `outdir` first; then the files a previous episode left
     there and this one does not write are removed, and the new ones moved in, result.json last (a
@@ -90,7 +105,11 @@ def write_episode(result: EpisodeResult, outdir: Path, export: Path | None = Non
             write_bytes_atomic(staged[name], png_bytes(picture))
         if len(result.frames) > 1:
             staged["gif"] = stage / "episode.gif"
-            write_gif(result.frames, staged["gif"], captions=result.frame_captions)
+            overlay = arms.pixels(result.camera) if arms is not None and result.camera is not None else None
+            write_gif(result.frames, staged["gif"], captions=result.frame_captions, arms=overlay)
+        if arms is not None:
+            staged["joints"] = stage / "joints.json"
+            write_text_atomic(staged["joints"], arms.joint_document().model_dump_json(indent=1))
         staged["result"] = stage / "result.json"
         write_text_atomic(staged["result"], json.dumps(result.record(), indent=2) + "\n")
         written = {path.name for path in staged.values()}

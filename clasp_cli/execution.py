@@ -44,6 +44,9 @@ class Executor:
     record: list[ArmPlan] = field(default_factory=list)  # what was played, for trajectory export
     sim_steps: int = 0
     drapes: list[dict] = field(default_factory=list)  # every drape check's reading, in order
+    # where the scene is on the clock of `record` (its concatenation, s): what each frame taken by
+    # `on_frame` shows is the recorded motion at this time (the arms in the GIF: robot/arm_frames.py)
+    clock: float = 0.0
 
     def positions(self) -> dict[str, np.ndarray]:
         return {arm: np.asarray(p, dtype=float) for arm, p in self.scene.gripper_positions().items()}
@@ -51,9 +54,11 @@ class Executor:
     def _follow(self, samples: dict[str, np.ndarray], label: str = "") -> None:
         total = len(next(iter(samples.values())))
         chunk = self.frame_every or total
+        begin = self.clock  # the recorded time of the scene before the first of these samples
         for start in range(0, total, chunk):
             self.scene.follow({arm: s[start : start + chunk] for arm, s in samples.items()})
             self.sim_steps += min(chunk, total - start)
+            self.clock = begin + min(start + chunk, total) * self.scene.dt
             if self.on_frame is not None and self.frame_every:
                 self.on_frame()
             self._check(label)
@@ -84,6 +89,7 @@ class Executor:
             moved = self.scene.set_gripper_positions({arm: plan.positions(arm)[-1] for arm in plan.arms})
             if not moved.ok:
                 raise ExecutionFailed(f"{phase.label or 'motion'}: {moved.reason}")
+            self.clock += plan.duration
             if self.on_frame is not None and self.frame_every:
                 self.on_frame()
             return

@@ -10,7 +10,9 @@ Used by `clasp sim render`, `clasp run` (before.png, after.png, episode.gif), `c
 - keypoints: a filled dot when visible, a ring with a cross when hidden (its label dimmed); each label
   carries the score when there is one ("left sleeve 0.93") and is placed where it covers no other label,
   no dot and stays inside the picture (a leader line joins a label moved away from its dot);
-- a colour bar in millimetres and a caption strip (the outcome and metric; the step being executed).
+- a colour bar in millimetres and a caption strip (the outcome and metric; the step being executed);
+- optionally the two arms over it, as the camera would see them (`clasp run --arms`): translucent
+  links, the far ones first, left arm blue and right arm orange, the fingers solid.
 """
 
 from __future__ import annotations
@@ -227,6 +229,38 @@ def _wrap(text: str, width: int) -> list[str]:
     return [*lines, line] if line else lines or [""]
 
 
+ARM_COLOURS = {"left": (90, 170, 255), "right": (255, 150, 60)}  # RGB
+ARM_ALPHA = 0.55  # links are translucent: the cloth under them stays readable
+
+
+def draw_arms(rgb: np.ndarray, arms: dict, upscale: int = 1) -> np.ndarray:
+    """The arms (robot/arm_frames.py ArmPixels per arm) over a picture at the camera's resolution times
+    `upscale`: each link a band as wide as it looks from the camera, the farthest links first."""
+    import cv2
+
+    out = rgb.copy()
+    segments = []  # (depth, arm, a, b, width): drawn far to near, so a nearer link covers a farther one
+    for arm, pix in arms.items():
+        for i in range(len(pix.chain) - 1):
+            a, b = pix.chain[i] * upscale, pix.chain[i + 1] * upscale
+            if np.isfinite(a).all() and np.isfinite(b).all():
+                width = 0.5 * (pix.width[i] + pix.width[i + 1]) * upscale
+                segments.append((-0.5 * (pix.depth[i] + pix.depth[i + 1]), arm, a, b, width))
+    for _, arm, a, b, width in sorted(segments, key=lambda s: s[0]):
+        band = out.copy()
+        colour = ARM_COLOURS.get(arm, (220, 220, 220))
+        p, q = tuple(int(round(v)) for v in a), tuple(int(round(v)) for v in b)
+        cv2.line(band, p, q, colour, max(1, int(round(width))), cv2.LINE_AA)
+        out = cv2.addWeighted(band, ARM_ALPHA, out, 1.0 - ARM_ALPHA, 0.0)
+        cv2.circle(out, q, max(1, int(round(width / 4))), (30, 30, 30), -1, cv2.LINE_AA)  # the joint
+    for arm, pix in arms.items():
+        for finger in pix.fingers:
+            if np.isfinite(finger).all():
+                p, q = (tuple(int(round(v)) for v in point * upscale) for point in finger)
+                cv2.line(out, p, q, ARM_COLOURS.get(arm, (220, 220, 220)), max(1, upscale), cv2.LINE_AA)
+    return out
+
+
 def depth_picture(
     depth: np.ndarray,
     keypoints: KeypointSet | None = None,
@@ -236,8 +270,10 @@ def depth_picture(
     text: str | None = None,
     ok: bool | None = None,
     lines: int | None = None,
+    arms: dict | None = None,
 ) -> np.ndarray:
-    """The house picture of a depth image: colours, keypoints, colour bar, caption (RGB uint8)."""
+    """The house picture of a depth image: colours, keypoints, colour bar, caption (RGB uint8); `arms`:
+    the robot's arms drawn over it (draw_arms)."""
     import cv2
 
     scale = scale or DepthScale.of(depth)
@@ -246,6 +282,8 @@ def depth_picture(
         rgb = cv2.resize(
             rgb, (rgb.shape[1] * upscale, rgb.shape[0] * upscale), interpolation=cv2.INTER_NEAREST
         )
+    if arms:
+        rgb = draw_arms(rgb, arms, upscale)
     if keypoints is not None:
         rgb = draw_keypoints(rgb, keypoints)
     if bar:

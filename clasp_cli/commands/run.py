@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from contextlib import nullcontext
 from pathlib import Path
 
 import typer
@@ -35,6 +36,7 @@ from clasp_cli.commands._common import (
     print_diagnostics,
     print_json,
     quiet,
+    require_file,
     require_writable_dir,
     steps_column,
     task_library,
@@ -146,6 +148,19 @@ def run(
         None, "--export", help="Also write the executed trajectory (JSON, close to ROS JointTrajectory) here."
     ),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Record an animated GIF of the episode."),
+    arms: bool = typer.Option(
+        False,
+        "--arms",
+        help="Solve the workspace's two arms in joint space for the episode (as clasp execute does for a "
+        "real robot), draw them in episode.gif and write joints.json.",
+    ),
+    workspace_file: Path | None = typer.Option(
+        None,
+        "--workspace",
+        "-w",
+        help="--arms: the workspace file placing the arms and the receptacles the episode uses (default: "
+        "built in).",
+    ),
     resolution: float | None = typer.Option(
         None,
         "--resolution",
@@ -175,8 +190,9 @@ def run(
     measure the task's success.
 
     Writes to OUTDIR: plan.clasp, keypoints.json, result.json, before.png / after.png (depth with
-    keypoints) and episode.gif. Exit code 0 when the task succeeded, 3 when it ran but failed, 1 for bad
-    input or a plan that does not validate, 2 for usage errors.
+    keypoints) and episode.gif (with --arms, the arms drawn in it, and joints.json). Exit code 0 when
+    the task succeeded, 3 when it ran but failed, 1 for bad input or a plan that does not validate, 2
+    for usage errors.
 
     [bold]Examples[/]
 
@@ -185,6 +201,8 @@ def run(
       clasp run "hang the towel on the hanger" --seed 3 -o runs/hang
 
       clasp run --task fold-tshirt --plan my_plan.clasp --export traj.json
+
+      clasp run "fold the towel" --arms
 
       clasp run "fold the towel from top to bottom" --planner llm --model qwen2.5:7b
     """
@@ -199,6 +217,9 @@ def run(
         require_writable_dir(outdir)
     if export is not None and not dry_run:
         require_writable_dir(export.parent, "--export")
+    if workspace_file is not None and not arms:
+        raise fail("--workspace places the arms: it needs --arms", code=EXIT_USAGE)
+    workspace = _workspace(workspace_file) if arms else None
     if instruction is None and task is None and plan_file is None:
         raise fail(
             "give an instruction, --task ID or --plan FILE",
@@ -216,6 +237,13 @@ def run(
         seed,
         variant,
     )
+    if workspace is not None:  # the episode runs in the arms' cell: its receptacles, as clasp execute
+        from clasp_cli.robot.session import ExecuteError, task_in_workspace
+
+        try:
+            loaded = task_in_workspace(loaded, workspace)
+        except ExecuteError as exc:
+            raise fail(str(exc), code=EXIT_INVALID) from None
     if dry_run:
         _explain(loaded, derived_yaml, as_json)
         raise typer.Exit(EXIT_OK)
@@ -300,13 +328,18 @@ def run(
     if verbose():
         for planner_note in result.planning.get("notes", []):
             err_console.print(f"[dim]note:[/] {planner_note}")
-    files = write_episode(result, outdir, export)
+    arm_frames, arms_record = None, None
+    if workspace is not None:
+        arm_frames, arms_record = _solve_arms(result, workspace, as_json)
+    files = write_episode(result, outdir, export, arms=arm_frames)
     if derived_yaml is not None:  # the derived task, to inspect or keep as a task file
         from clasp_cli.io_utils import write_text_atomic
 
         files["task"] = outdir / "task.yaml"
         write_text_atomic(files["task"], derived_yaml)
     record = result.record() | {"instruction": instruction, "files": {k: str(v) for k, v in files.items()}}
+    if arms_record is not None:
+        record["arms"] = arms_record
     if as_json:
         print_json(record)
     else:
@@ -315,6 +348,47 @@ def run(
         print_diagnostics([d for d in result.diagnostics if d.is_error][:10])
         raise typer.Exit(EXIT_INVALID)
     raise typer.Exit(EXIT_OK if result.success else EXIT_TASK_FAILED)
+
+
+def _workspace(path: Path | None):
+    """--arms: the workspace file (located errors), or the built-in one."""
+    from clasp_cli.dsl.diagnostics import DslError
+    from clasp_cli.robot.workspace import load_workspace
+
+    if path is not None:
+        require_file(path)
+    try:
+        return load_workspace(path)[0]
+    except DslError as exc:
+        raise fail_dsl(exc) from None
+
+
+def _solve_arms(result, workspace, as_json: bool):
+    """--arms: the arms solved for the episode's motion, and what to record of it. An episode the arms
+    cannot play is not an error of the episode: it is said (and recorded), and the GIF has no arms.
+    The GIF's frames show the motion the arms are sent (joints.json), by forward kinematics."""
+    from clasp_cli.robot.arm_frames import solve_arm_frames
+    from clasp_cli.robot.joint_space import RobotMotionError
+
+    if not result.motion:  # it stopped before moving: nothing for the arms to do
+        return None, {"solved": False, "why": "nothing was played"}
+    try:
+        with (
+            err_console.status("solving the arms in joint space", spinner="dots")
+            if not (as_json or quiet())
+            else nullcontext()
+        ):
+            frames = solve_arm_frames(result.motion, result.motion_labels, result.frame_times, workspace)
+    except RobotMotionError as exc:
+        err_console.print(f"[yellow]warning:[/] the arms are not drawn: {exc}")
+        return None, {"solved": False, "why": str(exc)}
+    plan = frames.joint_plan
+    return frames, {
+        "solved": True,
+        "duration_s": round(plan.duration, 3),
+        "tracking_error_mm": round(plan.tracking_error_m * 1000, 3),
+        "min_clearance_mm": round(plan.min_clearance_m * 1000, 1),
+    }
 
 
 def _explain(loaded, derived_yaml: str | None, as_json: bool) -> None:

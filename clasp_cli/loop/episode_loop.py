@@ -194,11 +194,20 @@ class ClosedLoop:
         return observation
 
     def _let_go(self) -> None:
-        from clasp_cli.primitives import HOME
+        """After a missed grasp: open the hands and go home. Played through the executor, so that the
+        record (what a robot is sent, the arms in the GIF) has the opening and the way home; nothing is
+        held, so the simulator does not step the travel (Executor.motion), as it did not before."""
+        from clasp_cli.primitives import HOME, GripperOp, Motion
 
+        state, here = self.scene.gripper_state(), self.executor.positions()
         for arm in ("left", "right"):
-            self.scene.release(arm)
-        self.scene.set_gripper_positions({arm: p.copy() for arm, p in HOME.items()})
+            if state[arm].nodes:
+                self.executor.gripper(GripperOp(arm, "open", here[arm]))
+            else:
+                self.scene.release(arm)
+        way_home = {arm: np.vstack([here[arm], HOME[arm]]) for arm in ("left", "right")}
+        self.executor.motion(Motion(way_home, label="back home after the missed grasp"))
+        self.scene.set_gripper_positions({arm: p.copy() for arm, p in HOME.items()})  # exactly home
 
     # ----- corrections and replanning -------------------------------------------------------------
     def _correction(self, decision: Decision, targets, observation: Observation) -> list[Step]:

@@ -49,6 +49,11 @@ class JointPlan:
     events: tuple[GripperEvent, ...]
     tracking_error_m: float  # largest distance of the tool (by FK) from the Cartesian path it follows
     min_clearance_m: float  # closest the two arms came, at the knots
+    # (Cartesian plan time, joint plan time) at both ends of every rest-to-rest move: the two clocks
+    # agree at the rests and run at their own pace between (TOPP-RA times each in its own space)
+    breaks: tuple[tuple[float, float], ...] = ()
+    # per arm, the tool point (base frame) the joint path carries beside the joints, at every sample
+    tools: dict[str, np.ndarray] | None = None
 
     @property
     def duration(self) -> float:
@@ -97,6 +102,7 @@ def to_joint_space(
     events: list[GripperEvent] = []
     offset_in, offset_out = 0, 0.0
     tracking, clearance = 0.0, np.inf
+    breaks: list[tuple[float, float]] = []
     for chunk, label in zip(chunks, labels, strict=True):
         cuts = _rest_cuts(chunk)
         chunk_out = 0.0
@@ -106,7 +112,9 @@ def to_joint_space(
                                      ahead)  # fmt: skip
             tracking, clearance = max(tracking, err), min(clearance, gap)
             pieces.append(piece)
+            begin = (float(whole.times[offset_in + a]), offset_out + chunk_out)
             chunk_out += piece.duration
+            breaks += [begin, (float(whole.times[offset_in + b]), offset_out + chunk_out)]
         for event in chunk.events:
             share = event.time / chunk.duration if chunk.duration > 0 else 1.0
             events.append(GripperEvent(offset_out + share * chunk_out, event.arm, event.action, event.point))
@@ -126,7 +134,9 @@ def to_joint_space(
         start += dof
     assert start == n
     names = {arm: [f"{arm}_{descs[arm].name}_joint{j + 1}" for j in range(descs[arm].dof)] for arm in arms}
-    return JointPlan(whole.dt, names, trajectories, tuple(events), tracking, float(clearance))
+    tools = {arm: joint.positions[:, n + 3 * i : n + 3 * i + 3] for i, arm in enumerate(arms)}
+    return JointPlan(whole.dt, names, trajectories, tuple(events), tracking, float(clearance),
+                     tuple(breaks), tools)  # fmt: skip
 
 
 def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips, limits,

@@ -243,6 +243,27 @@ class DualArm:
         )
         return np.array(state[4]), quaternion_matrix(state[5])
 
+    def link_points(self, arm: str, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Where the arm's links are at q, in the base frame, for drawing it: (chain (K, 3): the base,
+        then every joint's link origin down to the hand, then the tool point; fingers (2, 2, 3): each
+        finger from its link origin to its tip, which is level with the tool point)."""
+        p, body, desc = self._p, self.bodies[arm], self.arms[arm]
+        self.set(arm, q)
+        links = sorted({*desc.joints, desc.joints[-1] + 1, desc.tool_link, *desc.finger_joints})
+        states = p.getLinkStates(body, links, computeForwardKinematics=True, physicsClientId=self.client)
+        at = {link: np.array(state[4]) for link, state in zip(links, states, strict=True)}
+        chain = [self.bases[arm][:3, 3], *(at[j] for j in (*desc.joints, desc.joints[-1] + 1)),
+                 at[desc.tool_link]]  # fmt: skip
+        keep = [chain[0]]
+        for point in chain[1:]:  # links whose origins coincide (joints 1 and 2, 5 and 6) are one point
+            if np.linalg.norm(point - keep[-1]) > 1e-4:
+                keep.append(point)
+        fingers = np.array([at[f] for f in desc.finger_joints]).reshape(-1, 3)
+        if len(fingers):  # fingertips: the finger origins moved along the hand's axis to the tool point
+            reach = at[desc.tool_link] - fingers.mean(axis=0)
+            fingers = np.stack([fingers, fingers + reach], axis=1)
+        return np.array(keep), fingers.reshape(-1, 2, 3)
+
     def ik(
         self,
         arm: str,
