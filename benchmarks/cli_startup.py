@@ -8,9 +8,11 @@ flag: it prints the YAML form), `clasp schema plan` and `clasp tasks list` (stdo
 form). Each round runs every command once, the order rotated from round to round, so that a slow spell of
 the machine hits all of them alike; one untimed round first warms the page cache and clasp's user cache
 (parsed grammar and library files). Prints the median wall time of each, its ratio to the baseline's
-median and the median of the per-round (paired) ratios. The target is 1.5. A last row, the floor, is a
-typer app with `clasp validate`'s parameters printing one line through rich, no clasp code: what any
-such command costs (--no-floor leaves it out).
+median and the median of the per-round (paired) ratios. The target is 1.5. Two last rows, the floors,
+are a typer app with `clasp validate`'s parameters printing one line through rich, no clasp code: what any
+such command costs; and the same app validating one small pydantic model first, which is what any command
+that validates with pydantic costs (the baseline's `import pydantic` is lazy: it loads none of BaseModel's
+machinery). --no-floor leaves them out.
 
 --entry clasp (the default) runs the `clasp` console script beside this Python (what users run);
 --entry module runs `python -m clasp_cli`. --cold gives every clasp run an empty cache folder
@@ -52,6 +54,13 @@ def validate(files: list[Path] = typer.Argument(...), task: str | None = typer.O
         Console(highlight=False).print(f"[green]ok[/] {path}")
 app(["validate", "examples/fold_towel.clasp"])
 """
+# The same app, validating a two-field pydantic model before it prints: BaseModel's first use loads
+# pydantic's model machinery and pydantic-core's schema builder, which `import pydantic` does not.
+FLOOR_MODEL = FLOOR.replace(
+    "    for path in files:",
+    "    class Checked(pydantic.BaseModel):\n        name: str\n        steps: list[str] = []\n"
+    "    Checked.model_validate({'name': 'x', 'steps': ['a']})\n    for path in files:",
+)
 COMMANDS: dict[str, list[str]] = {
     "validate": ["validate", "examples/fold_towel.clasp"],
     "fmt": ["fmt", "examples/fold_towel.clasp"],
@@ -84,7 +93,7 @@ def main() -> int:
     parser.add_argument("--runs", type=int, default=10, help="timed rounds (each runs every command once)")
     parser.add_argument("--entry", choices=("clasp", "module"), default="clasp")
     parser.add_argument("--cold", action="store_true", help="an empty clasp cache folder for every run")
-    parser.add_argument("--no-floor", action="store_true", help="leave out the typer+rich reference row")
+    parser.add_argument("--no-floor", action="store_true", help="leave out the two reference rows")
     parser.add_argument("--json", type=Path, default=None, help="also write the results here")
     args = parser.parse_args()
 
@@ -93,6 +102,7 @@ def main() -> int:
     commands |= {name: prefix + argv for name, argv in COMMANDS.items()}
     if not args.no_floor:
         commands["floor (typer+rich app)"] = [sys.executable, "-c", FLOOR]
+        commands["floor + a pydantic model"] = [sys.executable, "-c", FLOOR_MODEL]
     names = list(commands)
     walls: dict[str, list[float]] = {name: [] for name in names}
     with tempfile.TemporaryDirectory() as tmp:

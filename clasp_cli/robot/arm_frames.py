@@ -113,7 +113,10 @@ def solve_arm_frames(
 
 def joint_times(plan: JointPlan, whole, base_from_table: np.ndarray, times: list[float]) -> np.ndarray:
     """The joint plan's time for each time on the Cartesian plan `whole`'s clock: in the same
-    rest-to-rest move, at the same share of the path the grippers (both together) have travelled."""
+    rest-to-rest move, where the joint path's tools (both together) come nearest to where the grippers
+    are then. The search keeps near the same share of the path travelled (a path that comes back near
+    itself is not confused), but the share alone is not enough: the spline through the 1 cm knots is a
+    few per cent longer than the straight moves, which over half a metre is centimetres."""
     if not plan.breaks or plan.tools is None:
         return np.zeros(len(times))
     breaks = np.array(plan.breaks).reshape(-1, 2, 2)  # (moves, start/end, cartesian/joint)
@@ -128,17 +131,43 @@ def joint_times(plan: JointPlan, whole, base_from_table: np.ndarray, times: list
             out.append(min(j1, float(joint_clock[-1])))
             continue
         k0, k, k1 = (int(round(x / whole.dt)) for x in (c0, t, c1))
-        path = np.hstack([carts[a][k0 : k1 + 1] for a in arms])
-        share = _share(path, k - k0, (t - c0) / max(c1 - c0, 1e-12))
+        share = _share(
+            np.hstack([carts[a][k0 : k1 + 1] for a in arms]), k - k0, (t - c0) / max(c1 - c0, 1e-12)
+        )
         m0, m1 = (int(np.clip(np.searchsorted(joint_clock, x - 1e-9), 0, len(joint_clock) - 1))
                   for x in (j0, j1))  # fmt: skip
-        travelled = _arc(np.hstack([plan.tools[a][m0 : m1 + 1] for a in arms]))
+        tools = np.hstack([plan.tools[a][m0 : m1 + 1] for a in arms])
+        travelled = _arc(tools)
         if travelled[-1] <= 1e-9:  # a hold: the two clocks run alike
             out.append(j0 + share * (j1 - j0))
             continue
-        # between the two joint samples that bracket the share, in proportion to the path between them
-        out.append(float(np.interp(share * travelled[-1], travelled, joint_clock[m0 : m1 + 1])))
+        here = np.concatenate(
+            [apply(base_from_table, whole.trajectories[a].evaluate([t])[0][0]) for a in arms]
+        )
+        out.append(_nearest_time(tools, travelled / travelled[-1], joint_clock[m0 : m1 + 1], here, share))
     return np.array(out)
+
+
+SHARE_WINDOW = 0.15  # the nearest point is looked for within this share of the path either side
+
+
+def _nearest_time(tools: np.ndarray, shares: np.ndarray, clock: np.ndarray, here: np.ndarray, share: float):
+    """The time at which the polyline `tools` (rows at `clock`, path shares `shares`) passes nearest to
+    `here`, among the rows within SHARE_WINDOW of `share`, refined onto the segments beside that row."""
+    window = np.flatnonzero(np.abs(shares - share) <= SHARE_WINDOW)
+    if not len(window):
+        window = np.array([int(np.argmin(np.abs(shares - share)))])
+    best = int(window[np.argmin(np.linalg.norm(tools[window] - here, axis=1))])
+    when, gap = float(clock[best]), float(np.linalg.norm(tools[best] - here))
+    for a, b in ((best - 1, best), (best, best + 1)):
+        if a < 0 or b >= len(tools):
+            continue
+        seg = tools[b] - tools[a]
+        f = float(np.clip(np.dot(here - tools[a], seg) / max(float(np.dot(seg, seg)), 1e-18), 0.0, 1.0))
+        d = float(np.linalg.norm(tools[a] + f * seg - here))
+        if d < gap:
+            when, gap = float(clock[a] + f * (clock[b] - clock[a])), d
+    return when
 
 
 def _arc(points: np.ndarray) -> np.ndarray:
