@@ -3,6 +3,8 @@ the tool on the Cartesian path, and located refusals of what the arms cannot do.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -283,3 +285,41 @@ def test_parting_keeps_both_tool_poses_and_widens_the_gap():
             at, rot = arms.fk(arm, parted[arm])
             turned = np.arccos(np.clip((np.trace(rot.T @ poses[arm][1]) - 1.0) / 2.0, -1.0, 1.0))
             assert np.linalg.norm(at - poses[arm][0]) < 5e-4 and turned < 0.01  # the IK's own tolerances
+
+
+def _detected_tshirt_fold():
+    """The motion a simulated episode played (`clasp run "fold the T-shirt"` with the detector, seed 0,
+    PyBullet, the grippers' record saved as tests/data/detected-tshirt-fold-motion.npz): the detected
+    right shoulder lay 26 cm out, in front of the right arm's base."""
+    from clasp_cli.motion import ArmPlan, GripperEvent, Trajectory
+
+    data = np.load(Path(__file__).parent / "data" / "detected-tshirt-fold-motion.npz")
+    dt, chunks = float(data["dt"]), []
+    for i in range(len([k for k in data.files if k.endswith("_events")])):
+        trajectories = {}
+        for arm in ("left", "right"):
+            positions = data[f"c{i}_{arm}_pos"]
+            times = np.arange(len(positions)) * dt
+            trajectories[arm] = Trajectory(times, positions, data[f"c{i}_{arm}_vel"])
+        events = tuple(GripperEvent(float(t), ("left", "right")[int(a)], ("close", "open")[int(c)], (x, y, z))
+                       for t, a, c, x, y, z in data[f"c{i}_events"])  # fmt: skip
+        chunks.append(ArmPlan(dt, trajectories, events))
+    return chunks, [str(label) for label in data["labels"]]
+
+
+def test_a_half_turn_chosen_before_a_grasp_that_fails_the_held_move_is_taken_the_other_way(monkeypatch):
+    from clasp_cli.robot import joint_space
+
+    chunks, labels = _detected_tshirt_fold()
+    ws = Workspace()
+    with ws.dual_arm() as arms:
+        # judged a few points ahead, the right hand's half turn looks fine both ways, and the one kept
+        # runs its wrist out of range on the way to the shoulders: without going back, refused
+        monkeypatch.setattr(joint_space, "MAX_BACKTRACKS", 0)
+        with pytest.raises(RobotMotionError, match=r"moveto.*right arm.*wrist would have to turn half round"):
+            to_joint_space(chunks, labels, arms, ws.base_from_table(), MotionLimits.uniform())
+        monkeypatch.undo()
+        plan = to_joint_space(chunks, labels, arms, ws.base_from_table(), MotionLimits.uniform())
+    assert plan.tracking_error_m <= joint_space.MAX_TRACKING_ERROR_M
+    assert [(e.arm, e.action) for e in plan.events] == [("left", "close"), ("right", "close"),
+                                                        ("left", "open"), ("right", "open")]  # fmt: skip

@@ -33,10 +33,16 @@ LIMIT_MARGIN = 0.95  # TOPP-RA gets 95% of each joint limit: round-off never lan
 WRIST_MARGIN_RAD = 0.5  # a free hand turns half round only for a wrist this much nearer mid-range
 HELD_LOOKAHEAD = 6  # points of the next held move a free hand's half turn is judged on
 REST_SPEED = 1e-9  # m/s: a sample this slow is a stop between two straight moves
+MAX_BACKTRACKS = 8  # half-turn choices revisited (to_joint_space) before the first failure is final
 
 
 class RobotMotionError(ValueError):
-    """A step the arms cannot do (out of reach, past a joint limit, a collision): where and why."""
+    """A step the arms cannot do (out of reach, past a joint limit, a collision): where and why; `arm`:
+    the arm that cannot (None: both, or the pair, as in a collision)."""
+
+    def __init__(self, message: str, arm: str | None = None):
+        super().__init__(message)
+        self.arm = arm
 
 
 @dataclass(frozen=True)
@@ -98,28 +104,76 @@ def to_joint_space(
         at = [apply(base_from_table, whole.positions(arm)[0]) for arm in arms]
         last_knot.append(np.concatenate([*(seeds[arm] for arm in arms), *at]))
     flips = {arm: 0 for arm in arms}  # 1: this gripper works turned half round (robot/formats.py yaw + pi)
-    pieces: list[Trajectory] = []
-    events: list[GripperEvent] = []
-    offset_in, offset_out = 0, 0.0
-    tracking, clearance = 0.0, np.inf
-    breaks: list[tuple[float, float]] = []
-    for chunk, label in zip(chunks, labels, strict=True):
+    # every rest-to-rest move: (chunk index, first sample, last sample, the chunk's first sample in whole)
+    moves, offset_in = [], 0
+    for index, chunk in enumerate(chunks):
         cuts = _rest_cuts(chunk)
-        chunk_out = 0.0
-        for a, b in zip(cuts[:-1], cuts[1:], strict=True) if len(cuts) > 1 else []:
-            piece, err, gap = _piece(chunk, a, b, offset_in, yaws, holding, arms, kinematics,
-                                     base_from_table, seeds, flips, limits, label, last_knot,
-                                     ahead)  # fmt: skip
-            tracking, clearance = max(tracking, err), min(clearance, gap)
-            pieces.append(piece)
-            begin = (float(whole.times[offset_in + a]), offset_out + chunk_out)
-            chunk_out += piece.duration
-            breaks += [begin, (float(whole.times[offset_in + b]), offset_out + chunk_out)]
+        moves += [(index, a, b, offset_in) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+        offset_in += len(chunk.times) - 1
+    # Solved in order. Before its grasp a free hand chooses which half turn to work in (the one leaving
+    # its wrist the most room over the held move after it, judged on a few points ahead); where the held
+    # move then fails all the same, the solve goes back to that choice and takes the other half turn
+    # (each choice is revisited once), as a planner backtracks
+    solved: list[tuple[Trajectory, float, float]] = []
+    states: list[tuple] = []  # the solver's state before each move
+    choices: list[dict[str, int]] = []  # per move: the half turns a free hand chose there
+    forced: dict[tuple[int, str], int] = {}
+    first_error: RobotMotionError | None = None
+    i, tries = 0, 0
+    while i < len(moves):
+        index, a, b, offset = moves[i]
+        if len(states) <= i:
+            states.append(({arm: q.copy() for arm, q in seeds.items()}, dict(flips), list(last_knot)))
+        force = {arm: flip for (move, arm), flip in forced.items() if move == i}
+        chose: dict[str, int] = {}
+        try:
+            solved.append(_piece(chunks[index], a, b, offset, yaws, holding, arms, kinematics,
+                                 base_from_table, seeds, flips, limits, labels[index], last_knot, ahead,
+                                 force, chose))  # fmt: skip
+            choices.append(chose)
+            i += 1
+            continue
+        except RobotMotionError as exc:
+            first_error = first_error or exc
+            back = next((j for j in range(i - 1, -1, -1)
+                         if exc.arm in choices[j] and (j, exc.arm) not in forced), None)  # fmt: skip
+            if exc.arm is None or back is None or len(forced) >= MAX_BACKTRACKS or tries >= MAX_BACKTRACKS:
+                raise first_error from None
+            tries += 1
+            forced[(back, exc.arm)] = 1 - choices[back][exc.arm]
+        # back to the move where that half turn was chosen, in the state the solver had before it
+        for move, arm in [key for key in forced if key[0] > back]:
+            del forced[(move, arm)]
+        del solved[back:], choices[back:], states[back + 1 :]
+        seeds.clear()
+        seeds.update({arm: q.copy() for arm, q in states[back][0].items()})
+        flips.update(states[back][1])
+        last_knot[:] = states[back][2]
+        i = back
+    pieces: list[Trajectory] = [piece for piece, _, _ in solved]
+    tracking = max([0.0, *(err for _, err, _ in solved)])
+    clearance = min([np.inf, *(gap for _, _, gap in solved)])
+    events: list[GripperEvent] = []
+    breaks: list[tuple[float, float]] = []
+    out_at = {}  # the joint plan's clock at each move's start
+    clock = 0.0
+    for (index, a, b, offset), piece in zip(moves, pieces, strict=True):
+        breaks += [
+            (float(whole.times[offset + a]), clock),
+            (float(whole.times[offset + b]), clock + piece.duration),
+        ]
+        out_at.setdefault(index, clock)
+        clock += piece.duration
+    chunk_start, chunk_end = 0.0, 0.0
+    for index, chunk in enumerate(chunks):  # each chunk's gripper events, at the same share of its time
+        chunk_start = out_at.get(index, chunk_end)
+        chunk_end = max(
+            (breaks[2 * k + 1][1] for k, m in enumerate(moves) if m[0] == index), default=chunk_start
+        )
         for event in chunk.events:
             share = event.time / chunk.duration if chunk.duration > 0 else 1.0
-            events.append(GripperEvent(offset_out + share * chunk_out, event.arm, event.action, event.point))
-        offset_in += len(chunk.times) - 1
-        offset_out += chunk_out
+            at = chunk_start + share * (chunk_end - chunk_start)
+            events.append(GripperEvent(at, event.arm, event.action, event.point))
     if not pieces:  # nothing moves: stand where the seeds put the arms
         q = np.concatenate([seeds[arm] for arm in arms])
         pieces.append(Trajectory.still(np.concatenate([q, np.zeros(3 * len(arms))])))
@@ -140,18 +194,21 @@ def to_joint_space(
 
 
 def _piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips, limits,
-           label, last_knot, ahead):  # fmt: skip
+           label, last_knot, ahead, force=None, chose=None):  # fmt: skip
     """One rest-to-rest move: IK at the knots, one TOPP-RA run over [joints..., tool xyz...]; where the
-    tool would leave the path between the knots, the move is solved again with denser knots."""
+    tool would leave the path between the knots, the move is solved again with denser knots. `force`:
+    per free arm, the half turn to take for its next grasp (else chosen); `chose` gets the choices."""
+    force, chose = force or {}, chose if chose is not None else {}
     start = ({arm: q.copy() for arm, q in seeds.items()}, dict(flips), list(last_knot))
     for density in (1, *KNOT_REFINEMENTS):
         seeds.update({arm: q.copy() for arm, q in start[0].items()})
         flips.update(start[1])
         last_knot[:] = start[2]
+        chose.clear()
         try:
             return _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table,
                                 seeds, flips, limits, label, last_knot, KNOT_SPACING_M / density,
-                                ahead)  # fmt: skip
+                                ahead, force, chose)  # fmt: skip
         except _OffPath as exc:
             off = exc
         except InfeasibleMotion as exc:  # the joint spline through these knots cannot be timed
@@ -173,7 +230,7 @@ class _OffPath(Exception):
 
 
 def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from_table, seeds, flips,
-                 limits, label, last_knot, spacing, ahead):  # fmt: skip
+                 limits, label, last_knot, spacing, ahead, force, chose):  # fmt: skip
     from clasp_cli.motion import make_path, time_parameterize
 
     positions = {arm: apply(base_from_table, chunk.positions(arm)[a : b + 1]) for arm in arms}
@@ -215,13 +272,19 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
                 if hold is None:
                     turned = _wrist_turned(kinematics, arm, target, half, solution.q)
                 else:  # decided once a move, with the held move after the grasp in view
-                    if arm not in preferred:
+                    if arm not in preferred and arm in force:  # a choice revisited (to_joint_space)
+                        preferred[arm] = chose[arm] = force[arm]
+                        turned = None
+                        if force[arm] != flips[arm]:
+                            turned = _turn_half(kinematics, arm, target, half, solution.q)
+                    elif arm not in preferred:
 
                         def margin(q, flip, arm=arm, hold=hold):
                             return _held_wrist_margin(kinematics, arm, q, flip, hold, yaws, ahead, up, arms)
 
                         turned = _wrist_turned(kinematics, arm, target, half, solution.q, margin, flips[arm])
                         preferred[arm] = flips[arm] if turned is None else 1 - flips[arm]
+                        chose[arm] = preferred[arm]
                     else:
                         turned = None
                         if preferred[arm] != flips[arm]:  # not turned yet where that was out of reach
@@ -247,7 +310,7 @@ def _solve_piece(chunk, a, b, offset, yaws, holding, arms, kinematics, base_from
                         why = "its wrist would have to turn half round while it holds the cloth"
                 where = ", ".join(f"{c:.3f}" for c in target)
                 raise RobotMotionError(
-                    f"{label}: the {arm} arm cannot reach ({where}) in the base frame: {why}"
+                    f"{label}: the {arm} arm cannot reach ({where}) in the base frame: {why}", arm
                 )
             seeds[arm] = solution.q
             q_all.append(solution.q)
