@@ -2,7 +2,8 @@
 runs them) in the workspace's cell, their recorded motion solved in joint space as `clasp run --arms`
 does, and each GIF frame's tool point (by forward kinematics) compared with the simulated gripper.
 
-    python benchmarks/arms_in_sim.py [--tasks 'fold-*'] [--seeds 0,1] [--backend mujoco] [--json out.json]
+    python benchmarks/arms_in_sim.py [--tasks 'fold-*'] [--seeds 0,1] [--backend mujoco]
+                                     [--keypoints oracle|model] [--json out.json]
 
 Prints per task how many episodes the arms can play, the first failure's message, and the largest
 distance between the drawn tool and the simulated gripper over all frames.
@@ -22,6 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tasks", default="*", help="task id pattern")
     parser.add_argument("--seeds", default="0,1", help="comma-separated episode seeds")
     parser.add_argument("--backend", default="mujoco", help="cloth physics engine")
+    parser.add_argument("--keypoints", default="oracle", choices=("oracle", "model"), help="keypoint source")
     parser.add_argument("--workspace", default=None, help="workspace YAML (default: the built-in one)")
     parser.add_argument("--json", default=None, help="write the per-episode records here")
     args = parser.parse_args(argv)
@@ -46,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
             ok, first_failure, worst = 0, "", 0.0
             for seed in seeds:
                 spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], seed=seed,
-                                   keypoints="oracle", record_frames=True, backend=args.backend)  # fmt: skip
+                                   keypoints=args.keypoints, record_frames=True, backend=args.backend)  # fmt: skip
                 result = run_episode(spec)
                 record = {"task": task_id, "seed": seed, "variant": result.variant,
                           "success": bool(result.success), "frames": len(result.frames)}  # fmt: skip
@@ -91,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
         from clasp_cli.provenance import provenance
 
         summary = {"played": played, "moved": moved, "episodes": len(records), "seeds": seeds,
+                   "keypoints": args.keypoints,
                    "backend": args.backend, "commit": provenance().get("commit"),
                    "wall_s": round(elapsed, 1), "records": records}  # fmt: skip
         write_text_atomic(Path(args.json), json.dumps(summary, indent=1) + "\n")
