@@ -48,7 +48,8 @@ def main(argv: list[str] | None = None) -> int:
             ok, first_failure, worst = 0, "", 0.0
             for seed in seeds:
                 spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], seed=seed,
-                                   keypoints=args.keypoints, record_frames=True, backend=args.backend)  # fmt: skip
+                                   keypoints=args.keypoints, record_frames=True,
+                                   backend=args.backend)  # fmt: skip
                 result = run_episode(spec)
                 record = {"task": task_id, "seed": seed, "variant": result.variant,
                           "success": bool(result.success), "frames": len(result.frames)}  # fmt: skip
