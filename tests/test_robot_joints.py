@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from clasp_cli.motion import MotionLimits
-from clasp_cli.robot.joint_space import RobotMotionError, to_joint_space
+from clasp_cli.robot.joint_space import MAX_TRACKING_ERROR_M, RobotMotionError, to_joint_space
 from clasp_cli.robot.reach import example_chunks
 from clasp_cli.robot.transforms import apply
 from clasp_cli.robot.workspace import Workspace
@@ -287,13 +287,11 @@ def test_parting_keeps_both_tool_poses_and_widens_the_gap():
             assert np.linalg.norm(at - poses[arm][0]) < 5e-4 and turned < 0.01  # the IK's own tolerances
 
 
-def _detected_tshirt_fold():
-    """The motion a simulated episode played (`clasp run "fold the T-shirt"` with the detector, seed 0,
-    PyBullet, the grippers' record saved as tests/data/detected-tshirt-fold-motion.npz): the detected
-    right shoulder lay 26 cm out, in front of the right arm's base."""
+def _played_motion(name: str):
+    """A simulated episode's recorded motion (chunks, labels), saved in tests/data/NAME-motion.npz."""
     from clasp_cli.motion import ArmPlan, GripperEvent, Trajectory
 
-    data = np.load(Path(__file__).parent / "data" / "detected-tshirt-fold-motion.npz")
+    data = np.load(Path(__file__).parent / "data" / f"{name}-motion.npz")
     dt, chunks = float(data["dt"]), []
     for i in range(len([k for k in data.files if k.endswith("_events")])):
         trajectories = {}
@@ -307,19 +305,32 @@ def _detected_tshirt_fold():
     return chunks, [str(label) for label in data["labels"]]
 
 
-def test_a_half_turn_chosen_before_a_grasp_that_fails_the_held_move_is_taken_the_other_way(monkeypatch):
+def _solve_without_and_with_backtracking(monkeypatch, name: str, refusal: str):
     from clasp_cli.robot import joint_space
 
-    chunks, labels = _detected_tshirt_fold()
+    chunks, labels = _played_motion(name)
     ws = Workspace()
     with ws.dual_arm() as arms:
-        # judged a few points ahead, the right hand's half turn looks fine both ways, and the one kept
-        # runs its wrist out of range on the way to the shoulders: without going back, refused
         monkeypatch.setattr(joint_space, "MAX_BACKTRACKS", 0)
-        with pytest.raises(RobotMotionError, match=r"moveto.*right arm.*wrist would have to turn half round"):
+        with pytest.raises(RobotMotionError, match=refusal):
             to_joint_space(chunks, labels, arms, ws.base_from_table(), MotionLimits.uniform())
         monkeypatch.undo()
-        plan = to_joint_space(chunks, labels, arms, ws.base_from_table(), MotionLimits.uniform())
-    assert plan.tracking_error_m <= joint_space.MAX_TRACKING_ERROR_M
+        return to_joint_space(chunks, labels, arms, ws.base_from_table(), MotionLimits.uniform())
+
+
+def test_a_half_turn_chosen_before_a_grasp_that_fails_the_held_move_is_taken_the_other_way(monkeypatch):
+    # `clasp run "fold the T-shirt"` with the detector (seed 0, PyBullet): the right shoulder detected 26 cm
+    # out, in front of the right arm's base. Judged a few points ahead, the right hand's half turn looked
+    # fine both ways, and the one kept ran its wrist out of range on the way to the shoulders
+    plan = _solve_without_and_with_backtracking(
+        monkeypatch, "detected-tshirt-fold", r"moveto.*right arm.*wrist would have to turn half round"
+    )
+    assert plan.tracking_error_m <= MAX_TRACKING_ERROR_M
     assert [(e.arm, e.action) for e in plan.events] == [("left", "close"), ("right", "close"),
                                                         ("left", "open"), ("right", "open")]  # fmt: skip
+
+
+def test_arms_that_would_meet_go_back_to_a_half_turn_choice_too(monkeypatch):
+    # fold-shorts (MuJoCo, seed 1, oracle keypoints): both hands carry the left side onto the right one
+    plan = _solve_without_and_with_backtracking(monkeypatch, "fold-shorts", r"moveto.*the arms would collide")
+    assert plan.min_clearance_m >= 0.01 and plan.tracking_error_m <= MAX_TRACKING_ERROR_M

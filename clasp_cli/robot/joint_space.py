@@ -112,8 +112,8 @@ def to_joint_space(
         offset_in += len(chunk.times) - 1
     # Solved in order. Before its grasp a free hand chooses which half turn to work in (the one leaving
     # its wrist the most room over the held move after it, judged on a few points ahead); where the held
-    # move then fails all the same, the solve goes back to that choice and takes the other half turn
-    # (each choice is revisited once), as a planner backtracks
+    # move then fails all the same (that arm cannot reach, or the arms meet), the solve goes back to that
+    # choice and takes the other half turn (each choice revisited once), as a planner backtracks
     solved: list[tuple[Trajectory, float, float]] = []
     states: list[tuple] = []  # the solver's state before each move
     choices: list[dict[str, int]] = []  # per move: the half turns a free hand chose there
@@ -135,15 +135,17 @@ def to_joint_space(
             continue
         except RobotMotionError as exc:
             first_error = first_error or exc
-            back = next((j for j in range(i - 1, -1, -1)
-                         if exc.arm in choices[j] and (j, exc.arm) not in forced), None)  # fmt: skip
-            if exc.arm is None or back is None or len(forced) >= MAX_BACKTRACKS or tries >= MAX_BACKTRACKS:
+            # the arm that failed, or (the arms meeting) either: the latest choice not yet revisited
+            suspects = [exc.arm] if exc.arm is not None else arms
+            back, arm = next(((j, arm) for j in range(i - 1, -1, -1) for arm in suspects
+                              if arm in choices[j] and (j, arm) not in forced), (None, None))  # fmt: skip
+            if back is None or tries >= MAX_BACKTRACKS:
                 raise first_error from None
             tries += 1
-            forced[(back, exc.arm)] = 1 - choices[back][exc.arm]
+            forced[(back, arm)] = 1 - choices[back][arm]
         # back to the move where that half turn was chosen, in the state the solver had before it
-        for move, arm in [key for key in forced if key[0] > back]:
-            del forced[(move, arm)]
+        for key in [key for key in forced if key[0] > back]:
+            del forced[key]
         del solved[back:], choices[back:], states[back + 1 :]
         seeds.clear()
         seeds.update({arm: q.copy() for arm, q in states[back][0].items()})
