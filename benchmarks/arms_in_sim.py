@@ -44,7 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     records, started = [], time.perf_counter()
     with workspace.dual_arm() as arms:
         for task_id in [t for t in library.ids() if fnmatch.fnmatch(t, args.tasks)]:
-            loaded = task_in_workspace(library[task_id], workspace)
+            loaded = task_in_workspace(library[task_id], workspace, only_used=True)
             ok, first_failure, worst = 0, "", 0.0
             for seed in seeds:
                 spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], seed=seed,

@@ -191,3 +191,13 @@ def test_run_workspace_without_arms_is_a_usage_error():
 
     result = CliRunner().invoke(app, ["run", "--task", "fold-towel", "--workspace", "cell.yaml"])
     assert result.exit_code == 2 and "needs --arms" in result.output
+
+
+def test_with_arms_the_episode_uses_the_cells_receptacles_that_the_task_needs_and_no_others():
+    from clasp_cli.robot.session import task_in_workspace
+
+    library, cell = default_tasks(), Workspace()
+    placed = task_in_workspace(library["place-towel"], cell, only_used=True).task.scene
+    assert placed.receptacles() == ("box",) and placed.box == cell.box  # the cell's box, where it stands
+    assert task_in_workspace(library["hang-towel"], cell, only_used=True).task.scene.hanger == cell.hanger
+    assert task_in_workspace(library["fold-towel"], cell, only_used=True).task.scene.receptacles() == ()

@@ -241,7 +241,7 @@ def run(
         from clasp_cli.robot.session import ExecuteError, task_in_workspace
 
         try:
-            loaded = task_in_workspace(loaded, workspace)
+            loaded = task_in_workspace(loaded, workspace, only_used=True)
         except ExecuteError as exc:
             raise fail(str(exc), code=EXIT_INVALID) from None
     if dry_run:

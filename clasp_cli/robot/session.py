@@ -126,8 +126,9 @@ class ExecuteResult:
     planning: dict[str, Any] = field(default_factory=dict)
 
 
-def task_in_workspace(loaded, workspace: Workspace):
-    """The task with the workspace's receptacles instead of the task file's (the real cell's poses)."""
+def task_in_workspace(loaded, workspace: Workspace, only_used: bool = False):
+    """The task with the workspace's receptacles instead of the task file's (the real cell's poses);
+    `only_used`: only those the task uses (a simulated cell: a fold's scene gets no box or hanger)."""
     from dataclasses import replace as dc_replace
 
     task = loaded.task
@@ -138,6 +139,9 @@ def task_in_workspace(loaded, workspace: Workspace):
             f"task {task.id} needs a {missing[0]}, and the workspace has none: add `{missing[0]}:` (its "
             "pose in the task frame) to the workspace file"
         )
+    if only_used:
+        unused = [name for name in scene.receptacles() if name not in task.scene.receptacles()]
+        scene = scene.model_copy(update={name: None for name in unused})
     return dc_replace(loaded, task=task.model_copy(update={"scene": scene}))
 
 
