@@ -348,8 +348,7 @@ def _write_trajectories(
     export_trajectory(plan, files["task-frame"])
     if joint_plan is not None:
         files["joints"] = folder / f"{stem}.joints.json"
-        robot = "+".join(sorted({m.model for m in workspace.arms.values()}))
-        doc = joint_document(joint_plan, workspace.frame, robot)
+        doc = joint_document(joint_plan, workspace.frame, workspace.robot_name())
         write_text_atomic(files["joints"], doc.model_dump_json(indent=1))
     return files
 

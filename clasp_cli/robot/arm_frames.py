@@ -85,7 +85,7 @@ def solve_arm_frames(
         raise RobotMotionError("nothing was played: no motion to solve for the arms")
     try:
         whole = ArmPlan.concat(chunks)
-    except ValueError as exc:  # the loop put the grippers back home without a motion (a missed grasp)
+    except ValueError as exc:  # a backend moved the grippers without a motion: a gap in the record
         raise RobotMotionError(
             f"the recorded motion does not join up ({exc}): a robot could not follow it"
         ) from None
@@ -107,8 +107,7 @@ def solve_arm_frames(
     finally:
         if own:
             kinematics.close()
-    robot = "+".join(sorted({m.model for m in workspace.arms.values()}))
-    return ArmFrames(poses, plan, workspace.frame, robot)
+    return ArmFrames(poses, plan, workspace.frame, workspace.robot_name())
 
 
 def joint_times(plan: JointPlan, whole, base_from_table: np.ndarray, times: list[float]) -> np.ndarray:

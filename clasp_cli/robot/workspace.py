@@ -160,6 +160,10 @@ class Workspace(_Strict):
 
         return DualArm(self.mounts(), self.max_tool_tilt_deg, self.max_lifted_tilt_deg)
 
+    def robot_name(self) -> str:
+        """The arm model(s) the joint names belong to (a joint trajectory's `robot`), e.g. panda."""
+        return "+".join(sorted({mount.model for mount in self.arms.values()}))
+
     def base_from_table(self) -> np.ndarray:
         return self.table.transform()
 
