@@ -255,7 +255,7 @@ def run_episode(
             result.reason = "the plan does not validate: " + diagnostics[0].message
             return result
 
-        from clasp_cli.execution import Executor
+        from clasp_cli.execution import Executor, settle_for_judging
 
         frames: list[np.ndarray] = result.frames
         now = {"step": "observed: planning"}  # what the GIF's caption says while a frame is taken
@@ -269,6 +269,7 @@ def run_episode(
             scene,
             frame_every=spec.frame_every if spec.record_frames else 0,
             on_frame=take_frame if spec.record_frames else None,
+            settle_until_calm=True,
         )
         result.camera = getattr(scene, "camera", None)
         if spec.record_frames:
@@ -303,7 +304,7 @@ def run_episode(
             if failure:
                 result.stage, result.reason = "execute", failure
                 return result
-            scene.settle(evaluation.settle_time(task))
+            settle_for_judging(scene, evaluation.settle_time(task))
             if not scene.status.ok:
                 result.stage, result.reason = (
                     "execute",

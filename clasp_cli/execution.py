@@ -16,6 +16,17 @@ from clasp_cli.motion import ArmPlan, MotionLimits, Trajectory, plan_step
 from clasp_cli.primitives import ARMS_ORDER, DrapeCheck, GripperOp, Motion, Phase, Settle
 from clasp_cli.sim.protocol import ExecutionBackend
 
+# How long the cloth must stay calm (mean node speed under the scene's calm speed) before a settle phase
+# ends early: a held garment's swing slows at each turn, and a single calm step there is not rest.
+SETTLE_CALM_HOLD = 0.1  # s
+# Before a verdict the cloth must stay calm longer: a garment sliding off a bar slowly is not at rest.
+JUDGE_CALM_HOLD = 0.25  # s
+
+
+def settle_for_judging(scene: ExecutionBackend, seconds: float) -> None:
+    """Let the cloth come to rest before its criterion is judged: until calm, at most `seconds`."""
+    scene.settle(max_seconds=seconds, calm_hold=JUDGE_CALM_HOLD)
+
 
 class ExecutionFailed(RuntimeError):
     """The episode cannot go on: no cloth to grasp, an unstable simulation, an infeasible motion."""
@@ -41,6 +52,9 @@ class Executor:
     frame_every: int = 0  # record a frame every N simulation steps (0: none)
     on_frame: Callable[[], None] | None = None
     skip_free_travel: bool = True  # do not simulate empty-handed travel (see motion())
+    # A settle phase ends once the cloth is calm (at most the phase's time), see settle(); only for a
+    # scene that can tell (a cloth simulation), never for a robot, which must wait the whole time.
+    settle_until_calm: bool = False
     record: list[ArmPlan] = field(default_factory=list)  # what was played, for trajectory export
     sim_steps: int = 0
     drapes: list[dict] = field(default_factory=list)  # every drape check's reading, in order
@@ -118,7 +132,18 @@ class Executor:
             for arm in ARMS_ORDER
         }
         self.record.append(ArmPlan(self.scene.dt, hold))
-        self._follow({arm: np.repeat(current[arm][None, :], steps, axis=0) for arm in ARMS_ORDER}, "settling")
+        if not self.settle_until_calm:
+            still = {arm: np.repeat(current[arm][None, :], steps, axis=0) for arm in ARMS_ORDER}
+            self._follow(still, "settling")
+            return
+        # The rest of a settle is dead time: once the cloth is calm nothing changes until the grippers
+        # move again, so it is not simulated (the recorded hold keeps the whole wait for export).
+        spent = self.scene.settle(max_seconds=steps * self.scene.dt, calm_hold=SETTLE_CALM_HOLD)
+        self.sim_steps += int(round(spent / self.scene.dt))
+        self.clock += steps * self.scene.dt
+        if self.on_frame is not None and self.frame_every:
+            self.on_frame()
+        self._check("settling")
 
     def drape_check(self, check: DrapeCheck) -> None:
         """Read the drape sensor (a backend without one skips the check) and refuse to let go of a

@@ -160,7 +160,7 @@ class ClaspEnv(gym.Env):
         )
         from clasp_cli.execution import Executor
 
-        self._executor = Executor(self._scene)
+        self._executor = Executor(self._scene, settle_until_calm=True)
         self._steps = 0
         self._observe()
         self._names_at_start = self._scene.keypoint_names()  # what the criterion's names mean (episode.py)
@@ -220,8 +220,9 @@ class ClaspEnv(gym.Env):
 
     def _judge(self) -> tuple[bool, str]:
         from clasp_cli import evaluation
+        from clasp_cli.execution import settle_for_judging
 
-        self._scene.settle(evaluation.settle_time(self.task))
+        settle_for_judging(self._scene, evaluation.settle_time(self.task))
         if not self._scene.status.ok:
             return False, f"simulation failed while settling: {self._scene.status.reason}"
         flat = self._mesh.vertices.copy()

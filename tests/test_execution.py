@@ -12,7 +12,7 @@ from scenes import TOWEL
 from clasp_cli.dsl.plan_text import parse_plan_text
 from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.scene import SceneSpec
-from clasp_cli.execution import ExecutionFailed, Executor
+from clasp_cli.execution import SETTLE_CALM_HOLD, ExecutionFailed, Executor
 from clasp_cli.primitives import HOME, ArmState, ExpandContext, Grounding, expand_step
 
 
@@ -34,6 +34,8 @@ class KinematicScene:
     events: list = field(default_factory=list)
 
     held: set = field(default_factory=set)
+    calm_after: float = 0.1  # s into a settle the cloth is at rest
+    settles: list = field(default_factory=list)
 
     def gripper_positions(self):
         return {a: p.copy() for a, p in self.pos.items()}
@@ -65,15 +67,20 @@ class KinematicScene:
         self.events.append(("open", arm, self.pos[arm].copy()))
         self.held.discard(arm)
 
-    def settle(self, seconds):
-        pass
+    def settle(self, seconds=None, *, max_seconds=3.0, calm_hold=0.0):
+        """A cloth that comes to rest `calm_after` seconds into any settle."""
+        spent = min(max_seconds, self.calm_after + calm_hold) if seconds is None else seconds
+        self.settles.append((max_seconds, calm_hold, spent))
+        return spent
 
 
-def play(text: str, scene: KinematicScene, skip_free_travel: bool = False) -> Executor:
+def play(
+    text: str, scene: KinematicScene, skip_free_travel: bool = False, settle_until_calm: bool = False
+) -> Executor:
     plan = parse_plan_text(text)
     grounding = Grounding({k: np.array(v) for k, v in TOWEL.items()}, SceneSpec())
     state = ArmState(positions=scene.gripper_positions())
-    executor = Executor(scene, skip_free_travel=skip_free_travel)
+    executor = Executor(scene, skip_free_travel=skip_free_travel, settle_until_calm=settle_until_calm)
     library = default_primitives()
     for step in plan.steps:
         executor.play(expand_step(step, ExpandContext(library[step.primitive], grounding, state)))
@@ -121,3 +128,17 @@ def test_empty_handed_travel_is_not_simulated_but_recorded():
     assert len(fast.trace) < 0.8 * len(full.trace)  # fewer simulation steps
     assert skipped.duration == pytest.approx(recorded.duration)  # the export keeps real timing
     assert [e[:2] for e in fast.events] == [e[:2] for e in full.events]
+
+
+def test_a_settle_ends_once_the_cloth_is_calm_and_the_export_keeps_the_whole_wait():
+    waited, calm = KinematicScene(), KinematicScene()
+    full = play(FOLD, waited)
+    short = play(FOLD, calm, settle_until_calm=True)
+    assert waited.settles == [], "without the option a settle is played step by step"
+    (asked, hold, spent), *_ = calm.settles
+    assert asked == pytest.approx(0.5, abs=calm.dt) and hold == SETTLE_CALM_HOLD  # release's settle_time
+    assert spent == pytest.approx(0.1 + SETTLE_CALM_HOLD)
+    assert full.sim_steps - short.sim_steps == round((asked - spent) / calm.dt)
+    assert short.exported_plan().duration == pytest.approx(full.exported_plan().duration)
+    assert short.clock == pytest.approx(full.clock)
+    assert [e[:2] for e in calm.events] == [e[:2] for e in waited.events]

@@ -46,6 +46,18 @@ def test_flat_towel_dropped_on_the_table_settles_without_exploding(make_scene, t
         assert scene.keypoints_3d()["center"] == pytest.approx(nodes[towel.keypoint_vertices["center"]])
 
 
+def test_a_calm_settle_lasts_at_least_its_hold(make_scene, towel):
+    with make_scene(None, towel, "flat", seed=0) as scene:
+        scene.settle(max_seconds=2.0)
+        at_rest = scene.settle(max_seconds=1.0)
+        held = scene.settle(max_seconds=1.0, calm_hold=0.2)
+        capped = scene.settle(max_seconds=0.1, calm_hold=0.5)
+        assert scene.status.ok, scene.status.reason
+    assert at_rest < 0.1, "a cloth at rest is calm at once (after the engine's own short hold)"
+    assert 0.2 - scene.dt <= held < 0.3
+    assert capped == pytest.approx(0.1, abs=scene.dt), "never longer than asked"
+
+
 def test_grasp_lift_release_moves_the_held_corner_and_lets_it_fall(make_scene, towel):
     with make_scene(None, towel, "flat", seed=0) as scene:
         corner = scene.keypoints_3d()["top left"]

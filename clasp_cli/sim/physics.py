@@ -160,10 +160,11 @@ class ClothPhysics:
             self.status = SimStatus(False, f"{why} (sample {limit} of {total})")
         return None, self.snapshot()
 
-    def settle(self, max_seconds: float, calm_speed: float) -> tuple[float, Snapshot]:
-        """Step until the mean node speed is under calm_speed, at most max_seconds; returns seconds spent."""
+    def settle(self, max_seconds: float, calm_speed: float, calm_hold: float = 0.0) -> tuple[float, Snapshot]:
+        """Step until the mean node speed has been under calm_speed for calm_hold seconds (at least the
+        engine's own `calm_hold`, at least one step), at most max_seconds; returns seconds spent."""
         start, calm_since = self.steps, None
-        hold = max(1, int(math.ceil(self.calm_hold / self.dt)))
+        hold = max(1, int(math.ceil(max(self.calm_hold, calm_hold) / self.dt)))
         for _ in range(int(math.ceil(max_seconds / self.dt))):
             if not self.status.ok:
                 break

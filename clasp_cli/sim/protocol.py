@@ -66,8 +66,11 @@ class ExecutionBackend(Protocol):
     def release(self, arm: str) -> list[int]:
         """Open the arm; returns what it let go."""
 
-    def settle(self, seconds: float | None = None) -> float:
-        """Let the cloth come to rest (or wait `seconds`); returns the seconds spent."""
+    def settle(
+        self, seconds: float | None = None, *, max_seconds: float = 3.0, calm_hold: float = 0.0
+    ) -> float:
+        """Let the cloth come to rest (calm for `calm_hold` s, at most `max_seconds`), or wait `seconds`;
+        returns the seconds spent."""
 
     def step(self, n: int = 1) -> Outcome:
         """Advance n time steps with the grippers still."""

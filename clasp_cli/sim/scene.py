@@ -197,18 +197,24 @@ class ClothScene:
         return self.status
 
     def settle(
-        self, seconds: float | None = None, *, max_seconds: float = 3.0, calm_speed: float = CALM_SPEED
+        self,
+        seconds: float | None = None,
+        *,
+        max_seconds: float = 3.0,
+        calm_speed: float = CALM_SPEED,
+        calm_hold: float = 0.0,
     ) -> float:
         """Let the cloth come to rest with the grippers still; returns the simulated seconds spent.
 
-        With `seconds`, step exactly that long. Without, step until the mean node speed is under
-        `calm_speed`, at most `max_seconds`.
+        With `seconds`, step exactly that long. Without, step until the mean node speed has been under
+        `calm_speed` for `calm_hold` seconds (at least a step), at most `max_seconds`.
         """
         start = self.steps
         if seconds is not None:
             self.step(int(round(float(seconds) / self.dt)))
         elif self._alive():
-            self._call("settle", float(max_seconds), float(calm_speed), steps=int(max_seconds / self.dt) + 1)
+            steps = int(max_seconds / self.dt) + 1
+            self._call("settle", float(max_seconds), float(calm_speed), float(calm_hold), steps=steps)
         return (self.steps - start) * self.dt
 
     # ----- grippers -------------------------------------------------------------------------------
