@@ -75,7 +75,7 @@ class EpisodeResult:
     motion_labels: list[str] = field(default_factory=list)  # the plan step each of them belongs to
     camera: Any = None  # the simulator's camera (sim/camera.py) the frames were taken with
     trajectory: Any = None  # motion.ArmPlan of what was played
-    sim_steps: int = 0
+    sim_steps: int = 0  # simulation steps played: the plan, its settles and the settle before the verdict
     stage: str = "done"  # where it ended: setup, plan, validate, execute, evaluate, done
     keypoint_source: str = "oracle"  # oracle (simulator ground truth) or model (the detector)
     cycles: list[dict[str, Any]] = field(default_factory=list)  # closed loop: one record per cycle
@@ -304,7 +304,8 @@ def run_episode(
             if failure:
                 result.stage, result.reason = "execute", failure
                 return result
-            settle_for_judging(scene, evaluation.settle_time(task))
+            settled = settle_for_judging(scene, evaluation.settle_time(task))
+            result.sim_steps += int(round(settled / scene.dt))  # the steps of an episode's whole cost
             if not scene.status.ok:
                 result.stage, result.reason = (
                     "execute",

@@ -23,9 +23,10 @@ SETTLE_CALM_HOLD = 0.1  # s
 JUDGE_CALM_HOLD = 0.25  # s
 
 
-def settle_for_judging(scene: ExecutionBackend, seconds: float) -> None:
-    """Let the cloth come to rest before its criterion is judged: until calm, at most `seconds`."""
-    scene.settle(max_seconds=seconds, calm_hold=JUDGE_CALM_HOLD)
+def settle_for_judging(scene: ExecutionBackend, seconds: float) -> float:
+    """Let the cloth come to rest before its criterion is judged: until calm, at most `seconds`;
+    returns the simulated seconds it took."""
+    return scene.settle(max_seconds=seconds, calm_hold=JUDGE_CALM_HOLD)
 
 
 class ExecutionFailed(RuntimeError):
