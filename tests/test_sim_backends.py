@@ -180,11 +180,14 @@ def test_an_engine_may_run_a_task_family_on_its_own_mesh_spacing(monkeypatch):
     from clasp_cli.episode import EpisodeSpec, run_episode
     from clasp_cli.sim import backends
     from clasp_cli.sim.backends import garment_spacing
-    from clasp_cli.sim.params import MujocoParams
+    from clasp_cli.sim.params import ClothParams, MujocoParams
 
-    assert garment_spacing("pybullet", "fold") is None  # the garments' default
-    assert MujocoParams(family_spacing=(("fold", 0.03),)).spacing_for("fold") == 0.03
-    assert MujocoParams(family_spacing=(("fold", 0.03),)).spacing_for("flatten") is None
+    for family in ("flatten", "fold", "hang", "place", None):  # each engine's choice is its parameters'
+        assert garment_spacing("pybullet", family) == ClothParams().spacing_for(family)
+        assert garment_spacing("mujoco", family) == MujocoParams().spacing_for(family)
+    for params in (ClothParams, MujocoParams):
+        assert params(family_spacing=(("fold", 0.03),)).spacing_for("fold") == 0.03
+        assert params(family_spacing=(("fold", 0.03),)).spacing_for("flatten") is None
     fold_at_4cm = lambda family: 0.04 if family == "fold" else None  # noqa: E731
     coarse = dataclasses.replace(BACKENDS["mujoco"], spacing=fold_at_4cm)
     monkeypatch.setitem(backends.BACKENDS, "mujoco", coarse)

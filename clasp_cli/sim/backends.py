@@ -62,6 +62,7 @@ BACKENDS: dict[str, Backend] = {
             "mass-spring cloth (the default; stable at 1/240 s on 25 mm meshes)",
             lambda params, area, nodes, scene: choose_dt(params, area, nodes),
             GuardLimits(),
+            spacing=lambda family: ClothParams().spacing_for(family),
         ),
         Backend(
             "mujoco",

@@ -42,6 +42,14 @@ class ClothParams:
     family_self_collision: tuple[tuple[str, bool], ...] = (("flatten", False),)
     face_contact: bool = True
     gravity: float = -9.81
+    # Garment node spacing (m) by task family where this engine keeps the family's successes on a coarser
+    # mesh than the garments' default (2.5 cm); families not listed keep the default. An episode's
+    # resolution overrides it. docs/sim.md, "Mesh resolution by family".
+    family_spacing: tuple[tuple[str, float], ...] = ()
+
+    def spacing_for(self, family: str | None) -> float | None:
+        """The garment node spacing for a task family (`family_spacing`); None: the garments' default."""
+        return dict(self.family_spacing).get(family or "")
 
     def node_mass(self, area: float, nodes: int) -> float:
         return self.density * area / max(nodes, 1)
