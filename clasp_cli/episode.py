@@ -256,6 +256,7 @@ def run_episode(
             return result
 
         from clasp_cli.execution import Executor, settle_for_judging
+        from clasp_cli.sim.backends import settles_until_calm
 
         frames: list[np.ndarray] = result.frames
         now = {"step": "observed: planning"}  # what the GIF's caption says while a frame is taken
@@ -269,7 +270,7 @@ def run_episode(
             scene,
             frame_every=spec.frame_every if spec.record_frames else 0,
             on_frame=take_frame if spec.record_frames else None,
-            settle_until_calm=True,
+            settle_until_calm=settles_until_calm(spec.backend),
         )
         result.camera = getattr(scene, "camera", None)
         if spec.record_frames:
@@ -304,7 +305,8 @@ def run_episode(
             if failure:
                 result.stage, result.reason = "execute", failure
                 return result
-            settled = settle_for_judging(scene, evaluation.settle_time(task))
+            calm = settles_until_calm(spec.backend)
+            settled = settle_for_judging(scene, evaluation.settle_time(task), until_calm=calm)
             result.sim_steps += int(round(settled / scene.dt))  # the steps of an episode's whole cost
             if not scene.status.ok:
                 result.stage, result.reason = (

@@ -23,9 +23,11 @@ SETTLE_CALM_HOLD = 0.1  # s
 JUDGE_CALM_HOLD = 0.25  # s
 
 
-def settle_for_judging(scene: ExecutionBackend, seconds: float) -> float:
-    """Let the cloth come to rest before its criterion is judged: until calm, at most `seconds`;
-    returns the simulated seconds it took."""
+def settle_for_judging(scene: ExecutionBackend, seconds: float, until_calm: bool = True) -> float:
+    """Let the cloth come to rest before its criterion is judged: until calm, at most `seconds` (or
+    all of `seconds`, without `until_calm`); returns the simulated seconds it took."""
+    if not until_calm:
+        return scene.settle(seconds)
     return scene.settle(max_seconds=seconds, calm_hold=JUDGE_CALM_HOLD)
 
 

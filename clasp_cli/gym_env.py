@@ -159,8 +159,9 @@ class ClaspEnv(gym.Env):
             positions={a: np.array(p, dtype=float) for a, p in self._scene.gripper_positions().items()}
         )
         from clasp_cli.execution import Executor
+        from clasp_cli.sim.backends import settles_until_calm
 
-        self._executor = Executor(self._scene, settle_until_calm=True)
+        self._executor = Executor(self._scene, settle_until_calm=settles_until_calm(self.backend))
         self._steps = 0
         self._observe()
         self._names_at_start = self._scene.keypoint_names()  # what the criterion's names mean (episode.py)
@@ -221,8 +222,10 @@ class ClaspEnv(gym.Env):
     def _judge(self) -> tuple[bool, str]:
         from clasp_cli import evaluation
         from clasp_cli.execution import settle_for_judging
+        from clasp_cli.sim.backends import settles_until_calm
 
-        settle_for_judging(self._scene, evaluation.settle_time(self.task))
+        calm = settles_until_calm(self.backend)
+        settle_for_judging(self._scene, evaluation.settle_time(self.task), until_calm=calm)
         if not self._scene.status.ok:
             return False, f"simulation failed while settling: {self._scene.status.reason}"
         flat = self._mesh.vertices.copy()

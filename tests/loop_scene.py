@@ -117,7 +117,8 @@ class KinematicTowel:
         self.log.append(("drape check",))
         return self.drapes.pop(0) if self.drapes else DrapeState(1.2, 0.5, 2)
 
-    def settle(self, seconds=None, **_):
+    def settle(self, seconds=None, **calm):
+        self.log.append(("settle", seconds, calm))
         return 0.0
 
     def step(self, n=1):

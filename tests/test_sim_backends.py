@@ -202,3 +202,26 @@ def test_an_engine_may_run_a_task_family_on_its_own_mesh_spacing(monkeypatch):
         spec = EpisodeSpec(loaded, loaded.task.instructions[0], backend="mujoco", resolution=resolution)
         run_episode(spec, make_scene=built)
     assert seen == [0.04, 0.05]
+
+
+def test_pybullet_episodes_end_settles_once_calm_and_mujoco_waits_them_out():
+    from loop_scene import towel
+
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.episode import EpisodeSpec, run_episode
+
+    loaded = default_tasks()["fold-towel"]
+    settles = {}
+    for backend in ("pybullet", "mujoco"):
+        scene = towel()
+        spec = EpisodeSpec(loaded, loaded.task.instructions[0], backend=backend)
+        result = run_episode(
+            spec, make_scene=lambda task, mesh, state, seed, s=scene: s.built(task, mesh, state, seed)
+        )
+        assert result.stage == "done", result.reason  # played to the verdict (a kinematic towel's fold)
+        settles[backend] = [entry[1:] for entry in scene.log if entry[0] == "settle"]
+    # PyBullet: release's settle and the settle before the verdict, each until calm at most its time
+    assert [seconds for seconds, _ in settles["pybullet"]] == [None, None]
+    assert [calm["max_seconds"] for _, calm in settles["pybullet"]] == pytest.approx([0.5, 0.5], abs=0.01)
+    # MuJoCo: release's settle is played step by step (no settle call), the verdict's waits 0.5 s
+    assert settles["mujoco"] == [(0.5, {})]

@@ -42,6 +42,11 @@ class Backend:
     # The garment node spacing (m) this engine runs a task family at, when the episode does not set one;
     # None: the garments' default (clasp_cli/garments/mesh.py)
     spacing: Callable[[str | None], float | None] = lambda family: None
+    # Whether an episode may end a settle once the cloth is calm (clasp_cli/execution.py): measured per
+    # engine on the bench's trials (docs/bench.md, "Episode cost"). PyBullet kept its successes (2 more of
+    # 410); on MuJoCo the trousers' storage fold lost 2 of 4 (its undamped layers still slide at the calm
+    # speed), so MuJoCo waits every settle out.
+    calm_settles: bool = False
 
 
 def _mujoco_dt(params: ClothParams, area: float, nodes: int, scene: SceneSpec | None) -> float:
@@ -63,6 +68,7 @@ BACKENDS: dict[str, Backend] = {
             lambda params, area, nodes, scene: choose_dt(params, area, nodes),
             GuardLimits(),
             spacing=lambda family: ClothParams().spacing_for(family),
+            calm_settles=True,
         ),
         Backend(
             "mujoco",
@@ -89,6 +95,12 @@ def garment_spacing(name: str, family: str | None) -> float | None:
     """The node spacing (m) the backend `name` runs a task family's garments at; None: the default."""
     backend = BACKENDS.get(name)
     return backend.spacing(family) if backend is not None else None
+
+
+def settles_until_calm(name: str) -> bool:
+    """Whether episodes on the backend `name` end their settles once the cloth is calm."""
+    backend = BACKENDS.get(name)
+    return backend.calm_settles if backend is not None else False
 
 
 def check_backend(name: str) -> Backend:
