@@ -305,7 +305,7 @@ def run_episode(
             if failure:
                 result.stage, result.reason = "execute", failure
                 return result
-            calm = settles_until_calm(spec.backend)
+            calm = executor.settle_until_calm
             settled = settle_for_judging(scene, evaluation.settle_time(task), until_calm=calm)
             result.sim_steps += int(round(settled / scene.dt))  # the steps of an episode's whole cost
             if not scene.status.ok:

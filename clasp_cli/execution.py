@@ -55,8 +55,8 @@ class Executor:
     frame_every: int = 0  # record a frame every N simulation steps (0: none)
     on_frame: Callable[[], None] | None = None
     skip_free_travel: bool = True  # do not simulate empty-handed travel (see motion())
-    # A settle phase ends once the cloth is calm (at most the phase's time), see settle(); only for a
-    # scene that can tell (a cloth simulation), never for a robot, which must wait the whole time.
+    # A settle phase ends once the cloth is calm (at most the phase's time), see settle(): for an engine
+    # whose Backend.calm_settles says so, never for a robot, which must wait the whole time.
     settle_until_calm: bool = False
     record: list[ArmPlan] = field(default_factory=list)  # what was played, for trajectory export
     sim_steps: int = 0

@@ -222,9 +222,8 @@ class ClaspEnv(gym.Env):
     def _judge(self) -> tuple[bool, str]:
         from clasp_cli import evaluation
         from clasp_cli.execution import settle_for_judging
-        from clasp_cli.sim.backends import settles_until_calm
 
-        calm = settles_until_calm(self.backend)
+        calm = self._executor.settle_until_calm
         settle_for_judging(self._scene, evaluation.settle_time(self.task), until_calm=calm)
         if not self._scene.status.ok:
             return False, f"simulation failed while settling: {self._scene.status.reason}"
