@@ -24,7 +24,6 @@ import sys
 import time
 from pathlib import Path
 
-THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS")
 HERE = Path(__file__).resolve().parents[1]
 
 
@@ -67,6 +66,8 @@ class Worker:
     """A checkout's episode worker process."""
 
     def __init__(self, checkout: Path):
+        from clasp_cli.bench.runner import THREAD_VARIABLES  # what a bench worker sets
+
         env = dict(os.environ, PYTHONPATH=str(checkout), PYTHONHASHSEED="0")
         env.update({name: "1" for name in THREAD_VARIABLES})
         self.process = subprocess.Popen(
