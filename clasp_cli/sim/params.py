@@ -48,14 +48,7 @@ class ClothParams:
     # task): at 4 cm (and so 1/120 s, stability number 0.82-0.91) hanging kept 60 of 60 at a fifth of
     # the cost; folding lost 2 of 222 and placing 1 of 57 (nodes through the table in a carry at
     # 1/120 s), so they keep 2.5 cm. At 3.5 cm the number is 0.96-0.99 and folds exploded.
-    family_spacing: tuple[tuple[str, float], ...] = (("fold", 0.04), ("hang", 0.04), ("place", 0.04))
-    # Longest time step (s) by task family, below what the mesh's stability allows (`choose_dt`).
-    # Measured on 4 cm meshes at 1/120 s: folded layers touching throw a node through the table in a
-    # single step now and then (a calm towel, fastest node 0.3 m/s, had one node 13 cm under the
-    # table the next step; a thicker collision margin only moved the failures to other trials), which
-    # 1/240 s ends (docs/sim.md, "Mesh resolution by family").
-    family_max_dt: tuple[tuple[str, float], ...] = (("fold", 1.0 / 240.0), ("place", 1.0 / 240.0))
-    max_dt: float | None = None  # this scene's cap (set by `for_family`); None: the mesh's step
+    family_spacing: tuple[tuple[str, float], ...] = (("hang", 0.04),)
 
     def spacing_for(self, family: str | None) -> float | None:
         """The garment node spacing for a task family (`family_spacing`); None: the garments' default."""
@@ -67,8 +60,7 @@ class ClothParams:
     def for_family(self, family: str | None) -> ClothParams:
         """These parameters with a task family's self-collision (`family_self_collision`)."""
         value = dict(self.family_self_collision).get(family or "", self.self_collision)
-        max_dt = dict(self.family_max_dt).get(family or "", self.max_dt)
-        return replace(self, self_collision=value, max_dt=max_dt)
+        return replace(self, self_collision=value)
 
 
 # Largest dt * sqrt(stiffness / node mass) accepted. Measured: 0.65-0.88 stable in every scene (floor,
@@ -79,13 +71,11 @@ MAX_SUBDIVISIONS = 8  # dt never below BASE_DT / 8
 
 
 def choose_dt(params: ClothParams, area: float, nodes: int) -> float:
-    """The largest of 1/120, 1/240, 1/480, ... s that keeps the mesh under the stability limit and is at
-    most the parameters' `max_dt` (a task family's cap)."""
+    """The largest of 1/120, 1/240, 1/480, ... s that keeps the mesh under the stability limit."""
     omega = math.sqrt(params.stiffness / params.node_mass(area, nodes))
     dt = BASE_DT
-    cap = params.max_dt if params.max_dt is not None else BASE_DT
     for _ in range(int(math.log2(MAX_SUBDIVISIONS))):
-        if dt * omega <= MAX_STABILITY_NUMBER and dt <= cap * (1 + 1e-9):
+        if dt * omega <= MAX_STABILITY_NUMBER:
             break
         dt /= 2.0
     return dt
