@@ -47,7 +47,8 @@ class ClothParams:
     # resolution overrides it. Measured (docs/sim.md, "Mesh resolution by family"; 10 bench trials a
     # task): at 4 cm (and so 1/120 s, stability number 0.82-0.91) hanging kept 60 of 60 at a fifth of
     # the cost; folding lost 2 of 222 and placing 1 of 57 (nodes through the table in a carry at
-    # 1/120 s), so they keep 2.5 cm. At 3.5 cm the number is 0.96-0.99 and folds exploded.
+    # 1/120 s; at 1/240 s as many, to the coarser material), so they keep 2.5 cm, as does flattening
+    # (3 cm: 24 of 29). At 3.5 cm the number is 0.96-0.99 and folds exploded.
     family_spacing: tuple[tuple[str, float], ...] = (("hang", 0.04),)
 
     def spacing_for(self, family: str | None) -> float | None:
