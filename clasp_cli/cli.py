@@ -3,12 +3,14 @@
 Every command lives in clasp_cli/commands/; this module just assembles them and is the one error
 boundary. Exit codes everywhere: 0 ok, 1 bad input / failed validation, 2 usage error, 3 (run, bench)
 executed but the task failed, 70 an internal error (a bug: a short line, the traceback with --debug),
-130 interrupted.
+130 interrupted (Ctrl-C), 143 terminated (SIGTERM: unwound like Ctrl-C, so worker pools stop and
+finished work is kept).
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import sys
 
 import typer
@@ -22,7 +24,20 @@ def _version(value: bool) -> None:
         raise typer.Exit(0)
 
 
-EXIT_INTERNAL, EXIT_INTERRUPTED = 70, 130
+EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_TERMINATED = 70, 130, 143
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, as an exception in the main thread: every `except KeyboardInterrupt` and `finally` on
+    the way out runs as for Ctrl-C (a bench's workers are stopped, its store keeps finished trials).
+    Python's default for SIGTERM ends the process on the spot, which left a bench's worker processes
+    running trials for nobody."""
+
+
+def _raise_terminated(_signum: int, _frame: object) -> None:
+    raise Terminated
+
+
 _debug = {"on": False}
 
 
@@ -125,8 +140,13 @@ def main() -> None:
     """The console entry point: every exception that is not an expected, reported failure is a bug,
     shown as one line (no traceback unless --debug) with its own exit code, so scripts can tell a crash
     from an invalid input."""
+    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:  # a host that set its own keeps it
+        signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         app_for(sys.argv[1:])()
+    except Terminated:
+        sys.stderr.write("terminated\n")
+        sys.exit(EXIT_TERMINATED)
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         sys.exit(EXIT_INTERRUPTED)

@@ -31,3 +31,11 @@ def crashing(trial, config) -> dict:
         # exist) must come back as a failed record, not stop the bench.
         return run_trial(trial, TrialConfig(planner="no-such-planner"))
     return quick(trial, config)
+
+
+def slow_noting_pid(trial, config) -> dict:
+    # Each worker leaves its process id in CLASP_FAKE_PIDS, so a test can check it is gone after a kill.
+    folder = os.environ["CLASP_FAKE_PIDS"]
+    with open(os.path.join(folder, str(os.getpid())), "w"):
+        pass
+    return slow(trial, config)

@@ -109,6 +109,62 @@ def test_resume_after_kill_loses_and_duplicates_nothing(tmp_path):
     assert len(keys) == len(set(keys)) == 20  # every trial exactly once
 
 
+POOL_SCRIPT = """
+import sys
+sys.path.insert(0, {tests!r})
+from pathlib import Path
+from bench_fakes import slow_noting_pid
+from clasp_cli import cli
+from clasp_cli.bench.bench import run_bench
+from clasp_cli.dsl.task_library import default_tasks
+
+def app_for(argv):  # `clasp` itself, with a bench of fake trials as its one command
+    return lambda: run_bench(default_tasks().select("fold-towel,hang-towel"), 50, Path({out!r}),
+                             workers=2, fn=slow_noting_pid)
+cli.app_for = app_for
+cli.main()
+"""
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as handle:  # a zombie (exited, not yet reaped) counts as gone
+            return handle.read().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads process states from /proc")
+@pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGKILL], ids=["SIGTERM", "SIGKILL"])
+def test_a_killed_bench_leaves_no_worker_behind_and_keeps_its_trials(tmp_path, how):
+    """SIGTERM unwinds `clasp` like Ctrl-C: the pool is stopped at once and the exit code is 143.
+    SIGKILL allows no clean-up: the workers notice that their parent is gone and end themselves.
+    Either way no worker runs on, and the finished trials stay in the store."""
+    pids, out = tmp_path / "pids", tmp_path / "bench"
+    pids.mkdir()
+    code = POOL_SCRIPT.format(tests=os.path.dirname(__file__), out=str(out))
+    env = os.environ | {"CLASP_FAKE_DELAY": "0.3", "CLASP_FAKE_PIDS": str(pids)}
+    proc = subprocess.Popen([sys.executable, "-c", code], env=env, stderr=subprocess.PIPE, text=True)
+    results = out / RESULTS
+    deadline = time.time() + 60
+    while time.time() < deadline and (not results.exists() or len(results.read_text().splitlines()) < 4):
+        time.sleep(0.05)
+    workers = [int(p.name) for p in pids.iterdir()]
+    assert len(workers) == 2 and all(_alive(pid) for pid in workers)
+    started = time.time()
+    os.kill(proc.pid, how)
+    stderr = proc.communicate(timeout=30)[1]
+    if how == signal.SIGTERM:
+        assert proc.returncode == 143 and "terminated" in stderr
+        assert time.time() - started < 10, "it stops now, not after the queued trials"
+    deadline = time.time() + 10
+    while time.time() < deadline and any(_alive(pid) for pid in workers):
+        time.sleep(0.1)
+    assert not any(_alive(pid) for pid in workers)
+    kept = ResultStore(results).load()
+    assert 4 <= len(kept) < 100 and all(r["reason"] == "fake" for r in kept.values())
+
+
 def test_markdown_table_has_paper_columns(tmp_path):
     summ = run_bench(tasks(), 2, tmp_path, fn=quick)
     table = markdown_table(summ)

@@ -120,25 +120,43 @@ def run_local(
     with ProcessPoolExecutor(
         max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init
     ) as pool:
-        pending = {pool.submit(fn, trial, config): trial for trial in trials[: workers * 2]}
-        queue = iter(trials[workers * 2 :])
-        while pending:
-            done, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for future in done:
-                trial = pending.pop(future)
-                try:
-                    yield future.result()
-                except Exception as exc:  # the worker process itself died
-                    yield trial.to_dict() | {
-                        "success": False,
-                        "stage": "crash",
-                        "metric": {},
-                        "timings": {},
-                        "reason": f"crash: worker died: {type(exc).__name__}: {exc}",
-                    }
-                nxt = next(queue, None)
-                if nxt is not None:
-                    pending[pool.submit(fn, nxt, config)] = nxt
+        try:
+            pending = {pool.submit(fn, trial, config): trial for trial in trials[: workers * 2]}
+            queue = iter(trials[workers * 2 :])
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
+                    trial = pending.pop(future)
+                    try:
+                        yield future.result()
+                    except Exception as exc:  # the worker process itself died
+                        yield trial.to_dict() | {
+                            "success": False,
+                            "stage": "crash",
+                            "metric": {},
+                            "timings": {},
+                            "reason": f"crash: worker died: {type(exc).__name__}: {exc}",
+                        }
+                    nxt = next(queue, None)
+                    if nxt is not None:
+                        pending[pool.submit(fn, nxt, config)] = nxt
+        except BaseException:  # Ctrl-C, SIGTERM, or the caller stopped reading: stop now, not later
+            _stop_pool(pool)
+            raise
+
+
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
+    """End the pool at once: queued trials cancelled, running ones' processes terminated (the store
+    holds every finished trial; --resume reruns the others). Leaving the `with` block would instead
+    wait for every running and queued trial, minutes after a Ctrl-C."""
+    terminate = getattr(pool, "terminate_workers", None)  # Python 3.14
+    if terminate is not None:
+        terminate()
+        return
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # before shutdown drops them
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
 
 
 # One thread per worker: W workers on W cores, no oversubscription. The variables are read when the BLAS
@@ -150,8 +168,11 @@ THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"
 def _worker_init() -> None:
     import os
 
+    from clasp_cli.orphans import exit_with_parent
+
     for name in THREAD_VARIABLES:
         os.environ.setdefault(name, "1")
+    exit_with_parent()  # a killed bench leaves no worker running trials for nobody
 
 
 def run_ray(

@@ -315,8 +315,10 @@ def _run(root: Path, pending: list[ShardSpec], config: GenerateConfig, workers: 
         return
     import multiprocessing
 
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:
-        yield from pool.imap_unordered(_work, jobs)
+    from clasp_cli.orphans import exit_with_parent
+
+    with multiprocessing.get_context("spawn").Pool(workers, initializer=exit_with_parent) as pool:
+        yield from pool.imap_unordered(_work, jobs)  # leaving the block terminates the workers
 
 
 def _run_ray(
