@@ -28,7 +28,14 @@ class Keypoint(BaseModel):
     u: float = Field(allow_inf_nan=False, ge=-1e5, le=1e5, description="Column in pixels (0 = left edge).")
     v: float = Field(allow_inf_nan=False, ge=-1e5, le=1e5, description="Row in pixels (0 = top edge).")
     visible: bool = Field(True, description="False when another layer of cloth covers the point.")
-    score: float | None = Field(None, ge=0, le=1, description="Detector confidence in [0, 1].")
+    score: float | None = Field(
+        None,
+        ge=0,
+        le=1,
+        description="Detector confidence in [0, 1]: from a calibrated checkpoint (the shipped one), the "
+        "probability that the keypoint lies within the calibration's radius (8 px at 224 x 224) of the "
+        "truth; otherwise the raw heatmap peak.",
+    )
 
 
 class KeypointSet(BaseModel):

@@ -11,12 +11,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS, canonical_garment
+
+if TYPE_CHECKING:
+    from clasp_cli.perception.calibration import ScoreCalibration
 
 DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "keypoints-default.pt"
 VISIBLE_THRESHOLD = 0.5
@@ -33,6 +36,17 @@ class Detection:
     category_scores: dict[str, float]
 
 
+@dataclass
+class ClipDetection:
+    """Every channel of one network-input clip: uv (C, 2) pixels, peak (C,), visibility prob (C,), and
+    the chosen pose's layout residual (one number for the clip)."""
+
+    uv: np.ndarray
+    peak: np.ndarray
+    prob: np.ndarray
+    residual: float
+
+
 class Detector:
     def __init__(
         self, model, meta: dict[str, Any], path: Path, threads: int | None = None, pose_search: bool = True
@@ -47,6 +61,9 @@ class Detector:
         # The categories its heatmap channels were trained for: a checkpoint older than a garment card
         # lacks that card's channels (clasp_cli/perception/checkpoint.py).
         self.categories: tuple[str, ...] = tuple(meta.get("categories") or CATEGORIES)
+        # Turns peaks into P(within its radius of the truth) as every keypoint's score (calibration.py);
+        # None: the score is the raw heatmap peak. `load` reads the one beside the checkpoint.
+        self.calibration: ScoreCalibration | None = None
 
     @classmethod
     def load(
@@ -64,7 +81,11 @@ class Detector:
         load_into(model, payload["state_dict"], path)
         model.eval()
         meta = {**payload["meta"], "categories": list(payload["categories"])}
-        return cls(model, meta, path, threads, pose_search)
+        detector = cls(model, meta, path, threads, pose_search)
+        from clasp_cli.perception.calibration import load_calibration
+
+        detector.calibration = load_calibration(path)
+        return detector
 
     @property
     def config(self):
@@ -129,12 +150,16 @@ class Detector:
         last = prepared[-1]
         source_uv = last.transform.to_source(uv[0, sl])
         height, width = frames.shape[-2:]
+        score = np.clip(peak[0, sl], 0.0, 1.0)
+        if self.calibration is not None:  # P(within radius_px of the truth), not the raw peak
+            residual = self.last_pose_residual if search else float("nan")
+            score = np.clip(self.calibration.probability(peak[0, sl], prob[0, sl], residual), 0.0, 1.0)
         keypoints = {
             name: Keypoint(
                 u=float(source_uv[i, 0]),
                 v=float(source_uv[i, 1]),
                 visible=bool(prob[0, sl][i] >= VISIBLE_THRESHOLD),
-                score=float(np.clip(peak[0, sl][i], 0.0, 1.0)),
+                score=float(score[i]),
             )
             for i, name in enumerate(DESCRIPTORS[category])
         }
@@ -144,6 +169,11 @@ class Detector:
     def clip_keypoints(self, clip: np.ndarray, category: str) -> np.ndarray:
         """(C, 2) keypoints of a (T, S, S) network-input clip of a known garment, in its pixels, as
         `detect` names them (with the pose search where it applies)."""
+        return self.clip_detection(clip, category).uv
+
+    def clip_detection(self, clip: np.ndarray, category: str) -> ClipDetection:
+        """`clip_keypoints` with the network's peak scores and visibility probabilities of every channel
+        and the chosen pose's layout residual (NaN without the pose search)."""
         import torch
 
         from clasp_cli.perception.channels import channel_layout
@@ -151,8 +181,10 @@ class Detector:
         from clasp_cli.perception.pose_search import IMAGE_NAMED
 
         if self.pose_search and category not in IMAGE_NAMED:
-            return self._search_pose(clip, channel_layout()[category])[0][0]
-        return predict(self.model, torch.from_numpy(clip)[None])[0][0]
+            uv, peak, prob = self._search_pose(clip, channel_layout()[category])
+            return ClipDetection(uv[0], peak[0], prob[0], self.last_pose_residual)
+        uv, peak, prob = predict(self.model, torch.from_numpy(clip)[None])
+        return ClipDetection(uv[0], peak[0], prob[0], float("nan"))
 
     def _search_pose(self, clip: np.ndarray, channels: slice):
         """The network on the clip's four axis-aligned turns (one batch); the turn whose keypoints of
