@@ -34,7 +34,12 @@ class Terminated(KeyboardInterrupt):
     running trials for nobody."""
 
 
+_terminated = {"by_signal": False}
+
+
 def _raise_terminated(_signum: int, _frame: object) -> None:
+    # typer turns every KeyboardInterrupt into exit 130 on its way out: this is how main tells them apart
+    _terminated["by_signal"] = True
     raise Terminated
 
 
@@ -144,7 +149,9 @@ def main() -> None:
         signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         app_for(sys.argv[1:])()
-    except Terminated:
+    except (Terminated, SystemExit) as exc:
+        if isinstance(exc, SystemExit) and not _terminated["by_signal"]:
+            raise
         sys.stderr.write("terminated\n")
         sys.exit(EXIT_TERMINATED)
     except KeyboardInterrupt:

@@ -118,10 +118,14 @@ from clasp_cli import cli
 from clasp_cli.bench.bench import run_bench
 from clasp_cli.dsl.task_library import default_tasks
 
-def app_for(argv):  # `clasp` itself, with a bench of fake trials as its one command
-    return lambda: run_bench(default_tasks().select("fold-towel,hang-towel"), 50, Path({out!r}),
-                             workers=2, fn=slow_noting_pid)
-cli.app_for = app_for
+import typer
+app = typer.Typer()
+
+@app.command()
+def bench():  # `clasp` itself (its typer app, its main), with a bench of fake trials as its one command
+    run_bench(default_tasks().select("fold-towel,hang-towel"), 50, Path({out!r}), workers=2,
+              fn=slow_noting_pid)
+cli.app_for = lambda argv: app
 cli.main()
 """
 
