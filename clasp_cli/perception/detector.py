@@ -145,14 +145,15 @@ class Detector:
             if category is None:
                 category = max(scores, key=scores.get)
         sl = layout[category]
-        if self.pose_search and category not in IMAGE_NAMED:
+        searched = self.pose_search and category not in IMAGE_NAMED  # the category is known by now
+        if searched:
             uv, peak, prob = self._search_pose(clip[0].numpy(), sl)
         last = prepared[-1]
         source_uv = last.transform.to_source(uv[0, sl])
         height, width = frames.shape[-2:]
         score = np.clip(peak[0, sl], 0.0, 1.0)
         if self.calibration is not None:  # P(within radius_px of the truth), not the raw peak
-            residual = self.last_pose_residual if search else float("nan")
+            residual = self.last_pose_residual if searched else float("nan")
             score = np.clip(self.calibration.probability(peak[0, sl], prob[0, sl], residual), 0.0, 1.0)
         keypoints = {
             name: Keypoint(
