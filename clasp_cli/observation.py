@@ -22,11 +22,6 @@ from clasp_cli.garments.ontology import DESCRIPTORS
 # Depth closer than the bare table by more than this is cloth (or a receptacle): the cloth rests 3 mm up,
 # the depth renderer is exact to well under a millimetre, a real camera's noise is a few mm (set it wider).
 MASK_CLEARANCE_M = 0.0015
-# A detected keypoint scored under this is more likely wrong than right: its score is the calibrated
-# probability that it lies within 8 px of the truth (clasp_cli/perception/calibration.py), and the
-# flattening cycle does not grasp it or unfold it (clasp_cli/planning/embedded/flattening.py). Not tuned
-# on the bench: one half is where right becomes the likelier answer.
-MIN_GRASP_SCORE = 0.5
 
 
 @dataclass
@@ -64,12 +59,6 @@ class Observation:
 
     def visible(self) -> list[str]:
         return list(self.keypoints.visible_names())
-
-    def confident(self, min_score: float = MIN_GRASP_SCORE) -> list[str]:
-        """Visible keypoints a grasp may be planned on: those without a score (ground truth, a keypoints
-        file without scores) and those the detector scores at least `min_score`."""
-        kps = self.keypoints.keypoints
-        return [n for n in self.visible() if kps[n].score is None or kps[n].score >= min_score]
 
     def mask_points(self) -> np.ndarray:
         """(N, 3) world points (m) of the mask's pixels, back-projected through the camera: the garment's

@@ -181,32 +181,6 @@ def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():
     assert {a, b} != {"bottom right", "top right"}
 
 
-def _scored(observation, scores: dict[str, float]):
-    """The observation with these detector scores on its keypoints (the rest keep none)."""
-    for name, score in scores.items():
-        observation.keypoints.keypoints[name].score = score
-    return observation
-
-
-def test_flattening_does_not_grasp_a_keypoint_the_detector_doubts():
-    """A detected keypoint whose calibrated score says it is more likely wrong than right is treated as
-    not seen: the edge is chosen among the believed ones; without two of them, the silhouette's ends."""
-    from clasp_cli.observation import MIN_GRASP_SCORE, OracleObserver
-    from clasp_cli.planning.embedded.flattening import choose_edge, flatten_cycle
-
-    scene = towel()
-    scene.keypoints["bottom left"][:2] = [-0.05, -0.15]  # the bottom edge is bunched up
-    scene.keypoints["top left"][:2] = [-0.1, 0.15]
-    observation = _scored(OracleObserver().observe(scene), {"top right": MIN_GRASP_SCORE - 0.01})
-    assert observation.confident() == [n for n in observation.visible() if n != "top right"]
-    (a, b), _ = choose_edge("towel", observation)
-    assert "top right" not in {a, b}, "without scores it grasps the top right (the test above)"
-    observation = OracleObserver().observe(scene)
-    doubted = dict.fromkeys(observation.visible(), 0.2) | {"bottom right": 0.9}  # one believed keypoint
-    steps, why = flatten_cycle("towel", _scored(observation, doubted))
-    assert steps[0].primitive == "grasp_extremes" and "silhouette" in why
-
-
 def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():
     scene = towel(lay_out=0.0)  # lay-outs change nothing ...
     scene.keypoints["top left"][:2] = [-0.02, 0.02]  # ... and one corner is folded over to the middle

@@ -1,20 +1,18 @@
 """One flattening cycle from the current observation: grasp an edge's two ends, stretch(), lay().
 
-Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The edge is
-chosen from what is visible now, and believed: a detected keypoint scored under `MIN_GRASP_SCORE` (its
-calibrated probability of lying within 8 px of the truth, under one half) counts as not seen. Among the
-garment's lay-out edges (the card's lay_edges) whose two ends are both visible, the best one for the garment
-(T-shirt shoulders, waists), or for a towel the one whose ends lie farthest apart (the least bunched, so the
-grasp holds a real edge), avoiding the edge of a previous cycle that made no progress; once a lay-out has
-gained, its edge again (laying out the same edge repeats what worked). Where no edge has both ends visible,
-the two visible keypoints farthest apart (a plan may only grasp visible keypoints); where no two lie far
-enough apart (a tight pile), the two ends of the garment's silhouette (grasp_extremes(), from the camera's
-mask).
+Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
+edge is chosen from what is visible now: among the garment's lay-out edges (the card's lay_edges) whose two
+ends are both visible, the best one for the garment (T-shirt shoulders, waists), or for a towel the one
+whose ends lie farthest apart (the least bunched, so the grasp holds a real edge), avoiding the edge
+of a previous cycle that made no progress; once a lay-out has gained, its edge again (laying out the
+same edge repeats what worked). Where no edge has both ends visible, the two visible keypoints
+farthest apart (a plan may only grasp visible keypoints); where no two lie far enough apart (a tight
+pile), the two ends of the garment's silhouette (grasp_extremes(), from the camera's mask).
 
-When the loop asks for a correction (lay-outs stopped gaining), the cycle instead corrects one leftover fold:
-`unfold` the visible keypoint farthest from where the flat garment, fitted to the other visible keypoints,
-would have it (a sleeve or leg folded over the body), if one lies far off and the fit is good; otherwise there
-is no correction to make.
+When the loop asks for a correction (lay-outs stopped gaining), the cycle instead corrects one leftover
+fold: `unfold` the visible keypoint farthest from where the flat garment, fitted to the other visible
+keypoints, would have it (a sleeve or leg folded over the body), if one lies far off and the fit is
+good; otherwise there is no correction to make.
 """
 
 from __future__ import annotations
@@ -45,7 +43,7 @@ def choose_edge(
 ) -> tuple[tuple[str, str], str]:
     """The pair to grasp and why it was chosen: `prefer` (the edge of the cycle that gained most so
     far) when both its ends are visible, else the visible edge whose ends lie farthest apart."""
-    visible = set(observation.confident()) & set(observation.points)
+    visible = set(observation.visible()) & set(observation.points)
     edges = [e for e in lay_edges(garment) if set(e) <= visible and _gap(observation, *e) >= MIN_GAP]
     fresh = [e for e in edges if e not in avoid and tuple(reversed(e)) not in avoid]
     pool = fresh or edges
@@ -71,8 +69,7 @@ def worst_misplaced(
     """The visible keypoint farthest from where the flat layout, fitted to the others, puts it."""
     from clasp_cli.garments.flat_fit import misplacements
 
-    # A keypoint the detector doubts looks misplaced when it is only misnamed: neither unfolded nor fitted
-    names = [n for n in observation.confident() if n in observation.points and n in flat]
+    names = [n for n in observation.visible() if n in observation.points and n in flat]
     errors = misplacements(flat, observation.points, names, UNFOLD_FIT)
     # Only outline keypoints (corners, sleeves, legs) are picked: moving an inner one (the centre) drags
     # the whole garment (measured: a skirt went from 0.95 to 0.44 coverage).
