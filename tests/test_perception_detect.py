@@ -133,9 +133,14 @@ def test_cli_detect_json_overlay_and_png_input(checkpoint, tmp_path) -> None:
     assert cv2.imread(str(out)).shape[2] == 3
     png = tmp_path / "d.png"
     cv2.imwrite(str(png), np.round(scene(120, 160) * 1000).astype(np.uint16))
-    result = runner.invoke(app, ["detect", str(png), "-g", "skirt", "--checkpoint", str(checkpoint)])
+    wide = {"COLUMNS": "200"}  # the table's caption on one line
+    argv = ["detect", str(png), "-g", "skirt"]
+    result = runner.invoke(app, [*argv, "--checkpoint", str(checkpoint)], env=wide)
     assert result.exit_code == 0, result.output
     assert "waist middle" in result.stdout
+    assert "score: the heatmap peak (no calibration beside the checkpoint" in result.stdout
+    shipped = runner.invoke(app, argv, env=wide)  # the shipped checkpoint is calibrated: it says so
+    assert "score: the probability that the keypoint lies within 8 px" in shipped.stdout, shipped.output
 
 
 def test_cli_detect_bad_inputs_exit_1(checkpoint, tmp_path) -> None:

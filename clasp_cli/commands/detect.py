@@ -186,5 +186,13 @@ def register(app: typer.Typer) -> None:
                     name, f"{kp.u:.1f}", f"{kp.v:.1f}", "yes" if kp.visible else "no", f"{kp.score:.2f}"
                 )
             console.print(table)
+            calibration = detector.calibration
+            console.print(
+                f"score: the probability that the keypoint lies within {calibration.radius_px:g} px (at "
+                "224 x 224) of the truth (the checkpoint's calibration)"
+                if calibration is not None
+                else "score: the heatmap peak (no calibration beside the checkpoint: not a probability)",
+                markup=False,
+            )
         if overlay is not None:
             err_console.print(f"overlay: {overlay}")
