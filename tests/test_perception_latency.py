@@ -42,8 +42,11 @@ def test_forward_is_forward_all_without_the_orientation(orientation_head: bool) 
     assert torch.equal(heat, want_heat) and torch.equal(vis, want_vis)
 
 
-def reference_detect(model, depth: np.ndarray, category: str, search: bool) -> dict[str, tuple]:
-    """What `detect` computes, spelled out: a guard for faster ways of computing it (pose search included)."""
+def reference_detect(
+    model, depth: np.ndarray, category: str, search: bool, calibration=None
+) -> dict[str, tuple]:
+    """What `detect` computes, spelled out: a guard for faster ways of computing it (pose search and the
+    score calibration included)."""
     from clasp_cli.garments.ontology import DESCRIPTORS
     from clasp_cli.perception.orientation import canonical_layout
     from clasp_cli.perception.pose_search import (
@@ -57,6 +60,7 @@ def reference_detect(model, depth: np.ndarray, category: str, search: bool) -> d
     prepared = prepare_depth(depth, model.config.image_size)
     clip = prepared.input[None]
     sl = channel_layout()[category]
+    residual = float("nan")
     if not search:
         uv, peak, prob = (a[0, sl] for a in predict(model, torch.from_numpy(clip)[None]))
     else:
@@ -71,10 +75,16 @@ def reference_detect(model, depth: np.ndarray, category: str, search: bool) -> d
             uvs[k] = apply_affine(uvs[k], inverse)  # back into float32, as detect keeps them
             uv = uvs[k][sl]
             candidates.append((layout_residual(canonical_layout()[sl], uv), uv, peaks[k, sl], probs[k, sl]))
-        _, uv, peak, prob = min(candidates, key=lambda c: c[0])
+        residual, uv, peak, prob = min(candidates, key=lambda c: c[0])
     source = prepared.transform.to_source(uv)
+    score = np.clip(peak, 0, 1).astype(float)
+    if calibration is not None:  # sigmoid(w . (1, peak, prob, min(residual, 1) or 0, residual missing))
+        w, peak64, prob64 = calibration.weights, peak.astype(float), prob.astype(float)
+        logit = w["bias"] + w["peak"] * peak64 + w["prob"] * prob64
+        logit += w["residual"] * min(residual, 1.0) if np.isfinite(residual) else w["no_residual"]
+        score = 1.0 / (1.0 + np.exp(-logit))
     return {
-        name: (source[i, 0], source[i, 1], bool(prob[i] >= 0.5), float(np.clip(peak[i], 0, 1)))
+        name: (source[i, 0], source[i, 1], bool(prob[i] >= 0.5), float(score[i]))
         for i, name in enumerate(DESCRIPTORS[category])
     }
 
@@ -91,12 +101,14 @@ def test_detect_gives_the_reference_keypoints(garment: str, turn_deg: float) -> 
         for search in (False, True):
             detector = Detector.load(None, pose_search=search)
             found = detector.detect(depth, garment)
-            want = reference_detect(detector.model, depth, garment, search and garment not in IMAGE_NAMED)
+            searched = search and garment not in IMAGE_NAMED
+            want = reference_detect(detector.model, depth, garment, searched, detector.calibration)
+            assert detector.calibration is not None, "the shipped checkpoint's scores are calibrated"
             assert list(found.keypoints) == list(want)
             for name, (u, v, visible, score) in want.items():
                 kp = found.keypoints[name]
                 assert (kp.u, kp.v, kp.visible) == (u, v, visible), (search, name)
-                assert kp.score == score
+                assert kp.score == pytest.approx(score, rel=1e-9, abs=1e-12)
     finally:
         torch.set_num_threads(threads)
 
