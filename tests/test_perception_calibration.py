@@ -102,6 +102,10 @@ def test_a_broken_calibration_file_is_refused_with_its_name(checkpoint_copy):
     bad.write_text(json.dumps({"radius_px": 8, "weights": {}}))
     with pytest.raises(CheckpointError, match="mine.calibration.json"):
         load_calibration(checkpoint_copy)
+    one_short = {"radius_px": 8, "weights": {"bias": 0.0}, "fitted_on": "x", "keypoints": 1}
+    bad.write_text(json.dumps(one_short))
+    with pytest.raises(CheckpointError, match="missing"):  # refused on loading, not at a detection
+        load_calibration(checkpoint_copy)
 
 
 def test_the_shipped_checkpoint_ships_its_calibration():

@@ -19,7 +19,7 @@ import json
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 FEATURES = ("bias", "peak", "prob", "residual", "no_residual")
 
@@ -33,6 +33,17 @@ class ScoreCalibration(BaseModel):
     weights: dict[str, float] = Field(description=f"One weight per feature: {', '.join(FEATURES)}.")
     fitted_on: str = Field(description="The checkpoint, data and split it was fitted on.")
     keypoints: int = Field(ge=1, description="How many keypoints it was fitted on.")
+
+    @field_validator("weights")
+    @classmethod
+    def _one_weight_per_feature(cls, weights: dict[str, float]) -> dict[str, float]:
+        # checked here, not at the first detection: a missing weight would otherwise fail mid-episode
+        if set(weights) != set(FEATURES):
+            missing, extra = sorted(set(FEATURES) - set(weights)), sorted(set(weights) - set(FEATURES))
+            raise ValueError(
+                f"weights must name exactly {', '.join(FEATURES)} (missing {missing}, extra {extra})"
+            )
+        return weights
 
     def probability(self, peak: np.ndarray, prob: np.ndarray, residual: float | np.ndarray) -> np.ndarray:
         """Calibrated scores for keypoints with these signals (a NaN residual: no pose search ran)."""
