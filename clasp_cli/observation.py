@@ -33,6 +33,8 @@ class Observation:
     points: dict[str, np.ndarray]  # descriptor -> world point (m), for grounding a plan
     camera: object  # clasp_cli.sim.camera.Camera (or a real camera with the same projection methods)
     clearance: float = MASK_CLEARANCE_M
+    # descriptor -> metres a detected keypoint was moved to land on the garment (ground_detections)
+    snapped: dict[str, float] = field(default_factory=dict)
     _mask: np.ndarray | None = field(default=None, repr=False)
 
     @property
@@ -66,6 +68,36 @@ class Observation:
         rows, cols = np.nonzero(self.mask)
         depth = np.asarray(self.depth, dtype=float)[rows, cols]
         return np.asarray(self.camera.backproject(cols, rows, depth), dtype=float).reshape(-1, 3)
+
+
+def ground_detections(
+    keypoints: KeypointSet, depth: np.ndarray, camera, garment_mask: np.ndarray
+) -> tuple[dict[str, np.ndarray], dict[str, float]]:
+    """World points of detected keypoints, and how far (m, on the table) each one had to move.
+
+    A keypoint is back-projected at its pixel's depth. A detector's peak on a garment's outline often
+    lands a pixel or two off the cloth, on bare table: back-projected there it is a point on the table
+    up to a few centimetres from the nearest cloth, and a grasp there closes on nothing (measured: 5 of
+    the 16 failed flattening trials with the detector at `8a18f1b` ended so, 2.9-4.9 cm off). Such a
+    keypoint is grounded at the nearest pixel of `garment_mask` (the garment as the depth camera sees
+    it) instead, where there is cloth to hold. The name is kept; only where it is grasped moves.
+    """
+    height, width = depth.shape[:2]
+    rows, cols = np.nonzero(garment_mask)
+    metres_per_px = float(camera.camera_height) / float(camera.fx)
+    points: dict[str, np.ndarray] = {}
+    snapped: dict[str, float] = {}
+    for name, kp in keypoints.keypoints.items():
+        v = int(np.clip(round(kp.v), 0, height - 1))
+        u = int(np.clip(round(kp.u), 0, width - 1))
+        if kp.visible and len(rows) and not garment_mask[v, u]:
+            nearest = int(np.argmin((rows - v) ** 2 + (cols - u) ** 2))
+            snapped[name] = round(float(np.hypot(rows[nearest] - v, cols[nearest] - u)) * metres_per_px, 4)
+            v, u = int(rows[nearest]), int(cols[nearest])
+            points[name] = np.asarray(camera.backproject(u, v, float(depth[v, u])), dtype=float)
+            continue
+        points[name] = np.asarray(camera.backproject(kp.u, kp.v, float(depth[v, u])), dtype=float)
+    return points, snapped
 
 
 class Observer(Protocol):
@@ -133,12 +165,10 @@ class ModelObserver:
             keypoints = KeypointSet(garment=scene.garment.category, image_size=size, keypoints=unseen)
             self.last_error = str(exc)
             return Observation(depth, keypoints, {}, scene.camera)
-        points = {}
-        for name, kp in keypoints.keypoints.items():
-            v = int(np.clip(round(kp.v), 0, depth.shape[0] - 1))
-            u = int(np.clip(round(kp.u), 0, depth.shape[1] - 1))
-            points[name] = np.asarray(scene.camera.backproject(kp.u, kp.v, float(depth[v, u])), dtype=float)
-        return Observation(depth, keypoints, points, scene.camera)
+        # the garment alone (the receptacles shown as bare table), so no keypoint is moved onto the box
+        garment = Observation(seen, keypoints, {}, scene.camera).mask
+        points, snapped = ground_detections(keypoints, depth, scene.camera, garment)
+        return Observation(depth, keypoints, points, scene.camera, snapped=snapped)
 
 
 def make_observer(kind: str, checkpoint: str | None = None) -> Observer:

@@ -277,6 +277,8 @@ class ClosedLoop:
                 "area_m2": round(observation.covered_area(), 5),
                 "reference_area_m2": round(self.estimate.reference_area(), 5),
             }
+            if observation.snapped:  # detected keypoints grounded on the nearest cloth (observation.py)
+                record["observed"]["snapped_m"] = dict(observation.snapped)
         if error:
             record["error"] = error
         drapes = self.executor.drapes[self._drapes_seen :]

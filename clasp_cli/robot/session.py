@@ -20,7 +20,7 @@ import numpy as np
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.garments.ontology import DESCRIPTORS
-from clasp_cli.observation import Observation
+from clasp_cli.observation import Observation, ground_detections
 from clasp_cli.robot.depth_io import load_depth
 from clasp_cli.robot.intrinsics import Intrinsics
 from clasp_cli.robot.reproject import to_top_down
@@ -81,12 +81,9 @@ class FrameObserver:
             size = (int(top.shape[1]), int(top.shape[0]))
             empty = KeypointSet(garment=self.category, image_size=size, keypoints=unseen)
             return Observation(top, empty, {}, self.view, clearance=clearance)
-        points = {}
-        for name, kp in keypoints.keypoints.items():
-            v = int(np.clip(round(kp.v), 0, top.shape[0] - 1))
-            u = int(np.clip(round(kp.u), 0, top.shape[1] - 1))
-            points[name] = np.asarray(self.view.backproject(kp.u, kp.v, float(top[v, u])), dtype=float)
-        return Observation(top, keypoints, points, self.view, clearance=clearance)
+        garment = Observation(top, keypoints, {}, self.view, clearance=clearance).mask
+        points, snapped = ground_detections(keypoints, top, self.view, garment)
+        return Observation(top, keypoints, points, self.view, clearance=clearance, snapped=snapped)
 
     def observe(self, scene=None) -> Observation:
         if self.on_cycle_end is not None:
