@@ -43,7 +43,8 @@ class EpisodeSpec:
     reobserve: bool = True  # open loop: ground each new grasp on a fresh observation
     open_loop: bool = False  # the paper's execution: the whole plan, no measuring or deciding
     max_cycles: int | None = None  # closed loop: override the task family's cycle budget
-    audit_coverage: bool = False  # also record the simulator's true coverage per cycle (analysis only)
+    # also record the simulator's truth per cycle: true coverage, seen keypoints' errors (analysis only)
+    audit_coverage: bool = False
     record_frames: bool = False
     frame_every: int = 12  # simulation steps per recorded frame
     initial_state: str | None = None  # override the task's
@@ -294,8 +295,15 @@ def run_episode(
                 loop = ClosedLoop(
                     spec, policy, scene, observer, executor, estimate, clock, planner, on_step, on_cycle
                 )
+                audit = None
+                if spec.audit_coverage:  # what the detector got wrong on the look the plan was made on
+                    from clasp_cli.loop.episode_loop import keypoint_errors
+
+                    audit = keypoint_errors(scene, observation)
                 failure = loop.run(plan, observation)
                 result.cycles, result.loop = loop.records, loop.summary()
+                if audit is not None:
+                    result.loop["initial_true_error_m"] = audit
             else:
                 failure = _open_loop(
                     spec, plan, scene, observation, observer, executor, estimate, clock, on_step

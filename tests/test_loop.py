@@ -223,3 +223,17 @@ def test_a_snagged_garment_carried_over_again_is_let_go_once_draped():
     assert result.cycles[1]["drape"]["stretch"] < 4.0
     checks_then_releases = [e[0] for e in scene.log if e[0] in ("drape check", "release")]
     assert checks_then_releases == ["drape check", "drape check", "release", "release"]
+
+
+def test_an_audited_episode_records_how_far_each_seen_keypoint_lay_from_the_truth():
+    scene = towel(scale=0.5, lay_out=0.03)
+    loaded = _task("flatten-towel", max_cycles=2, min_progress=0.0, target_coverage=1.5)
+    spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], variant=0, resolution=0.04,
+                       audit_coverage=True)  # fmt: skip
+    record = run_episode(spec, make_scene=scene.built).record()
+    first = record["loop"]["initial_true_error_m"]
+    assert {"top left", "top right", "bottom left", "bottom right"} <= set(first)
+    assert first and all(error < 1e-6 for error in first.values())  # oracle keypoints: exactly right
+    for cycle in record["cycles"]:
+        assert "true_coverage" in cycle
+        assert cycle["observed"]["true_error_m"] and max(cycle["observed"]["true_error_m"].values()) < 1e-6

@@ -93,8 +93,9 @@ def bench(
     audit_coverage: bool = typer.Option(
         False,
         "--audit-coverage",
-        help="Also record the simulator's true coverage after every cycle, to compare with the loop's "
-        "estimate (analysis only: the loop never decides on it).",
+        help="Also record the simulator's truth after every cycle: the true coverage, to compare with the "
+        "loop's estimate, and how far each seen keypoint lies from its true place (analysis only: the "
+        "loop never decides on them).",
     ),
     backend: BackendName = typer.Option(DEFAULT_BACKEND, "--backend", help=BACKEND_HELP),
     initial_state: InitialState | None = typer.Option(

@@ -285,8 +285,10 @@ class ClosedLoop:
         self._drapes_seen = len(self.executor.drapes)
         if drapes:
             record["drape"] = drapes[-1]
-        if self.spec.audit_coverage:
-            record["true_coverage"] = _true_coverage(self.scene)  # analysis only: never decided on
+        if self.spec.audit_coverage:  # analysis only: the loop never decides on these
+            record["true_coverage"] = _true_coverage(self.scene)
+            if observation is not None:
+                record["observed"]["true_error_m"] = keypoint_errors(self.scene, observation)
         self.records.append(record)
         if self.on_cycle is not None:
             self.on_cycle(record)
@@ -300,6 +302,17 @@ class ClosedLoop:
             "stopped": self.stop_reason,
             "policy": self.policy.model_dump(),
         }
+
+
+def keypoint_errors(scene, observation: Observation) -> dict[str, float]:
+    """How far (m, on the table) each seen keypoint's grounded point lies from the simulator's keypoint
+    of that name: what the detector got wrong where the loop decides (0 with oracle keypoints)."""
+    truth = scene.keypoints_3d()
+    seen = [n for n in observation.visible() if n in observation.points and n in truth]
+    return {
+        n: round(float(np.linalg.norm(np.asarray(observation.points[n], float)[:2] - truth[n][:2])), 4)
+        for n in seen
+    }
 
 
 def _true_coverage(scene) -> float:
