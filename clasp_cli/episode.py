@@ -297,13 +297,13 @@ def run_episode(
                 )
                 audit = None
                 if spec.audit_coverage:  # what the detector got wrong on the look the plan was made on
-                    from clasp_cli.loop.episode_loop import keypoint_errors
+                    from clasp_cli.loop.episode_loop import keypoint_audit
 
-                    audit = keypoint_errors(scene, observation)
+                    audit = keypoint_audit(scene, observation)
                 failure = loop.run(plan, observation)
                 result.cycles, result.loop = loop.records, loop.summary()
                 if audit is not None:
-                    result.loop["initial_true_error_m"] = audit
+                    result.loop["initial_audit"] = audit
             else:
                 failure = _open_loop(
                     spec, plan, scene, observation, observer, executor, estimate, clock, on_step

@@ -231,9 +231,11 @@ def test_an_audited_episode_records_how_far_each_seen_keypoint_lay_from_the_trut
     spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], variant=0, resolution=0.04,
                        audit_coverage=True)  # fmt: skip
     record = run_episode(spec, make_scene=scene.built).record()
-    first = record["loop"]["initial_true_error_m"]
-    assert {"top left", "top right", "bottom left", "bottom right"} <= set(first)
-    assert first and all(error < 1e-6 for error in first.values())  # oracle keypoints: exactly right
+    first = record["loop"]["initial_audit"]
+    assert {"top left", "top right", "bottom left", "bottom right"} <= set(first["error_m"])
+    assert all(error < 1e-6 for error in first["error_m"].values())  # oracle keypoints: exactly right
+    assert first["seen_xy"]["top left"] == first["true_xy"]["top left"]
     for cycle in record["cycles"]:
         assert "true_coverage" in cycle
-        assert cycle["observed"]["true_error_m"] and max(cycle["observed"]["true_error_m"].values()) < 1e-6
+        errors = cycle["observed"]["audit"]["error_m"]
+        assert errors and max(errors.values()) < 1e-6

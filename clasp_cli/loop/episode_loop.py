@@ -288,7 +288,7 @@ class ClosedLoop:
         if self.spec.audit_coverage:  # analysis only: the loop never decides on these
             record["true_coverage"] = _true_coverage(self.scene)
             if observation is not None:
-                record["observed"]["true_error_m"] = keypoint_errors(self.scene, observation)
+                record["observed"]["audit"] = keypoint_audit(self.scene, observation)
         self.records.append(record)
         if self.on_cycle is not None:
             self.on_cycle(record)
@@ -304,14 +304,22 @@ class ClosedLoop:
         }
 
 
-def keypoint_errors(scene, observation: Observation) -> dict[str, float]:
-    """How far (m, on the table) each seen keypoint's grounded point lies from the simulator's keypoint
-    of that name: what the detector got wrong where the loop decides (0 with oracle keypoints)."""
+def keypoint_audit(scene, observation: Observation) -> dict[str, dict]:
+    """What the detector got wrong on one look, against the simulator's keypoints (0 error with the
+    oracle): each seen keypoint's grounded table point (`seen_xy`), every true keypoint (`true_xy`), and
+    their same-name distance (`error_m`), all in metres; both point sets are kept so that an analysis can
+    also ask whether an edge's two ends were only swapped (a mirrored garment)."""
     truth = scene.keypoints_3d()
-    seen = [n for n in observation.visible() if n in observation.points and n in truth]
+    seen = [n for n in observation.visible() if n in observation.points]
+    seen_xy = {n: np.asarray(observation.points[n], float)[:2] for n in seen}
     return {
-        n: round(float(np.linalg.norm(np.asarray(observation.points[n], float)[:2] - truth[n][:2])), 4)
-        for n in seen
+        "error_m": {
+            n: round(float(np.linalg.norm(seen_xy[n] - np.asarray(truth[n], float)[:2])), 4)
+            for n in seen
+            if n in truth
+        },
+        "seen_xy": {n: [round(float(c), 4) for c in xy] for n, xy in seen_xy.items()},
+        "true_xy": {n: [round(float(c), 4) for c in np.asarray(p, float)[:2]] for n, p in truth.items()},
     }
 
 
