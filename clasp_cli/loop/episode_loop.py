@@ -307,8 +307,8 @@ class ClosedLoop:
 def keypoint_audit(scene, observation: Observation) -> dict[str, dict]:
     """What the detector got wrong on one look, against the simulator's keypoints (0 error with the
     oracle): each seen keypoint's grounded table point (`seen_xy`) and score, every true keypoint
-    (`true_xy`), and their same-name distance (`error_m`), all in metres; both point sets are kept so that an analysis can
-    also ask whether an edge's two ends were only swapped (a mirrored garment)."""
+    (`true_xy`), and their same-name distance (`error_m`), all in metres; both point sets are kept so
+    that an analysis can also ask whether an edge's two ends were only swapped (a mirrored garment)."""
     truth, kps = scene.keypoints_3d(), observation.keypoints.keypoints
     seen = [n for n in observation.visible() if n in observation.points]
     seen_xy = {n: np.asarray(observation.points[n], float)[:2] for n in seen}
