@@ -181,6 +181,30 @@ def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():
     assert {a, b} != {"bottom right", "top right"}
 
 
+def _scored(observation, scores):
+    """`observation` as if a detector had scored its keypoints so (unnamed ones: 0.9)."""
+    kps = {
+        n: kp.model_copy(update={"score": scores.get(n, 0.9)})
+        for n, kp in observation.keypoints.keypoints.items()
+    }
+    keypoints = observation.keypoints.model_copy(update={"keypoints": kps})
+    return dataclasses.replace(observation, keypoints=keypoints)
+
+
+def test_flattening_grasps_the_best_believed_edge_and_the_silhouette_when_none_is_believed():
+    from clasp_cli.observation import OracleObserver
+    from clasp_cli.planning.embedded.flattening import MIN_EDGE_BELIEF, choose_edge, flatten_cycle
+
+    truth = OracleObserver().observe(towel())
+    (a, b), _ = choose_edge("towel", truth)
+    doubted = _scored(truth, {a: 0.1})  # the edge ground truth would take: one end doubted
+    (c, d), why = choose_edge("towel", doubted)
+    assert a not in (c, d) and "believed" in why
+    everything = {n: MIN_EDGE_BELIEF / 2 for n in truth.keypoints.keypoints}
+    steps, why = flatten_cycle("towel", _scored(truth, everything))
+    assert steps[0].primitive == "grasp_extremes" and "no lay-out edge is believed" in why
+
+
 def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():
     scene = towel(lay_out=0.0)  # lay-outs change nothing ...
     scene.keypoints["top left"][:2] = [-0.02, 0.02]  # ... and one corner is folded over to the middle

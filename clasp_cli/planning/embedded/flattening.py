@@ -1,8 +1,9 @@
 """One flattening cycle from the current observation: grasp an edge's two ends, stretch(), lay().
 
 Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
-edge is chosen from what is visible now: among the garment's lay-out edges (the card's lay_edges) whose two
-ends are both visible, the best one for the garment (T-shirt shoulders, waists), or for a towel the one
+edge is chosen from what is visible now and believed: of the garment's lay-out edges (the card's
+lay_edges) whose two ends are both visible, those whose ends the detector scores highest (`belief`; an
+edge it doubts is not grasped, the silhouette's ends are, below), and of those the best one for the garment (T-shirt shoulders, waists), or for a towel the one
 whose ends lie farthest apart (the least bunched, so the grasp holds a real edge), avoiding the edge
 of a previous cycle that made no progress; once a lay-out has gained, its edge again (laying out the
 same edge repeats what worked). Where no edge has both ends visible, the two visible keypoints
@@ -26,6 +27,10 @@ from clasp_cli.observation import Observation
 from clasp_cli.planning.embedded.layout import lay_edges, lay_edges_ranked, outline_order
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
+# An edge whose weaker end the detector scores under this is doubted: the silhouette's ends are grasped
+# instead (the mask's geometry, which a wrong name cannot mislead). Ground truth has no scores: never.
+MIN_EDGE_BELIEF = 0.4
+BELIEF_TIE = 1e-6  # edges believed alike: chosen among by rank, gain or spread as before
 UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold
 UNFOLD_FIT = 0.03  # m: largest RMS residual of the fit to the other keypoints that is trusted
 
@@ -35,27 +40,48 @@ def _gap(observation: Observation, a: str, b: str) -> float:
     return float(np.linalg.norm(np.asarray(pa, float)[:2] - np.asarray(pb, float)[:2]))
 
 
+def belief(observation: Observation, edge: tuple[str, str]) -> float:
+    """How much an edge's two ends are believed: the lower of their scores (a detector's calibrated
+    probability of lying within 8 px of the truth); 1 for keypoints without a score (ground truth)."""
+    kps = observation.keypoints.keypoints
+    return min(1.0 if kps[n].score is None else float(kps[n].score) for n in edge)
+
+
 def choose_edge(
     garment: str,
     observation: Observation,
     avoid: tuple[tuple[str, str], ...] = (),
     prefer: tuple[str, str] | None = None,
 ) -> tuple[tuple[str, str], str]:
-    """The pair to grasp and why it was chosen: `prefer` (the edge of the cycle that gained most so
-    far) when both its ends are visible, else the visible edge whose ends lie farthest apart."""
+    """The pair to grasp and why it was chosen. Among the visible lay-out edges, the best believed
+    (`belief`: every edge alike for ground truth); of those, `prefer` (the edge of the cycle that gained
+    most so far) when both its ends are visible, else the best-ranked or the one whose ends lie farthest
+    apart. An edge the detector doubts (belief under MIN_EDGE_BELIEF) is not grasped: ValueError."""
     visible = set(observation.visible()) & set(observation.points)
     edges = [e for e in lay_edges(garment) if set(e) <= visible and _gap(observation, *e) >= MIN_GAP]
     fresh = [e for e in edges if e not in avoid and tuple(reversed(e)) not in avoid]
     pool = fresh or edges
+    note = ""
+    if pool:
+        # Measured on the detector's looks before 297 flattening cycles (MuJoCo, seed 1, with the audit):
+        # the named edge chosen by rank was a real edge of the garment in 28% of the later looks, the best
+        # believed one in 40%, and 73% where its belief was at least 0.4 (23% under it).
+        most = max(belief(observation, e) for e in pool)
+        if most < MIN_EDGE_BELIEF:
+            raise ValueError(f"no lay-out edge is believed (best {most:.2f}, under {MIN_EDGE_BELIEF})")
+        believed = [e for e in pool if belief(observation, e) >= most - BELIEF_TIE]
+        if len(believed) < len(pool):
+            note = f" (the best believed: {most:.2f})"
+        pool = believed
     if prefer is not None:
         for edge in pool:
             if set(edge) == set(prefer):
-                return edge, "the edge whose lay-out gained most so far"
+                return edge, "the edge whose lay-out gained most so far" + note
     if pool and lay_edges_ranked(garment):
-        return pool[0], "the best lay-out edge with both ends visible"
+        return pool[0], "the best lay-out edge with both ends visible" + note
     if pool:
         edge = max(pool, key=lambda e: _gap(observation, *e))
-        return edge, "the visible edge whose ends lie farthest apart"
+        return edge, "the visible edge whose ends lie farthest apart" + note
     pairs = [p for p in itertools.combinations(sorted(visible), 2) if _gap(observation, *p) >= MIN_GAP]
     if pairs:
         why = "no edge has both ends visible: the two visible keypoints farthest apart"
