@@ -3,12 +3,13 @@
 Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
 edge is chosen from what is visible now and believed: of the garment's lay-out edges (the card's
 lay_edges) whose two ends are both visible, those whose ends the detector scores highest (`belief`; an
-edge it doubts is not grasped, the silhouette's ends are, below), and of those the best one for the garment (T-shirt shoulders, waists), or for a towel the one
-whose ends lie farthest apart (the least bunched, so the grasp holds a real edge), avoiding the edge
-of a previous cycle that made no progress; once a lay-out has gained, its edge again (laying out the
-same edge repeats what worked). Where no edge has both ends visible, the two visible keypoints
-farthest apart (a plan may only grasp visible keypoints); where no two lie far enough apart (a tight
-pile), the two ends of the garment's silhouette (grasp_extremes(), from the camera's mask).
+edge it doubts is not grasped: the silhouette's ends are, below), and of those the best one for the
+garment (T-shirt shoulders, waists), or for a towel the one whose ends lie farthest apart (the least
+bunched, so the grasp holds a real edge), avoiding the edge of a previous cycle that made no progress;
+once a lay-out has gained, its edge again (laying out the same edge repeats what worked). Where no edge
+has both ends visible, the two visible keypoints farthest apart (a plan may only grasp visible
+keypoints); where no two lie far enough apart (a tight pile) or no edge is believed, the two ends of the
+garment's silhouette (grasp_extremes(), from the camera's mask).
 
 When the loop asks for a correction (lay-outs stopped gaining), the cycle instead corrects one leftover
 fold: `unfold` the visible keypoint farthest from where the flat garment, fitted to the other visible
