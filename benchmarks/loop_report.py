@@ -4,7 +4,11 @@ well the loop's coverage estimate tracked the simulator's true coverage.
     python benchmarks/loop_report.py RESULTS.jsonl [MORE.jsonl ...] [--markdown]
 
 With several files the records are pooled. The true coverage per cycle, and so the tracking, the cycles
-after a flat one and the corrections' effect, is only in records made with `clasp bench --audit-coverage`.
+after a flat one and the corrections' effect, is only in records made with `clasp bench --audit-coverage`;
+so is `grasps` (where each two-handed grasp's ends lay against the true keypoints of the look it was
+planned on, and what the cycle gained, for the first cycle and the later ones: "a lay edge" when the true
+keypoints nearest its two ends form one of the garment's lay-out edges in either order, "off" when an end
+lies more than 8 cm from every true keypoint; and by the belief, the lower of the ends' scores).
 """
 
 from __future__ import annotations
@@ -63,6 +67,51 @@ def summarise(records: list[dict]) -> dict:
         "estimate_vs_true": tracking,
         "after_a_flat_cycle": _after_flat(records),
         "corrections": _corrections(records),
+        "grasps": _grasps(records),
+    }
+
+
+NEAR = 0.08  # m: a grasped end this close to a true keypoint was grasped there
+
+
+def grasp_kind(garment: str, ends: list[list[float]], truth: dict[str, list[float]]) -> str:
+    """Whether two grasped ends held a lay-out edge of the garment, two other keypoints, or cloth off
+    every keypoint (see the module's docstring)."""
+    from clasp_cli.planning.embedded.layout import lay_edges
+
+    nearest = []
+    for x, y in ends:
+        name, gap = min(((n, ((x - p[0]) ** 2 + (y - p[1]) ** 2) ** 0.5) for n, p in truth.items()),
+                        key=lambda item: item[1])  # fmt: skip
+        if gap > NEAR:
+            return "off"
+        nearest.append(name)
+    edges = {frozenset(e) for e in lay_edges(garment)}
+    return "a lay edge" if frozenset(nearest) in edges else "two other keypoints"
+
+
+def _grasps(records: list[dict]) -> dict:
+    rows: dict[tuple[str, str], list[float]] = defaultdict(list)
+    for r in records:
+        look = (r.get("loop") or {}).get("initial_audit")
+        for c in r.get("cycles") or []:
+            grasped, gain = c.get("grasped") or [], (c.get("measure") or {}).get("progress")
+            if look and gain is not None and len(grasped) == 2 and all(n in look["seen_xy"] for n in grasped):
+                when = "first" if c["cycle"] == 1 else "later"
+                kind = grasp_kind(r["garment"], [look["seen_xy"][n] for n in grasped], look["true_xy"])
+                scores = [look.get("score", {}).get(n) for n in grasped]
+                rows[(when, kind)].append(gain)
+                if None not in scores:
+                    band = "belief >= 0.4" if min(scores) >= 0.4 else "belief < 0.4"
+                    rows[(when, band)].append(gain)
+            look = (c.get("observed") or {}).get("audit")
+    return {
+        f"{when}: {kind}": {
+            "cycles": len(gains),
+            "mean_gain": round(mean(gains), 3),
+            "gained": round(sum(g > 0 for g in gains) / len(gains), 2),
+        }
+        for (when, kind), gains in sorted(rows.items())
     }
 
 
