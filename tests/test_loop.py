@@ -205,6 +205,21 @@ def test_flattening_grasps_the_best_believed_edge_and_the_silhouette_when_none_i
     assert steps[0].primitive == "grasp_extremes" and "no lay-out edge is believed" in why
 
 
+def test_a_detected_edge_much_shorter_or_longer_than_the_flat_garments_is_not_believed():
+    from clasp_cli.observation import OracleObserver
+    from clasp_cli.planning.embedded.flattening import belief
+
+    truth = OracleObserver().observe(towel())
+    points = {n: np.asarray(p, float)[:2] for n, p in truth.points.items()}
+    flat = {n: np.array([p[0], -p[1]]) for n, p in points.items()}  # the layout it lies in (y down)
+    edge = ("top left", "top right")
+    assert belief(_scored(truth, {}), edge, flat) == pytest.approx(0.9)
+    for factor in (3.0, 0.6):  # the flat edge three times as long as seen, then 0.6 of it
+        wrong = {n: p * factor for n, p in flat.items()}
+        assert belief(_scored(truth, {}), edge, wrong) == 0.0
+        assert belief(truth, edge, wrong) == 1.0  # ground truth is never misnamed: bunched, not wrong
+
+
 def test_when_lay_outs_stop_gaining_a_folded_over_corner_is_unfolded():
     scene = towel(lay_out=0.0)  # lay-outs change nothing ...
     scene.keypoints["top left"][:2] = [-0.02, 0.02]  # ... and one corner is folded over to the middle

@@ -32,6 +32,10 @@ MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
 # instead (the mask's geometry, which a wrong name cannot mislead). Ground truth has no scores: never.
 MIN_EDGE_BELIEF = 0.4
 BELIEF_TIE = 1e-6  # edges believed alike: chosen among by rank, gain or spread as before
+# A detected edge whose ends lie apart by less than half or more than 1.2 times its flat length is misnamed
+# far more often than not: of the detector's edges on the looks before 139 later flattening cycles
+# (MuJoCo, seed 1, audited) 5% and 10% were a real edge of the garment there, against 50-71% between.
+EDGE_LENGTH = (0.5, 1.2)
 UNFOLD_OVER = 0.08  # m: a keypoint this far from its fitted flat position is a leftover fold
 UNFOLD_FIT = 0.03  # m: largest RMS residual of the fit to the other keypoints that is trusted
 
@@ -41,11 +45,22 @@ def _gap(observation: Observation, a: str, b: str) -> float:
     return float(np.linalg.norm(np.asarray(pa, float)[:2] - np.asarray(pb, float)[:2]))
 
 
-def belief(observation: Observation, edge: tuple[str, str]) -> float:
+def belief(
+    observation: Observation, edge: tuple[str, str], flat: dict[str, np.ndarray] | None = None
+) -> float:
     """How much an edge's two ends are believed: the lower of their scores (a detector's calibrated
-    probability of lying within 8 px of the truth); 1 for keypoints without a score (ground truth)."""
+    probability of lying within 8 px of the truth), and none at all where the two detected ends lie
+    implausibly near or far for that edge (outside EDGE_LENGTH of its length in `flat`, the estimated
+    flat layout): a misnamed pair. 1 for keypoints without a score (ground truth is never misnamed)."""
     kps = observation.keypoints.keypoints
-    return min(1.0 if kps[n].score is None else float(kps[n].score) for n in edge)
+    scores = [kps[n].score for n in edge]
+    if all(score is None for score in scores):
+        return 1.0
+    if flat is not None and all(n in flat for n in edge):
+        length = float(np.linalg.norm(np.asarray(flat[edge[0]], float) - np.asarray(flat[edge[1]], float)))
+        if length > 0 and not EDGE_LENGTH[0] <= _gap(observation, *edge) / length < EDGE_LENGTH[1]:
+            return 0.0
+    return min(1.0 if score is None else float(score) for score in scores)
 
 
 def choose_edge(
@@ -53,6 +68,7 @@ def choose_edge(
     observation: Observation,
     avoid: tuple[tuple[str, str], ...] = (),
     prefer: tuple[str, str] | None = None,
+    flat: dict[str, np.ndarray] | None = None,
 ) -> tuple[tuple[str, str], str]:
     """The pair to grasp and why it was chosen. Among the visible lay-out edges, the best believed
     (`belief`: every edge alike for ground truth); of those, `prefer` (the edge of the cycle that gained
@@ -67,10 +83,10 @@ def choose_edge(
         # Measured on the detector's looks before 297 flattening cycles (MuJoCo, seed 1, with the audit):
         # the named edge chosen by rank was a real edge of the garment in 28% of the later looks, the best
         # believed one in 40%, and 73% where its belief was at least 0.4 (23% under it).
-        most = max(belief(observation, e) for e in pool)
+        most = max(belief(observation, e, flat) for e in pool)
         if most < MIN_EDGE_BELIEF:
             raise ValueError(f"no lay-out edge is believed (best {most:.2f}, under {MIN_EDGE_BELIEF})")
-        believed = [e for e in pool if belief(observation, e) >= most - BELIEF_TIE]
+        believed = [e for e in pool if belief(observation, e, flat) >= most - BELIEF_TIE]
         if len(believed) < len(pool):
             note = f" (the best believed: {most:.2f})"
         pool = believed
@@ -125,11 +141,12 @@ def flatten_cycle(
     observation: Observation,
     avoid: tuple[tuple[str, str], ...] = (),
     prefer: tuple[str, str] | None = None,
+    flat: dict[str, np.ndarray] | None = None,
 ) -> tuple[list[Step], str]:
     """The next lay-out cycle: grasp an edge, stretch(), lay(); where no two visible keypoints lie far
     enough apart, grasp the silhouette's two ends instead (grasp_extremes: the mask's geometry)."""
     try:
-        (a, b), why = choose_edge(garment, observation, avoid, prefer)
+        (a, b), why = choose_edge(garment, observation, avoid, prefer, flat)
         grasp = Step(primitive="grasp", args=[KeypointArg(name=a), KeypointArg(name=b)])
     except ValueError as exc:
         grasp, why = Step(primitive="grasp_extremes", args=[]), f"{exc}: the silhouette's two ends"

@@ -108,8 +108,9 @@ class EmbeddedPlanner:
                         if len(c.get("grasped", [])) == 2 and (c.get("measure") or {}).get("progress", 0) > 0
                     ]
                     best = max(gains, key=lambda c: c["measure"]["progress"], default=None)
+                    prefer = tuple(best["grasped"]) if best else None
                     steps, why = flatten_cycle(
-                        request.garment, request.observation, avoid, tuple(best["grasped"]) if best else None
+                        request.garment, request.observation, avoid, prefer, request.flat
                     )
             except ValueError as exc:
                 raise PlanningError(f"cannot plan the next flattening cycle: {exc}", record=record) from None
