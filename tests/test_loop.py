@@ -191,18 +191,17 @@ def _scored(observation, scores):
     return dataclasses.replace(observation, keypoints=keypoints)
 
 
-def test_flattening_grasps_the_best_believed_edge_and_the_silhouette_when_none_is_believed():
+def test_flattening_grasps_the_best_believed_edge():
     from clasp_cli.observation import OracleObserver
-    from clasp_cli.planning.embedded.flattening import MIN_EDGE_BELIEF, choose_edge, flatten_cycle
+    from clasp_cli.planning.embedded.flattening import choose_edge
 
     truth = OracleObserver().observe(towel())
     (a, b), _ = choose_edge("towel", truth)
     doubted = _scored(truth, {a: 0.1})  # the edge ground truth would take: one end doubted
     (c, d), why = choose_edge("towel", doubted)
     assert a not in (c, d) and "believed" in why
-    everything = {n: MIN_EDGE_BELIEF / 2 for n in truth.keypoints.keypoints}
-    steps, why = flatten_cycle("towel", _scored(truth, everything))
-    assert steps[0].primitive == "grasp_extremes" and "no lay-out edge is believed" in why
+    alike = _scored(truth, {n: 0.2 for n in truth.keypoints.keypoints})  # all doubted alike: as before
+    assert set(choose_edge("towel", alike)[0]) == {a, b}
 
 
 def test_a_detected_edge_much_shorter_or_longer_than_the_flat_garments_is_not_believed():

@@ -2,14 +2,14 @@
 
 Used by the embedded planner whenever it is asked for the rest of a flattening task (closed loop). The
 edge is chosen from what is visible now and believed: of the garment's lay-out edges (the card's
-lay_edges) whose two ends are both visible, those whose ends the detector scores highest (`belief`; an
-edge it doubts is not grasped: the silhouette's ends are, below), and of those the best one for the
-garment (T-shirt shoulders, waists), or for a towel the one whose ends lie farthest apart (the least
-bunched, so the grasp holds a real edge), avoiding the edge of a previous cycle that made no progress;
-once a lay-out has gained, its edge again (laying out the same edge repeats what worked). Where no edge
-has both ends visible, the two visible keypoints farthest apart (a plan may only grasp visible
-keypoints); where no two lie far enough apart (a tight pile) or no edge is believed, the two ends of the
-garment's silhouette (grasp_extremes(), from the camera's mask).
+lay_edges) whose two ends are both visible, those whose ends the detector believes most (`belief`: their
+scores, and whether they lie as far apart as that edge of the flat garment would), and of those the best
+one for the garment (T-shirt shoulders, waists), or for a towel the one whose ends lie farthest apart
+(the least bunched, so the grasp holds a real edge), avoiding the edge of a previous cycle that made no
+progress; once a lay-out has gained, its edge again (laying out the same edge repeats what worked).
+Where no edge has both ends visible, the two visible keypoints farthest apart (a plan may only grasp
+visible keypoints); where no two lie far enough apart (a tight pile), the two ends of the garment's
+silhouette (grasp_extremes(), from the camera's mask).
 
 When the loop asks for a correction (lay-outs stopped gaining), the cycle instead corrects one leftover
 fold: `unfold` the visible keypoint farthest from where the flat garment, fitted to the other visible
@@ -28,9 +28,6 @@ from clasp_cli.observation import Observation
 from clasp_cli.planning.embedded.layout import lay_edges, lay_edges_ranked, outline_order
 
 MIN_GAP = 0.05  # m: two points closer than this are not an edge to hold apart
-# An edge whose weaker end the detector scores under this is doubted: the silhouette's ends are grasped
-# instead (the mask's geometry, which a wrong name cannot mislead). Ground truth has no scores: never.
-MIN_EDGE_BELIEF = 0.4
 BELIEF_TIE = 1e-6  # edges believed alike: chosen among by rank, gain or spread as before
 # A detected edge whose ends lie apart by less than half or more than 1.2 times its flat length is misnamed
 # far more often than not: of the detector's edges on the looks before 139 later flattening cycles
@@ -73,19 +70,18 @@ def choose_edge(
     """The pair to grasp and why it was chosen. Among the visible lay-out edges, the best believed
     (`belief`: every edge alike for ground truth); of those, `prefer` (the edge of the cycle that gained
     most so far) when both its ends are visible, else the best-ranked or the one whose ends lie farthest
-    apart. An edge the detector doubts (belief under MIN_EDGE_BELIEF) is not grasped: ValueError."""
+    apart."""
     visible = set(observation.visible()) & set(observation.points)
     edges = [e for e in lay_edges(garment) if set(e) <= visible and _gap(observation, *e) >= MIN_GAP]
     fresh = [e for e in edges if e not in avoid and tuple(reversed(e)) not in avoid]
     pool = fresh or edges
     note = ""
     if pool:
-        # Measured on the detector's looks before 297 flattening cycles (MuJoCo, seed 1, with the audit):
-        # the named edge chosen by rank was a real edge of the garment in 28% of the later looks, the best
-        # believed one in 40%, and 73% where its belief was at least 0.4 (23% under it).
+        # Measured on the detector's looks before 139 later flattening cycles (MuJoCo, seed 1, audited:
+        # benchmarks/loop_report.py): the edge chosen by rank alone was a real edge of the garment in 28%,
+        # the best-scored one in 40%, the best-scored of those as long as the flat edge in 51%. Where none
+        # is believed, grasping the silhouette's ends instead lost (docs/perception.md).
         most = max(belief(observation, e, flat) for e in pool)
-        if most < MIN_EDGE_BELIEF:
-            raise ValueError(f"no lay-out edge is believed (best {most:.2f}, under {MIN_EDGE_BELIEF})")
         believed = [e for e in pool if belief(observation, e, flat) >= most - BELIEF_TIE]
         if len(believed) < len(pool):
             note = f" (the best believed: {most:.2f})"
