@@ -27,6 +27,11 @@ MIN_POINTS = 4
 # bounds of the fitted area (flat train meshes: 0.9-1.1 of it; a pile whose keypoints bunch into a
 # plausible small layout covers more than that layout could, a folded one less).
 FILL_RANGE = (0.8, 1.2)
+# Detected keypoints only: how many may be dropped as misplaced, keeping at least MIN_INLIERS. Replayed on
+# the audited looks of 390 flattening cycles (PyBullet and MuJoCo, seed 1): looks of a flat garment read
+# as not flat 68 -> 43 and 67 -> 44 times, looks of a garment not flat read as flat 4 -> 4 and 0 -> 0.
+MAX_OUTLIERS = 2
+MIN_INLIERS = 7
 
 
 def _polygon_area(xy: np.ndarray) -> float:
@@ -53,17 +58,24 @@ class FlatEstimate:
         seen = [n for n in observation.visible() if n in observation.points and n in self._names]
         if len(seen) < MIN_POINTS:
             return
-        src = np.array([self._nominal[self._names.index(n)] for n in seen])
-        dst = np.array([np.asarray(observation.points[n], float)[:2] for n in seen])
-        design = np.hstack([src, np.ones((len(src), 1))])
-        coeffs, _, rank, _ = np.linalg.lstsq(design, dst, rcond=None)
-        if rank < 3:
-            return
-        linear = coeffs[:2]  # rows: images of the nominal x and y unit vectors
-        scale = np.linalg.norm(linear, axis=1)
-        size = float(np.mean(scale * np.ptp(self._nominal, axis=0)))
-        residual = float(np.sqrt(np.mean(np.sum((design @ coeffs - dst) ** 2, axis=1))))
-        if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
+        kps = observation.keypoints.keypoints
+        detected = any(kps[n].score is not None for n in seen if n in kps)
+        # Ground truth is exact, so a large residual means the garment is not flat. Detected keypoints
+        # are not: up to MAX_OUTLIERS of them may be misplaced on a flat garment, and each refit drops the
+        # one farthest off while at least MIN_INLIERS remain.
+        for _ in range(MAX_OUTLIERS + 1 if detected else 1):
+            fit = self._fit(observation, seen)
+            if fit is None:
+                return
+            scale, residual, size, off = fit
+            if size <= 0:
+                return
+            if residual <= MAX_FIT_RESIDUAL * size:
+                break
+            if not detected or len(seen) <= max(MIN_INLIERS, MIN_POINTS):
+                return
+            seen = [n for i, n in enumerate(seen) if i != int(np.argmax(off))]
+        else:
             return
         fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * area_factor(self.garment)
         fill = observation.covered_area() / fitted_area if fitted_area > 0 else 0.0
@@ -75,6 +87,21 @@ class FlatEstimate:
         self._fitted.append(scale)
         self.scale = np.mean(self._fitted, axis=0)
         self.fits += 1
+
+    def _fit(self, observation: Observation, seen: list[str]):
+        """Affine fit of the nominal layout to the `seen` keypoints: per-axis scale, RMS residual, the
+        fitted size, and each keypoint's distance off the fit (None where the points are degenerate)."""
+        src = np.array([self._nominal[self._names.index(n)] for n in seen])
+        dst = np.array([np.asarray(observation.points[n], float)[:2] for n in seen])
+        design = np.hstack([src, np.ones((len(src), 1))])
+        coeffs, _, rank, _ = np.linalg.lstsq(design, dst, rcond=None)
+        if rank < 3:
+            return None
+        linear = coeffs[:2]  # rows: images of the nominal x and y unit vectors
+        scale = np.linalg.norm(linear, axis=1)
+        size = float(np.mean(scale * np.ptp(self._nominal, axis=0)))
+        off = np.linalg.norm(design @ coeffs - dst, axis=1)
+        return scale, float(np.sqrt(np.mean(off**2))), size, off
 
     def layout(self) -> dict[str, np.ndarray]:
         """Estimated flat keypoint positions (m, garment frame: x right, y down)."""
