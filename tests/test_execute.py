@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from clasp_cli.observation import MASK_CLEARANCE_M
 from clasp_cli.robot.intrinsics import Intrinsics
 from clasp_cli.robot.session import CameraSetup
 from clasp_cli.robot.transforms import apply, invert, make_transform
@@ -69,7 +70,13 @@ def write_inputs(tmp_path, sim_dt: float):
     # the built-in cell's arms, standing where they do beside this table
     arms = {arm: {"base": {"matrix": (base_from_table @ mount.base.transform()).tolist()}}
             for arm, mount in Workspace().arms.items()}  # fmt: skip
-    workspace_doc = {"table": table, "arms": arms, "control_rate_hz": 1 / sim_dt}
+    # the simulator's depth is exact: its cloth counts from 1.5 mm up (a real camera's file says its noise)
+    workspace_doc = {
+        "table": table,
+        "arms": arms,
+        "control_rate_hz": 1 / sim_dt,
+        "clearance_m": MASK_CLEARANCE_M,
+    }
     workspace = Workspace.model_validate(workspace_doc)
     setup = sim_camera_setup(view, workspace)
     k = [view.fx, 0, view.cx, 0, view.fy, view.cy, 0, 0, 1]
