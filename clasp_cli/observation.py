@@ -24,6 +24,11 @@ from clasp_cli.garments.ontology import DESCRIPTORS
 MASK_CLEARANCE_M = 0.0015
 
 
+def cloth_mask(depth: np.ndarray, camera, clearance: float = MASK_CLEARANCE_M) -> np.ndarray:
+    """(H, W) bool: pixels where something stands more than `clearance` above the table."""
+    return np.asarray(depth) < float(camera.camera_height) - clearance
+
+
 @dataclass
 class Observation:
     """One look at the scene: what every stage after perception reads, handed on as one object."""
@@ -41,8 +46,7 @@ class Observation:
     def mask(self) -> np.ndarray:
         """(H, W) bool: pixels where something stands above the table (the garment, on a bare table)."""
         if self._mask is None:
-            table = float(self.camera.camera_height)
-            self._mask = np.asarray(self.depth) < table - self.clearance
+            self._mask = cloth_mask(self.depth, self.camera, self.clearance)
         return self._mask
 
     @property
@@ -166,8 +170,7 @@ class ModelObserver:
             self.last_error = str(exc)
             return Observation(depth, keypoints, {}, scene.camera)
         # the garment alone (the receptacles shown as bare table), so no keypoint is moved onto the box
-        garment = Observation(seen, keypoints, {}, scene.camera).mask
-        points, snapped = ground_detections(keypoints, depth, scene.camera, garment)
+        points, snapped = ground_detections(keypoints, depth, scene.camera, cloth_mask(seen, scene.camera))
         return Observation(depth, keypoints, points, scene.camera, snapped=snapped)
 
 

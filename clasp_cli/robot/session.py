@@ -20,7 +20,7 @@ import numpy as np
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.garments.ontology import DESCRIPTORS
-from clasp_cli.observation import Observation, ground_detections
+from clasp_cli.observation import Observation, cloth_mask, ground_detections
 from clasp_cli.robot.depth_io import load_depth
 from clasp_cli.robot.intrinsics import Intrinsics
 from clasp_cli.robot.reproject import to_top_down
@@ -81,8 +81,7 @@ class FrameObserver:
             size = (int(top.shape[1]), int(top.shape[0]))
             empty = KeypointSet(garment=self.category, image_size=size, keypoints=unseen)
             return Observation(top, empty, {}, self.view, clearance=clearance)
-        garment = Observation(top, keypoints, {}, self.view, clearance=clearance).mask
-        points, snapped = ground_detections(keypoints, top, self.view, garment)
+        points, snapped = ground_detections(keypoints, top, self.view, cloth_mask(top, self.view, clearance))
         return Observation(top, keypoints, points, self.view, clearance=clearance, snapped=snapped)
 
     def observe(self, scene=None) -> Observation:
