@@ -167,23 +167,24 @@ def test_flat_estimate_reads_a_flat_towels_size_and_coverage_from_its_keypoints(
     assert estimate.coverage(observation) == pytest.approx(1.0, abs=0.05)
 
 
-def test_the_flat_size_is_read_past_two_misplaced_detections_but_never_past_ground_truth():
+def test_a_flat_towel_whose_detections_are_all_misnamed_is_sized_from_its_silhouette():
     from clasp_cli.loop.flat_estimate import FlatEstimate
     from clasp_cli.observation import OracleObserver
 
-    truth = OracleObserver().observe(towel())
-    assert len(truth.visible()) >= 9
-    moved = {n: np.array(p, float) for n, p in truth.points.items()}
-    moved["top left"][:2] += [0.15, -0.12]  # two keypoints put on the wrong part of a flat towel
-    moved["center"][:2] += [0.1, 0.1]
-    misplaced = dataclasses.replace(truth, points=moved)
+    truth = OracleObserver().observe(towel())  # 0.4 m square, flat
+    names = list(truth.points)
+    shuffled = names[3:] + names[:3]  # every keypoint reported at another one's place
+    misnamed = dataclasses.replace(
+        truth, points={n: np.array(truth.points[m], float) for n, m in zip(names, shuffled, strict=True)}
+    )
     as_truth = FlatEstimate("towel")
-    as_truth.update(misplaced)
-    assert as_truth.fits == 0  # exact keypoints this far off the layout: the towel is not flat
+    as_truth.update(misnamed)
+    assert as_truth.fits == 0  # exact keypoints cannot be misnamed: the layout says the towel is not flat
     detected = FlatEstimate("towel")
-    detected.update(_scored(misplaced, {}))
-    assert detected.fits == 1
-    assert detected.reference_area() == pytest.approx(0.16, rel=0.03)
+    detected.update(_scored(misnamed, {}))
+    assert detected.fits == 1  # the footprint is a flat towel's, whatever the names say
+    assert detected.reference_area() == pytest.approx(0.16, rel=0.05)
+    assert detected.coverage(truth) == pytest.approx(1.0, abs=0.05)
 
 
 def test_flattening_grasps_the_visible_edge_whose_ends_lie_farthest_apart():

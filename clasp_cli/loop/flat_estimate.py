@@ -1,13 +1,20 @@
 """The garment's flat size, estimated from observations: what lay-out motions and coverage refer to.
 
-A real robot does not know the instance's flat size; it knows the category's typical layout (the mean
-layout of clasp_cli/garments/derived.py) and what its camera has seen. Each observation with
-enough visible keypoints gives an affine fit of the nominal layout to them; the fit's stretch along the
-garment's two axes says how large the garment is, when the garment lies flat: so only fits with a small
-residual whose outline the observed footprint fills count, and the estimate is their mean; before any
-fit is accepted it is the category's typical size. The reference area for the coverage estimate is that
-layout's outline area times the category's ratio of garment area to keypoint-outline area (measured on
-the train meshes; tests/test_loop.py checks it).
+A real robot does not know the instance's flat size; it knows its categories (clasp_cli/garments/
+derived.py: the mean keypoint layout and the train outlines) and what its camera has seen. A look tells
+the size only when the garment lies flat in it, and how that is judged depends on the keypoints:
+
+- exact keypoints (ground truth, or a detector that gives no scores): an affine fit of the nominal
+  layout to them; its stretch along the garment's two axes is the size, and only fits with a small
+  residual whose outline the observed footprint fills count;
+- detected keypoints (with scores): a detector misnames keypoints, and a layout fit to misnamed ones
+  was rejected on most looks at a flat garment, so the silhouette decides instead (silhouette.py): the
+  category's train outlines fitted to the depth mask, a fit as good as SILHOUETTE_IOU within the
+  category's range of sizes.
+
+The estimate is the mean of the accepted looks' sizes; before any it is the category's typical size. The
+reference area for the coverage estimate is that layout's outline area times the category's ratio of
+garment area to keypoint-outline area (measured on the train meshes; tests/test_loop.py checks it).
 """
 
 from __future__ import annotations
@@ -27,11 +34,11 @@ MIN_POINTS = 4
 # bounds of the fitted area (flat train meshes: 0.9-1.1 of it; a pile whose keypoints bunch into a
 # plausible small layout covers more than that layout could, a folded one less).
 FILL_RANGE = (0.8, 1.2)
-# Detected keypoints only: how many may be dropped as misplaced, keeping at least MIN_INLIERS. Replayed on
-# the audited looks of 390 flattening cycles (PyBullet and MuJoCo, seed 1): looks of a flat garment read
-# as not flat 68 -> 43 and 67 -> 44 times, looks of a garment not flat read as flat 4 -> 4 and 0 -> 0.
-MAX_OUTLIERS = 2
-MIN_INLIERS = 7
+# Detected keypoints: a look is at the flat garment when the category's outline fits its silhouette to
+# this intersection over union. Replayed on 175 looks of 23 flattening episodes with the detector
+# (PyBullet, seeds 3 and 5; benchmarks/silhouette_screen.py): looks of a flat garment (true coverage
+# >= 0.9) read as not flat 28 -> 9 of 95, looks of a garment not flat read as flat 5 -> 4 of 80.
+SILHOUETTE_IOU = 0.9
 
 
 def _polygon_area(xy: np.ndarray) -> float:
@@ -55,38 +62,50 @@ class FlatEstimate:
         self._outline = np.array([template[n] for n in outline_order(self.garment)])
 
     def update(self, observation: Observation) -> None:
+        kps = observation.keypoints.keypoints
+        if any(kp.score is not None for kp in kps.values()):
+            self._update_from_silhouette(observation)
+        else:
+            self._update_from_keypoints(observation)
+
+    def _accept(self, scale: np.ndarray) -> None:
+        # The mean of the good fits: it replaces the prior at the first one. Not their maximum: a garment
+        # laid out by a drag lies a little stretched, and the maximum ratchets up with every such look.
+        self._fitted.append(np.clip(scale, *SCALE_RANGE))
+        self.scale = np.mean(self._fitted, axis=0)
+        self.fits += 1
+
+    def _update_from_silhouette(self, observation: Observation) -> None:
+        from clasp_cli.loop.silhouette import fit_silhouette, size_range, templates
+
+        metres_per_px = float(observation.camera.camera_height) / float(observation.camera.fx)
+        fit = fit_silhouette(observation.mask, metres_per_px, self.garment)
+        if fit is None or fit.iou < SILHOUETTE_IOU:
+            return
+        # The fitted outline's spread over the typical one's: the garment's size along each axis, in the
+        # same terms as a layout fit's stretch.
+        bank = templates(self.garment)
+        spread = np.array(fit.scale) * bank[fit.template].spread
+        scale = spread / np.mean([t.spread for t in bank], axis=0)
+        low, high = size_range(self.garment)
+        if np.all(scale >= low) and np.all(scale <= high):
+            self._accept(scale)
+
+    def _update_from_keypoints(self, observation: Observation) -> None:
         seen = [n for n in observation.visible() if n in observation.points and n in self._names]
         if len(seen) < MIN_POINTS:
             return
-        kps = observation.keypoints.keypoints
-        detected = any(kps[n].score is not None for n in seen if n in kps)
-        # Ground truth is exact, so a large residual means the garment is not flat. Detected keypoints
-        # are not: up to MAX_OUTLIERS of them may be misplaced on a flat garment, and each refit drops the
-        # one farthest off while at least MIN_INLIERS remain.
-        for _ in range(MAX_OUTLIERS + 1 if detected else 1):
-            fit = self._fit(observation, seen)
-            if fit is None:
-                return
-            scale, residual, size, off = fit
-            if size <= 0:
-                return
-            if residual <= MAX_FIT_RESIDUAL * size:
-                break
-            if not detected or len(seen) <= max(MIN_INLIERS, MIN_POINTS):
-                return
-            seen = [n for i, n in enumerate(seen) if i != int(np.argmax(off))]
-        else:
+        # The keypoints are exact, so a large residual means the garment is not flat.
+        fit = self._fit(observation, seen)
+        if fit is None:
+            return
+        scale, residual, size, _ = fit
+        if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
             return
         fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * area_factor(self.garment)
         fill = observation.covered_area() / fitted_area if fitted_area > 0 else 0.0
-        if not FILL_RANGE[0] <= fill <= FILL_RANGE[1]:
-            return
-        scale = np.clip(scale, *SCALE_RANGE)
-        # The mean of the good fits: it replaces the prior at the first one. Not their maximum: a garment
-        # laid out by a drag lies a little stretched, and the maximum ratchets up with every such look.
-        self._fitted.append(scale)
-        self.scale = np.mean(self._fitted, axis=0)
-        self.fits += 1
+        if FILL_RANGE[0] <= fill <= FILL_RANGE[1]:
+            self._accept(scale)
 
     def _fit(self, observation: Observation, seen: list[str]):
         """Affine fit of the nominal layout to the `seen` keypoints: per-axis scale, RMS residual, the

@@ -1,0 +1,191 @@
+"""The garment's flat shape fitted to its silhouette: the depth mask against the category's train outlines.
+
+A detector may misname or misplace keypoints, but the mask (clasp_cli/observation.py `cloth_mask`) is
+the garment's footprint as the camera sees it, and no naming can spoil it. A garment lying flat shows
+its pattern's outline; a pile or a fold shows something no outline of its category matches. So each
+train outline of the category (clasp_cli/garments/derived.py draws them; the test instances stay
+unseen) is laid on the mask: turned to the mask's principal axis in each of the four quarter turns
+(every category's outline is mirror-symmetric about its own y axis, so its principal axes are the
+garment's), stretched per garment axis so that its spread matches the mask's, and scored by the
+intersection over union of the two. The best fit's IoU says how much the footprint looks like a flat
+garment of the category, and its stretch how large that garment is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+MIN_PIXELS = 50  # fewer mask pixels than this is no silhouette to fit
+RASTER_SHIFT = 2  # cv2.fillPoly's fixed-point bits: quarter-pixel vertices
+
+
+@dataclass(frozen=True)
+class SilhouetteFit:
+    iou: float  # of the fitted outline and the mask
+    scale: tuple[float, float]  # the fitted outline's stretch along the garment's x and y, of its template's
+    area_m2: float  # the fitted outline's area (m^2)
+    template: int  # which train outline fitted best (its index among the category's train variants)
+    angle: float  # the garment's x axis in the image (rad, from the image's u axis toward v)
+
+
+@dataclass(frozen=True)
+class _Template:
+    polygon: np.ndarray  # (M, 2) metres, centroid at the origin, x right, y down (the image's sense)
+    spread: np.ndarray  # (2,) standard deviation of the outline's area along x and y (m)
+    area: float  # m^2
+
+
+def _moments(polygon: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """Area, centroid and per-axis variance of a simple polygon's interior (Green's theorem)."""
+    x, y = polygon[:, 0], polygon[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = cross.sum() / 2.0
+    centroid = np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6.0 * area)
+    second = np.array(
+        [((x * x + x * xn + xn * xn) * cross).sum(), ((y * y + y * yn + yn * yn) * cross).sum()]
+    )
+    variance = second / (12.0 * area) - centroid**2
+    return abs(float(area)), centroid, variance
+
+
+@cache
+def templates(category: str) -> tuple[_Template, ...]:
+    """The category's train outlines as fitting templates (cached: drawn, not meshed, in milliseconds)."""
+    from clasp_cli.garments.derived import _train_outlines
+
+    out = []
+    for outline in _train_outlines(category):
+        polygon = np.asarray(outline.polygon, dtype=float) * np.array([1.0, -1.0])  # the pattern's y is up
+        area, centroid, variance = _moments(polygon)
+        out.append(_Template(polygon - centroid, np.sqrt(np.maximum(variance, 1e-12)), area))
+    return tuple(out)
+
+
+@cache
+def size_range(category: str) -> tuple[np.ndarray, np.ndarray]:
+    """The train outlines' spread along the garment's x and y over their mean, lowest and highest,
+    widened by SIZE_MARGIN: how far an instance of the category may plausibly be from the typical one
+    (a fit outside it has stretched an outline over a pile or a fold)."""
+    spreads = np.array([t.spread for t in templates(category)])
+    relative = spreads / spreads.mean(axis=0)
+    return relative.min(axis=0) / (1 + SIZE_MARGIN), relative.max(axis=0) * (1 + SIZE_MARGIN)
+
+
+SIZE_MARGIN = 0.2  # replayed: 0.1 read 14 of 95 looks at a flat garment as not flat, 0.2 nine
+
+
+def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> SilhouetteFit | None:
+    """The category's train outline that best covers `mask` (see the module's docstring), or None when
+    the mask has too few pixels to say anything."""
+    rows, cols = np.nonzero(mask)
+    if len(rows) < MIN_PIXELS:
+        return None
+    pixels = np.column_stack([cols, rows]).astype(float)  # (u, v): x right, y down, as the templates
+    centre = pixels.mean(axis=0)
+    offsets = pixels - centre
+    covariance = offsets.T @ offsets / len(offsets)
+    _, axes = np.linalg.eigh(covariance)
+    major = float(np.arctan2(axes[1, 1], axes[0, 1]))
+    bank = templates(category)
+    coarse = _Canvas(rows // COARSE, cols // COARSE, centre / COARSE)
+
+    def coarse_iou(angle: float, index: int) -> float:
+        return coarse.iou(bank[index].polygon, _stretch(angle, index), angle, metres_per_px * COARSE)
+
+    def _stretch(angle: float, index: int) -> np.ndarray:
+        turn = _turn(angle)  # the mask's spread along the garment's axes, from its covariance (m)
+        spread = np.sqrt(np.maximum(np.einsum("ij,ik,kj->j", turn, covariance, turn), 0.0)) * metres_per_px
+        return spread / bank[index].spread
+
+    # The turn: the principal axis alone is not enough (a T-shirt's spread is nearly the same along its
+    # two axes, so its principal axis can lie anywhere), so a few of the templates try a full circle of
+    # turns from it, all at a quarter of the mask's pixels, and the best few turns go on.
+    scouts = range(0, len(bank), max(1, len(bank) // SCOUTS))
+    turns = major + np.arange(TURNS) * (2 * np.pi / TURNS)
+    by_turn = sorted(turns, key=lambda a: -max(coarse_iou(a, i) for i in scouts))[:KEPT_TURNS]
+    # Every template at those turns, then the best few refined and scored again at full size.
+    ranked = sorted(((a, i) for a in by_turn for i in range(len(bank))), key=lambda c: -coarse_iou(*c))
+    ranked = [(a, i, _stretch(a, i)) for a, i in ranked]
+    fine = _Canvas(rows, cols, centre)
+    best: SilhouetteFit | None = None
+    for angle, index, stretch in ranked[:REFINED]:
+        template = templates(category)[index]
+        angle, stretch = _refine(coarse, template.polygon, angle, stretch, metres_per_px * COARSE)
+        iou = fine.iou(template.polygon, stretch, angle, metres_per_px)
+        if best is None or iou > best.iou:
+            best = SilhouetteFit(
+                iou=round(iou, 4),
+                scale=(float(stretch[0]), float(stretch[1])),
+                area_m2=float(template.area * stretch[0] * stretch[1]),
+                template=index,
+                angle=float(angle),
+            )
+    return best
+
+
+COARSE = 2  # the first pass's pixel size, in mask pixels
+TURNS = 24  # turns tried, a full circle from the principal axis
+SCOUTS = 8  # templates that choose the turns
+KEPT_TURNS = 3
+REFINED = 4  # candidates refined and scored again at full size
+# The spread-matched stretch is not the best-covering one where the instance's shape differs from the
+# template's (a longer sleeve moves the spread): each refined candidate climbs the IoU over these steps.
+REFINE_STEPS = (0.04, 0.04, 0.04)  # log-stretch along x, along y, turn (rad)
+REFINE_ROUNDS = 6
+
+
+def _refine(canvas, polygon, angle, stretch, metres_per_px):
+    """Hill-climb (angle, stretch) on `canvas` from the given start, one coordinate step at a time."""
+    params = np.array([np.log(stretch[0]), np.log(stretch[1]), angle])
+
+    def score(p):
+        return canvas.iou(polygon, np.exp(p[:2]), float(p[2]), metres_per_px)
+
+    current = score(params)
+    for _ in range(REFINE_ROUNDS):
+        improved = False
+        for axis, step in enumerate(REFINE_STEPS):
+            for sign in (1.0, -1.0):
+                trial = params.copy()
+                trial[axis] += sign * step
+                value = score(trial)
+                if value > current:
+                    params, current, improved = trial, value, True
+                    break
+        if not improved:
+            break
+    return float(params[2]), np.exp(params[:2])
+
+
+def _turn(angle: float) -> np.ndarray:
+    """Columns: the garment's x and y axes in the image, for a garment turned by `angle`."""
+    return np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+
+
+class _Canvas:
+    """The mask on a canvas with room around it, for rasterising outlines laid on it."""
+
+    def __init__(self, rows: np.ndarray, cols: np.ndarray, centre: np.ndarray):
+        top, left = int(rows.min()), int(cols.min())
+        height, width = int(rows.max()) - top + 1, int(cols.max()) - left + 1
+        pad = int(0.5 * max(height, width)) + 2  # an outline may stick out past the mask's bounds
+        self.shape = (height + 2 * pad, width + 2 * pad)
+        self.observed = np.zeros(self.shape, dtype=np.uint8)
+        self.observed[rows - top + pad, cols - left + pad] = 1
+        self.count = int(np.count_nonzero(self.observed))
+        self.origin = centre - np.array([left - pad, top - pad])  # the mask's centroid on the canvas
+
+    def iou(self, polygon: np.ndarray, stretch: np.ndarray, angle: float, metres_per_px: float) -> float:
+        import cv2
+
+        outline = (polygon / metres_per_px * stretch) @ _turn(angle).T + self.origin
+        fitted = np.zeros(self.shape, dtype=np.uint8)
+        vertices = np.round(outline * (1 << RASTER_SHIFT)).astype(np.int32)
+        cv2.fillPoly(fitted, [vertices], 1, lineType=cv2.LINE_8, shift=RASTER_SHIFT)
+        overlap = cv2.countNonZero(cv2.bitwise_and(fitted, self.observed))
+        union = self.count + cv2.countNonZero(fitted) - overlap
+        return overlap / union if union else 0.0
