@@ -142,6 +142,16 @@ def test_until_done_decisions(coverage, stalled, corrections, action):
     assert decide(policy, state, CycleMeasure(coverage, 0.0), cycles_left=0).action == action
 
 
+def test_an_estimate_at_the_target_is_not_done_while_the_silhouette_says_not_flat():
+    """With detected keypoints the size may still be the category's typical one: a larger garment reads
+    as done before it is, so a look whose silhouette is no flat garment's does not stop the loop."""
+    policy = policy_for("flatten")
+    state = LoopState(cycles=1)
+    assert decide(policy, state, CycleMeasure(0.97, 0.1, looks_flat=False), 0).action == "replan"
+    assert decide(policy, state, CycleMeasure(0.97, 0.1, looks_flat=True), 0).action == "stop"
+    assert decide(policy, state, CycleMeasure(0.97, 0.1), 0).action == "stop"  # exact keypoints: not asked
+
+
 def test_the_cycle_budget_overrides_everything():
     policy = policy_for("flatten", max_cycles=3)
     assert decide(policy, LoopState(cycles=3), CycleMeasure(0.1, 0.1), 5).action == "stop"
@@ -180,9 +190,10 @@ def test_a_flat_towel_whose_detections_are_all_misnamed_is_sized_from_its_silhou
     as_truth = FlatEstimate("towel")
     as_truth.update(misnamed)
     assert as_truth.fits == 0  # exact keypoints cannot be misnamed: the layout says the towel is not flat
+    assert as_truth.looks_flat is None  # and exact keypoints are not judged by their silhouette
     detected = FlatEstimate("towel")
     detected.update(_scored(misnamed, {}))
-    assert detected.fits == 1  # the footprint is a flat towel's, whatever the names say
+    assert detected.fits == 1 and detected.looks_flat  # the footprint is a flat towel's, whatever the names
     assert detected.reference_area() == pytest.approx(0.16, rel=0.05)
     assert detected.coverage(truth) == pytest.approx(1.0, abs=0.05)
 

@@ -55,7 +55,10 @@ def decide(
         return Decision("stop", f"the grasp found no cloth after {policy.max_retries} retries")
     assert measure is not None
     if policy.mode == "until_done":
-        if measure.coverage >= policy.target_coverage:
+        # Done when the estimate reaches the target, unless the look's silhouette says the garment does
+        # not lie flat: with detected keypoints the estimate may still be the category's typical size,
+        # and a garment larger than that reads as done while it is not (docs/perception.md).
+        if measure.coverage >= policy.target_coverage and measure.looks_flat is not False:
             return Decision(
                 "stop", f"estimated coverage {measure.coverage:.2f} reached {policy.target_coverage:.2f}"
             )
@@ -64,6 +67,9 @@ def decide(
             if state.corrections < policy.max_corrections:
                 return Decision("correct", f"{stalled}: ask for a correction")
             return Decision("stop", stalled)
+        if measure.coverage >= policy.target_coverage:
+            why = f"estimated coverage {measure.coverage:.2f}, but the garment does not look flat"
+            return Decision("replan", f"{why}: plan the next cycle")
         return Decision("replan", f"estimated coverage {measure.coverage:.2f}: plan the next cycle")
     miss = measure.worst_miss(policy.target_tolerance)
     if miss is not None and policy.correct_misses and state.corrections < policy.max_corrections:

@@ -93,7 +93,7 @@ class ClosedLoop:
                 return f"cycle {self.state.cycles} ({kind}): {exc}"
             before, observation = observation, self._observe()
             reference = self.estimate.reference_area()
-            measure = measure_cycle(before, observation, reference, targets)
+            measure = measure_cycle(before, observation, reference, targets, self.estimate.looks_flat)
             note_progress(self.policy, self.state, observation.covered_area(), reference)
             decision = decide(self.policy, self.state, measure, len(queue))
             if decision.action == "stop" and self.policy.mode == "until_done" and queue:
@@ -277,6 +277,8 @@ class ClosedLoop:
                 "area_m2": round(observation.covered_area(), 5),
                 "reference_area_m2": round(self.estimate.reference_area(), 5),
             }
+            if self.estimate.silhouette_iou is not None:  # detected keypoints: the look's shape judged
+                record["observed"]["silhouette_iou"] = self.estimate.silhouette_iou
             if observation.snapped:  # detected keypoints grounded on the nearest cloth (observation.py)
                 record["observed"]["snapped_m"] = dict(observation.snapped)
         if error:

@@ -51,6 +51,10 @@ class FlatEstimate:
     garment: str
     scale: np.ndarray = field(default_factory=lambda: np.full(2, PRIOR_SCALE))  # per garment axis
     fits: int = 0  # observations whose fit was accepted
+    # The last look's silhouette: its fit's IoU, and whether it showed the garment flat (None: exact
+    # keypoints, whose layout fit sizes the garment but is not asked whether it lies flat).
+    silhouette_iou: float | None = None
+    looks_flat: bool | None = None
     _fitted: list = field(default_factory=list, repr=False)
 
     def __post_init__(self) -> None:
@@ -62,6 +66,8 @@ class FlatEstimate:
         self._outline = np.array([template[n] for n in outline_order(self.garment)])
 
     def update(self, observation: Observation) -> None:
+        """Read `observation`: its size if it shows the garment flat, and (detected keypoints) whether it
+        does, in `looks_flat`, until the next update."""
         kps = observation.keypoints.keypoints
         if any(kp.score is not None for kp in kps.values()):
             self._update_from_silhouette(observation)
@@ -80,6 +86,8 @@ class FlatEstimate:
 
         metres_per_px = float(observation.camera.camera_height) / float(observation.camera.fx)
         fit = fit_silhouette(observation.mask, metres_per_px, self.garment)
+        self.silhouette_iou = None if fit is None else fit.iou
+        self.looks_flat = False
         if fit is None or fit.iou < SILHOUETTE_IOU:
             return
         # The fitted outline's spread over the typical one's: the garment's size along each axis, in the
@@ -89,6 +97,7 @@ class FlatEstimate:
         scale = spread / np.mean([t.spread for t in bank], axis=0)
         low, high = size_range(self.garment)
         if np.all(scale >= low) and np.all(scale <= high):
+            self.looks_flat = True
             self._accept(scale)
 
     def _update_from_keypoints(self, observation: Observation) -> None:

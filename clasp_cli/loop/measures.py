@@ -3,6 +3,8 @@
 - `coverage`: the garment's observed footprint over its estimated flat area (flat_estimate.py);
   `progress` is the footprint's change over the cycle, over the same (current) estimated flat area, so
   that a better size estimate is not mistaken for progress.
+- `looks_flat`: with detected keypoints, whether the look's silhouette is a flat garment's
+  (flat_estimate.py): the loop does not take a coverage estimate for done on a look that is not.
 - `target_errors`: for each point a `moveto` carried to a keypoint target, the distance from the
   target (grounded before the cycle) to where the carried point now lies (`carried_point`). By
   position, not by name: a towel's corner names follow the image, so a folded corner is renamed.
@@ -24,6 +26,8 @@ class CycleMeasure:
     coverage: float
     progress: float
     target_errors: dict[str, float] = field(default_factory=dict)  # held label -> m
+    # whether the look's silhouette shows the garment flat (flat_estimate.py); None: not judged so
+    looks_flat: bool | None = None
 
     def worst_miss(self, tolerance: float) -> tuple[str, float] | None:
         """The held point farthest from its target, if any is beyond the tolerance."""
@@ -34,6 +38,8 @@ class CycleMeasure:
         out = asdict(self)
         out["coverage"], out["progress"] = round(self.coverage, 4), round(self.progress, 4)
         out["target_errors"] = {k: round(v, 4) for k, v in self.target_errors.items()}
+        if self.looks_flat is None:
+            del out["looks_flat"]
         return out
 
 
@@ -72,6 +78,7 @@ def measure_cycle(
     after: Observation,
     reference_area: float,
     targets: dict[str, tuple[np.ndarray, np.ndarray]],
+    looks_flat: bool | None = None,
 ) -> CycleMeasure:
     """`targets`: held label -> (target point, where its gripper opened)."""
     errors = {
@@ -82,4 +89,5 @@ def measure_cycle(
         coverage=area / reference_area,
         progress=(area - before.covered_area()) / reference_area,
         target_errors=errors,
+        looks_flat=looks_flat,
     )
