@@ -34,11 +34,15 @@ MIN_POINTS = 4
 # bounds of the fitted area (flat train meshes: 0.9-1.1 of it; a pile whose keypoints bunch into a
 # plausible small layout covers more than that layout could, a folded one less).
 FILL_RANGE = (0.8, 1.2)
-# Detected keypoints: a look is at the flat garment when the category's outline fits its silhouette to
-# this intersection over union. Replayed on 175 looks of 23 flattening episodes with the detector
-# (PyBullet, seeds 3 and 5; benchmarks/silhouette_screen.py): looks of a flat garment (true coverage
-# >= 0.9) read as not flat 28 -> 9 of 95, looks of a garment not flat read as flat 5 -> 4 of 80.
+# Detected keypoints: a look sizes the garment when the category's outline fits its silhouette to this
+# intersection over union (within the category's sizes). Replayed on the 183 looks of 43 flattening
+# episodes with the detector (PyBullet, seeds 3 and 5; benchmarks/silhouette_screen.py): looks of a flat
+# garment (true coverage >= 0.9) read as not flat 51 -> 9 of 97, the others read as flat 4 -> 7 of 86.
 SILHOUETTE_IOU = 0.9
+# ... and it may end the flattening (`looks_flat`) from this IoU on: of the same looks whose estimate
+# reached the target, 0.88 held back 6 of the 88 at a flat garment and 4 of the 7 at one not flat; 0.9
+# held back 13 and 4; at seed 1 (0.9) it turned 5 stops on the typical size at 0.85-0.90 into more cycles.
+LOOKS_FLAT_IOU = 0.88
 
 
 def _polygon_area(xy: np.ndarray) -> float:
@@ -88,7 +92,7 @@ class FlatEstimate:
         fit = fit_silhouette(observation.mask, metres_per_px, self.garment)
         self.silhouette_iou = None if fit is None else fit.iou
         self.looks_flat = False
-        if fit is None or fit.iou < SILHOUETTE_IOU:
+        if fit is None or fit.iou < min(SILHOUETTE_IOU, LOOKS_FLAT_IOU):
             return
         # The fitted outline's spread over the typical one's: the garment's size along each axis, in the
         # same terms as a layout fit's stretch.
@@ -96,8 +100,10 @@ class FlatEstimate:
         spread = np.array(fit.scale) * bank[fit.template].spread
         scale = spread / np.mean([t.spread for t in bank], axis=0)
         low, high = size_range(self.garment)
-        if np.all(scale >= low) and np.all(scale <= high):
-            self.looks_flat = True
+        if np.any(scale < low) or np.any(scale > high):
+            return
+        self.looks_flat = fit.iou >= LOOKS_FLAT_IOU
+        if fit.iou >= SILHOUETTE_IOU:
             self._accept(scale)
 
     def _update_from_keypoints(self, observation: Observation) -> None:
