@@ -2,7 +2,7 @@
 with the detector, saved, then the estimator replayed over them, look by look, as the loop would.
 
     python benchmarks/silhouette_screen.py collect LOOKS.npz --seed 3 --trials 5 [--tasks 'flatten-*']
-    python benchmarks/silhouette_screen.py replay LOOKS.npz [MORE.npz ...] [--iou 0.88 0.9 0.92]
+    python benchmarks/silhouette_screen.py replay LOOKS.npz [MORE.npz ...] [--iou 0.9] [--gate 0.88 0.9]
 
 `collect` runs the episodes (the detector's keypoints, the shipped loop) and keeps, for each look, the
 depth mask, the camera's scale, the detected keypoints with their scores and world points, and the
@@ -12,7 +12,8 @@ estimated coverage with the true one:
 
 - `layout`: the affine fit of the category's keypoint layout, as for exact keypoints;
 - `silhouette`: what the loop does with detected keypoints (clasp_cli/loop/flat_estimate.py), at each
-  `--iou` threshold.
+  `--iou` threshold (a look sizes the garment) and `--gate` threshold (a look may end the flattening:
+  of the looks that read flat, how many `looks_flat` held back, at a flat garment and at one not flat).
 
 A look "reads flat" when its estimated coverage reaches the flattening target (0.93, the family's loop
 policy) and "is flat" when its true coverage reaches the success threshold (0.9). The looks were made by
@@ -129,18 +130,22 @@ def _score(name: str, episodes: dict, update) -> dict:
     from clasp_cli.loop.flat_estimate import FlatEstimate
 
     errors, flat_missed, flat, false_flat, not_flat = [], 0, 0, 0, 0
+    held_at_flat, held_not_flat = 0, 0  # looks reading flat that `looks_flat` kept from ending the loop
     for seq in episodes.values():
         estimate = FlatEstimate(seq[0][0])
         for _, true, observation in seq:
             update(estimate, observation)
             estimated = estimate.coverage(observation)
             errors.append(estimated - true)
+            held = estimated >= READS_FLAT and estimate.looks_flat is False
             if true >= IS_FLAT:
                 flat += 1
                 flat_missed += estimated < READS_FLAT
+                held_at_flat += held
             else:
                 not_flat += 1
                 false_flat += estimated >= READS_FLAT
+                held_not_flat += held
     e = np.array(errors)
     return {
         "estimator": name,
@@ -149,6 +154,7 @@ def _score(name: str, episodes: dict, update) -> dict:
         "within_0.1": round(float(np.mean(np.abs(e) < 0.1)), 2),
         "flat_read_not_flat": f"{flat_missed}/{flat}",
         "not_flat_read_flat": f"{false_flat}/{not_flat}",
+        "of_those_held_back_by_looks_flat": {"flat": held_at_flat, "not_flat": held_not_flat},
     }
 
 
@@ -163,13 +169,15 @@ def replay(args: argparse.Namespace) -> None:
                 (look["garment"], look["true_coverage"], _observation(look, mask))
             )
     rows = [_score("layout", episodes, lambda e, o: e._update_from_keypoints(o))]
-    shipped = flat_estimate.SILHOUETTE_IOU
+    shipped = flat_estimate.SILHOUETTE_IOU, flat_estimate.LOOKS_FLAT_IOU
     try:
-        for iou in args.iou or [shipped]:
-            flat_estimate.SILHOUETTE_IOU = iou
-            rows.append(_score(f"silhouette (IoU {iou})", episodes, lambda e, o: e.update(o)))
+        for iou in args.iou or [shipped[0]]:
+            for gate in args.gate or [shipped[1]]:
+                flat_estimate.SILHOUETTE_IOU, flat_estimate.LOOKS_FLAT_IOU = iou, gate
+                name = f"silhouette (IoU {iou}, looks flat from {gate})"
+                rows.append(_score(name, episodes, lambda e, o: e.update(o)))
     finally:
-        flat_estimate.SILHOUETTE_IOU = shipped
+        flat_estimate.SILHOUETTE_IOU, flat_estimate.LOOKS_FLAT_IOU = shipped
     looks = sum(len(s) for s in episodes.values())
     print(json.dumps({"episodes": len(episodes), "looks": looks, "estimators": rows}, indent=2))
 
@@ -187,9 +195,8 @@ def main() -> None:
     c.add_argument("--backend", default="pybullet")
     r = sub.add_parser("replay", help="replay the flat-size estimators over saved looks")
     r.add_argument("looks", type=Path, nargs="+")
-    r.add_argument(
-        "--iou", type=float, nargs="*", help="silhouette IoU thresholds (default: the shipped one)"
-    )
+    r.add_argument("--iou", type=float, nargs="*", help="sizing IoU thresholds (default: the shipped one)")
+    r.add_argument("--gate", type=float, nargs="*", help="looks-flat IoU thresholds (default: shipped)")
     args = parser.parse_args()
     collect(args) if args.command == "collect" else replay(args)
 
