@@ -54,6 +54,11 @@ class Observation:
         """Metres of table the image width covers (the real scale a planner should use)."""
         return float(self.camera.width) * float(self.camera.camera_height) / float(self.camera.fx)
 
+    @property
+    def metres_per_px(self) -> float:
+        """Metres of table one pixel spans (across the image's columns)."""
+        return float(self.camera.camera_height) / float(self.camera.fx)
+
     def pixel_area_m2(self) -> float:
         """Table area one pixel covers at the table plane."""
         h = float(self.camera.camera_height)

@@ -88,8 +88,7 @@ class FlatEstimate:
     def _update_from_silhouette(self, observation: Observation) -> None:
         from clasp_cli.loop.silhouette import fit_silhouette, size_range, templates
 
-        metres_per_px = float(observation.camera.camera_height) / float(observation.camera.fx)
-        fit = fit_silhouette(observation.mask, metres_per_px, self.garment)
+        fit = fit_silhouette(observation.mask, observation.metres_per_px, self.garment)
         self.silhouette_iou = None if fit is None else fit.iou
         self.looks_flat = False
         if fit is None or fit.iou < min(SILHOUETTE_IOU, LOOKS_FLAT_IOU):

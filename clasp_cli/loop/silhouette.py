@@ -108,8 +108,8 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
     turns = major + np.arange(TURNS) * (2 * np.pi / TURNS)
     by_turn = sorted(turns, key=lambda a: -max(coarse_iou(a, i) for i in scouts))[:KEPT_TURNS]
     # Every template at those turns, then the best few refined and scored again at full size.
-    ranked = sorted(((a, i) for a in by_turn for i in range(len(bank))), key=lambda c: -coarse_iou(*c))
-    ranked = [(a, i, _stretch(a, i)) for a, i in ranked]
+    order = sorted(((a, i) for a in by_turn for i in range(len(bank))), key=lambda c: -coarse_iou(*c))
+    ranked = [(a, i, _stretch(a, i)) for a, i in order]
     fine = _Canvas(rows, cols, centre)
     best: SilhouetteFit | None = None
     for angle, index, stretch in ranked[:REFINED]:
