@@ -113,7 +113,7 @@ class FlatEstimate:
         fit = self._fit(observation, seen)
         if fit is None:
             return
-        scale, residual, size, _ = fit
+        scale, residual, size = fit
         if size <= 0 or residual > MAX_FIT_RESIDUAL * size:
             return
         fitted_area = _polygon_area(self._outline * np.clip(scale, *SCALE_RANGE)) * area_factor(self.garment)
@@ -122,8 +122,8 @@ class FlatEstimate:
             self._accept(scale)
 
     def _fit(self, observation: Observation, seen: list[str]):
-        """Affine fit of the nominal layout to the `seen` keypoints: per-axis scale, RMS residual, the
-        fitted size, and each keypoint's distance off the fit (None where the points are degenerate)."""
+        """Affine fit of the nominal layout to the `seen` keypoints: per-axis scale, RMS residual and the
+        fitted size (None where the points are degenerate)."""
         src = np.array([self._nominal[self._names.index(n)] for n in seen])
         dst = np.array([np.asarray(observation.points[n], float)[:2] for n in seen])
         design = np.hstack([src, np.ones((len(src), 1))])
@@ -134,7 +134,7 @@ class FlatEstimate:
         scale = np.linalg.norm(linear, axis=1)
         size = float(np.mean(scale * np.ptp(self._nominal, axis=0)))
         off = np.linalg.norm(design @ coeffs - dst, axis=1)
-        return scale, float(np.sqrt(np.mean(off**2))), size, off
+        return scale, float(np.sqrt(np.mean(off**2))), size
 
     def layout(self) -> dict[str, np.ndarray]:
         """Estimated flat keypoint positions (m, garment frame: x right, y down)."""

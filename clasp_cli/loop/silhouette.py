@@ -75,7 +75,7 @@ def size_range(category: str) -> tuple[np.ndarray, np.ndarray]:
     return relative.min(axis=0) / (1 + SIZE_MARGIN), relative.max(axis=0) * (1 + SIZE_MARGIN)
 
 
-SIZE_MARGIN = 0.2  # replayed: 0.1 read 14 of 95 looks at a flat garment as not flat, 0.2 nine
+SIZE_MARGIN = 0.2  # replayed: 0.1 read 14 of 97 looks at a flat garment as not flat, 0.2 nine
 
 
 def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> SilhouetteFit | None:
