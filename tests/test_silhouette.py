@@ -12,10 +12,11 @@ from clasp_cli.loop.silhouette import fit_silhouette
 METRES_PER_PX = 0.004  # about the simulated camera's
 
 
-def _mask(polygon_m: np.ndarray, angle: float, size: int = 200) -> np.ndarray:
-    """A top-down mask of a flat outline (metres, pattern frame: y up), turned by `angle`."""
-    xy = np.asarray(polygon_m, float) * [1.0, -1.0]
-    xy -= xy.mean(axis=0)
+def _mask(polygon_m: np.ndarray, angle: float, size: int = 200, offset=(0.0, 0.0)) -> np.ndarray:
+    """A top-down mask of a flat outline (metres, pattern frame: y up), turned by `angle` about its
+    vertices' mean, that mean `offset` (pattern frame) from the image's centre."""
+    xy = np.asarray(polygon_m, float)
+    xy = (xy - xy.mean(axis=0) + np.asarray(offset, float)) * [1.0, -1.0]
     turn = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
     pixels = xy @ turn.T / METRES_PER_PX + size / 2
     mask = np.zeros((size, size), np.uint8)
@@ -37,6 +38,45 @@ def test_an_unseen_flat_instance_under_any_turn_is_fitted_closely_and_at_its_siz
         fit = fit_silhouette(_mask(outline.polygon, angle), METRES_PER_PX, category)
         assert fit.iou >= 0.9, (variant, fit)
         assert fit.area_m2 == pytest.approx(_area(outline.polygon), rel=0.08)
+
+
+def _posed_mask(category: str, variant: int, turns: tuple[float, ...], angle: float) -> np.ndarray:
+    """The mask of a flat instance whose card limbs are turned about their bases' midpoints (pattern
+    frame, y up; each limb drawn over the body, as cloth lying on itself shows)."""
+    from clasp_cli.garments.ontology import card
+
+    outline = draw_outline(category, variant)
+    polygon = np.asarray(outline.polygon, float)
+    index = {n: int(np.argmin(np.linalg.norm(polygon - p, axis=1))) for n, p in outline.keypoints.items()}
+    keep, parts = np.ones(len(polygon), bool), []
+    for (start, end), turn in zip(card(category).limbs, turns, strict=True):
+        a, b = index[start], index[end]
+        run = [(a + k) % len(polygon) for k in range(1, (b - a) % len(polygon))]
+        keep[run] = False
+        pivot = (polygon[a] + polygon[b]) / 2
+        rotation = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+        parts.append((polygon[[a, *run, b]] - pivot) @ rotation.T + pivot)
+    centre = polygon.mean(axis=0)
+    masks = [_mask(part, angle, 300, part.mean(axis=0) - centre) for part in [polygon[keep], *parts]]
+    return np.logical_or.reduce(masks)
+
+
+@pytest.mark.parametrize("variant", variants("tshirt", "test")[:2])
+def test_a_flat_tshirt_with_its_sleeves_turned_down_fits_with_them_turned(variant, monkeypatch):
+    """Sleeves lying at another angle than the pattern draws them: the fit turns the card's limbs (by
+    about as much: the pattern's y is up, the image's down, so the signs flip), the garment reads as flat
+    at its flat size, and rigid outlines fit the same mask worse."""
+    import clasp_cli.loop.silhouette as silhouette
+
+    outline = draw_outline("tshirt", variant)
+    mask = _posed_mask("tshirt", variant, (-0.6, 0.6), angle=0.7)
+    fit = fit_silhouette(mask, METRES_PER_PX, "tshirt")
+    assert fit.iou >= 0.94, fit
+    assert fit.limb_turns == pytest.approx((0.6, -0.6), abs=0.2)
+    assert fit.area_m2 == pytest.approx(_area(outline.polygon), rel=0.08)
+    monkeypatch.setattr(silhouette, "LIMB_SWING", 0.0)
+    monkeypatch.setattr(silhouette, "LIMB_STEP", 0.0)
+    assert fit_silhouette(mask, METRES_PER_PX, "tshirt").iou < fit.iou - 0.01
 
 
 def test_a_pile_fits_no_outline_of_its_category():

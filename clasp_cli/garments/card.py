@@ -47,6 +47,11 @@ class GarmentCard:
     top: tuple[str, ...] = ()
     bottom: tuple[str, ...] = ()
     appendages: tuple[str, ...] = ()  # parts sticking out of the body: fractions are measured without them
+    # Parts that swing about the body on a flat garment (sleeves, legs): each the outline between two of
+    # its vertices, (from, to) counter-clockwise, turning about their midpoint. The closed loop's
+    # silhouette fit (clasp_cli/loop/silhouette.py) turns them, so that a flat garment whose sleeve lies
+    # along its body still reads as flat.
+    limbs: tuple[tuple[str, str], ...] = ()
     # Pairs of keypoints a flattening cycle holds apart, best first when `lay_edges_ranked`.
     lay_edges: tuple[tuple[str, str], ...] = ()
     lay_edges_ranked: bool = True
@@ -77,6 +82,7 @@ class GarmentCard:
         check("top", self.top)
         check("bottom", self.bottom)
         check("appendages", self.appendages)
+        check("limbs", [n for limb in self.limbs for n in limb])
         check("lay_edges", [n for edge in self.lay_edges for n in edge])
         check("grasp_parts", [n for group in self.grasp_parts.values() for n in group])
         check("descriptor_aliases", list(self.descriptor_aliases.values()))

@@ -37,11 +37,14 @@ FILL_RANGE = (0.8, 1.2)
 # Detected keypoints: a look sizes the garment when the category's outline fits its silhouette to this
 # intersection over union (within the category's sizes). Replayed on the 183 looks of 43 flattening
 # episodes with the detector (PyBullet, seeds 3 and 5; benchmarks/silhouette_screen.py): looks of a flat
-# garment (true coverage >= 0.9) read as not flat 51 -> 9 of 97, the others read as flat 4 -> 7 of 86.
-SILHOUETTE_IOU = 0.9
-# ... and it may end the flattening (`looks_flat`) from this IoU on: of the same looks whose estimate
-# reached the target, 0.88 held back 6 of the 88 at a flat garment and 4 of the 7 at one not flat; 0.9
-# held back 13 and 4; at seed 1 (0.9) it turned 5 stops on the typical size at 0.85-0.90 into more cycles.
+# garment (true coverage >= 0.9) read as not flat 51 -> 9 of 97 at 0.9 with rigid outlines, the others
+# read as flat 4 -> 7 of 86; with the card's limbs turned (a sleeve along the body) 0.88 read 6 of 97 and
+# 7 of 86 (0.9: 9 and 6; 0.85: 3 and 12).
+SILHOUETTE_IOU = 0.88
+# ... and it may end the flattening (`looks_flat`) from this IoU on. Rigid outlines: of the same looks
+# whose estimate reached the target, 0.88 held back 6 of the 88 at a flat garment and 4 of the 7 at one
+# not flat (0.9: 13 and 4); at seed 1 it turned 5 stops on the typical size at 0.85-0.90 into more cycles.
+# With limbs and sizing at 0.88: 2 of 91 and 4 of 7 (0.85: 1 and 0).
 LOOKS_FLAT_IOU = 0.88
 
 

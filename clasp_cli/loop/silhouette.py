@@ -29,6 +29,7 @@ class SilhouetteFit:
     area_m2: float  # the fitted outline's area (m^2)
     template: int  # which train outline fitted best (its index among the category's train variants)
     angle: float  # the garment's x axis in the image (rad, from the image's u axis toward v)
+    limb_turns: tuple[float, ...] = ()  # each card limb's turn about its pivot (rad), in the card's order
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,34 @@ class _Template:
     polygon: np.ndarray  # (M, 2) metres, centroid at the origin, x right, y down (the image's sense)
     spread: np.ndarray  # (2,) standard deviation of the outline's area along x and y (m)
     area: float  # m^2
+    body: np.ndarray  # the polygon without its limbs (each cut off along its base)
+    limbs: tuple[tuple[np.ndarray, np.ndarray], ...]  # (limb polygon from base to base, pivot)
+
+    def posed(self, turns: np.ndarray) -> list[np.ndarray]:
+        """The outline with each limb turned about its pivot by `turns` (rad), as polygons to fill."""
+        if not self.limbs or not np.any(turns):
+            return [self.polygon]
+        out = [self.body]
+        for (limb, pivot), turn in zip(self.limbs, turns, strict=True):
+            out.append((limb - pivot) @ _turn(float(turn)).T + pivot)
+        return out
+
+
+def _cut_limbs(polygon: np.ndarray, keypoints: dict, category: str):
+    """The card's limbs (GarmentCard.limbs) cut from `polygon`: the body, and each limb with its pivot."""
+    from clasp_cli.garments.ontology import card
+
+    def vertex(name: str) -> int:
+        return int(np.argmin(np.linalg.norm(polygon - np.asarray(keypoints[name]), axis=1)))
+
+    keep = np.ones(len(polygon), dtype=bool)
+    limbs = []
+    for start, end in card(category).limbs:
+        a, b = vertex(start), vertex(end)
+        run = [(a + k) % len(polygon) for k in range(1, (b - a) % len(polygon))]
+        keep[run] = False
+        limbs.append((polygon[[a, *run, b]], 0.5 * (polygon[a] + polygon[b])))
+    return polygon[keep], tuple(limbs)
 
 
 def _moments(polygon: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
@@ -58,10 +87,14 @@ def templates(category: str) -> tuple[_Template, ...]:
     from clasp_cli.garments.derived import _train_outlines
 
     out = []
+    flip = np.array([1.0, -1.0])  # the pattern's y is up
     for outline in _train_outlines(category):
-        polygon = np.asarray(outline.polygon, dtype=float) * np.array([1.0, -1.0])  # the pattern's y is up
+        polygon = np.asarray(outline.polygon, dtype=float) * flip
         area, centroid, variance = _moments(polygon)
-        out.append(_Template(polygon - centroid, np.sqrt(np.maximum(variance, 1e-12)), area))
+        polygon = polygon - centroid
+        keypoints = {n: np.asarray(p, float) * flip - centroid for n, p in outline.keypoints.items()}
+        body, limbs = _cut_limbs(polygon, keypoints, category)
+        out.append(_Template(polygon, np.sqrt(np.maximum(variance, 1e-12)), area, body, limbs))
     return tuple(out)
 
 
@@ -94,7 +127,7 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
     coarse = _Canvas(rows // COARSE, cols // COARSE, centre / COARSE)
 
     def coarse_iou(angle: float, index: int) -> float:
-        return coarse.iou(bank[index].polygon, _stretch(angle, index), angle, metres_per_px * COARSE)
+        return coarse.iou([bank[index].polygon], _stretch(angle, index), angle, metres_per_px * COARSE)
 
     def _stretch(angle: float, index: int) -> np.ndarray:
         turn = _turn(angle)  # the mask's spread along the garment's axes, from its covariance (m)
@@ -113,9 +146,9 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
     fine = _Canvas(rows, cols, centre)
     best: SilhouetteFit | None = None
     for angle, index, stretch in ranked[:REFINED]:
-        template = templates(category)[index]
-        angle, stretch = _refine(coarse, template.polygon, angle, stretch, metres_per_px * COARSE)
-        iou = fine.iou(template.polygon, stretch, angle, metres_per_px)
+        template = bank[index]
+        angle, stretch, turns = _refine(coarse, template, angle, stretch, metres_per_px * COARSE)
+        iou = fine.iou(template.posed(turns), stretch, angle, metres_per_px)
         if best is None or iou > best.iou:
             best = SilhouetteFit(
                 iou=round(iou, 4),
@@ -123,6 +156,7 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
                 area_m2=float(template.area * stretch[0] * stretch[1]),
                 template=index,
                 angle=float(angle),
+                limb_turns=tuple(float(t) for t in turns),
             )
     return best
 
@@ -133,32 +167,64 @@ SCOUTS = 8  # templates that choose the turns
 KEPT_TURNS = 3
 REFINED = 4  # candidates refined and scored again at full size
 # The spread-matched stretch is not the best-covering one where the instance's shape differs from the
-# template's (a longer sleeve moves the spread): each refined candidate climbs the IoU over these steps.
+# template's (a longer sleeve moves the spread), nor does a rigid outline cover a flat garment whose
+# sleeve or leg lies at another angle than its pattern's: each refined candidate climbs the IoU over the
+# stretch, the turn and each limb's turn, one coordinate at a time, halving the steps when none gains.
 REFINE_STEPS = (0.04, 0.04, 0.04)  # log-stretch along x, along y, turn (rad)
-REFINE_ROUNDS = 6
+LIMB_STEP = 0.1  # rad: a limb's first step in the climb
+LIMB_SWING = 1.5  # rad: the most a limb turns from its pattern's angle (a sleeve laid along the body)
+# A limb turned across the body changes no pixel until it comes out on the other side: the climb would
+# stop on that plateau, so each limb first tries these turns, the others held as drawn.
+LIMB_GRID = 13
+REFINE_HALVINGS = 2
+REFINE_ROUNDS = 8  # coordinate passes in a climb
 
 
-def _refine(canvas, polygon, angle, stretch, metres_per_px):
-    """Hill-climb (angle, stretch) on `canvas` from the given start, one coordinate step at a time."""
-    params = np.array([np.log(stretch[0]), np.log(stretch[1]), angle])
+def _refine(canvas, template, angle, stretch, metres_per_px):
+    """Hill-climb (angle, stretch, limb turns) on `canvas` from the given start: the rigid outline
+    first, then each limb over LIMB_GRID turns, then everything together."""
+    limbs = len(template.limbs)
+    params = np.array([np.log(stretch[0]), np.log(stretch[1]), angle, *np.zeros(limbs)])
 
     def score(p):
-        return canvas.iou(polygon, np.exp(p[:2]), float(p[2]), metres_per_px)
+        return canvas.iou(template.posed(p[3:]), np.exp(p[:2]), float(p[2]), metres_per_px)
 
-    current = score(params)
+    rigid = np.array([*REFINE_STEPS, *[0.0] * limbs])
+    params, current = _climb(score, params, score(params), rigid, halvings=0)
+    for axis in range(3, 3 + limbs):
+        for turn in np.linspace(-LIMB_SWING, LIMB_SWING, LIMB_GRID):
+            trial = params.copy()
+            trial[axis] = turn
+            value = score(trial)
+            if value > current:
+                params, current = trial, value
+    steps = np.array([*REFINE_STEPS, *[LIMB_STEP] * limbs])
+    params, current = _climb(score, params, current, steps, halvings=REFINE_HALVINGS if limbs else 0)
+    return float(params[2]), np.exp(params[:2]), params[3:]
+
+
+def _climb(score, params, current, steps, halvings):
+    """Coordinate ascent of `score` from `params` (scoring `current`): a step along each axis at a time,
+    `steps` halved up to `halvings` times when none gains; limb turns stay within LIMB_SWING."""
     for _ in range(REFINE_ROUNDS):
         improved = False
-        for axis, step in enumerate(REFINE_STEPS):
+        for axis, step in enumerate(steps):
+            if step == 0:
+                continue
             for sign in (1.0, -1.0):
                 trial = params.copy()
                 trial[axis] += sign * step
+                if axis >= 3 and abs(trial[axis]) > LIMB_SWING:
+                    continue
                 value = score(trial)
                 if value > current:
                     params, current, improved = trial, value, True
                     break
         if not improved:
-            break
-    return float(params[2]), np.exp(params[:2])
+            if halvings == 0:
+                break
+            steps, halvings = steps / 2, halvings - 1
+    return params, current
 
 
 def _turn(angle: float) -> np.ndarray:
@@ -179,13 +245,17 @@ class _Canvas:
         self.count = int(np.count_nonzero(self.observed))
         self.origin = centre - np.array([left - pad, top - pad])  # the mask's centroid on the canvas
 
-    def iou(self, polygon: np.ndarray, stretch: np.ndarray, angle: float, metres_per_px: float) -> float:
+    def iou(
+        self, polygons: list[np.ndarray], stretch: np.ndarray, angle: float, metres_per_px: float
+    ) -> float:
+        """IoU of the mask and the union of `polygons` (template metres) laid on it."""
         import cv2
 
-        outline = (polygon / metres_per_px * stretch) @ _turn(angle).T + self.origin
         fitted = np.zeros(self.shape, dtype=np.uint8)
-        vertices = np.round(outline * (1 << RASTER_SHIFT)).astype(np.int32)
-        cv2.fillPoly(fitted, [vertices], 1, lineType=cv2.LINE_8, shift=RASTER_SHIFT)
+        for polygon in polygons:  # one at a time: fillPoly's rule for overlapping polygons is parity
+            outline = (polygon / metres_per_px * stretch) @ _turn(angle).T + self.origin
+            vertices = np.round(outline * (1 << RASTER_SHIFT)).astype(np.int32)
+            cv2.fillPoly(fitted, [vertices], 1, lineType=cv2.LINE_8, shift=RASTER_SHIFT)
         overlap = cv2.countNonZero(cv2.bitwise_and(fitted, self.observed))
         union = self.count + cv2.countNonZero(fitted) - overlap
         return overlap / union if union else 0.0

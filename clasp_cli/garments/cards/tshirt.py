@@ -83,6 +83,7 @@ CARD = GarmentCard(
         "left armpit", "right armpit", "left hem", "right hem", "center",
     ),
     pattern=pattern,
+    limbs=(("right armpit", "right shoulder"), ("left shoulder", "left armpit")),
     mesh_seed=7102,
     aliases=(
         "t shirt", "tee", "tee shirt", "shirt", "t shirts", "tshirts", "tees", "polo", "polo shirt",
