@@ -15,7 +15,7 @@ from clasp_cli.dsl.primitive_spec import default_primitives
 from clasp_cli.dsl.task_library import default_tasks
 from clasp_cli.episode import EpisodeSpec, run_episode
 from clasp_cli.loop.cycles import split_cycles
-from clasp_cli.loop.decide import LoopState, decide
+from clasp_cli.loop.decide import LoopState, decide, note_progress
 from clasp_cli.loop.measures import CycleMeasure
 from clasp_cli.sim.drape import DrapeState
 
@@ -150,6 +150,43 @@ def test_an_estimate_at_the_target_is_not_done_while_the_silhouette_says_not_fla
     assert decide(policy, state, CycleMeasure(0.97, 0.1, looks_flat=False), 0).action == "replan"
     assert decide(policy, state, CycleMeasure(0.97, 0.1, looks_flat=True), 0).action == "stop"
     assert decide(policy, state, CycleMeasure(0.97, 0.1), 0).action == "stop"  # exact keypoints: not asked
+
+
+def test_a_cycle_without_progress_on_a_doubted_grasp_does_not_count_toward_patience():
+    """Two lay-outs in a row that gain nothing stop the loop, unless a grasp's names were doubted: then
+    the perception may be why, and the loop tries again within its cycle budget."""
+    policy = policy_for("flatten")  # patience 2, doubt_below 0.4
+    state = LoopState(cycles=1, best_area=0.1)
+    note_progress(policy, state, 0.09, 0.2, belief=0.2)
+    note_progress(policy, state, 0.09, 0.2, belief=0.1)
+    assert (state.stalled, state.doubted) == (0, 2)
+    assert decide(policy, state, CycleMeasure(0.45, 0.0), 0).action == "replan"
+    note_progress(policy, state, 0.09, 0.2, belief=0.6)  # believed, and still no gain
+    note_progress(policy, state, 0.09, 0.2, belief=None)  # exact keypoints always count
+    assert state.stalled == 2
+    assert decide(policy, state, CycleMeasure(0.45, 0.0), 0).action == "stop"
+    note_progress(policy, state, 0.15, 0.2, belief=0.1)  # progress resets the count, believed or not
+    assert state.stalled == 0
+
+
+def test_a_grasps_belief_is_the_lower_score_of_its_keypoints_on_the_look_it_was_planned_on():
+    import numpy as np
+
+    from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
+    from clasp_cli.dsl.models import KeypointArg, Step
+    from clasp_cli.loop.episode_loop import grasp_belief
+    from clasp_cli.observation import Observation
+
+    def look(scores):
+        kps = {n: Keypoint(u=10.0, v=10.0, visible=True, score=s) for n, s in scores.items()}
+        return Observation(
+            np.zeros((4, 4)), KeypointSet(garment="towel", image_size=(4, 4), keypoints=kps), {}, None
+        )
+
+    grasp = [Step(primitive="grasp", args=[KeypointArg(name="top left"), KeypointArg(name="top right")])]
+    assert grasp_belief(grasp, look({"top left": 0.7, "top right": 0.3, "bottom left": 0.1})) == 0.3
+    assert grasp_belief(grasp, look({"top left": None, "top right": None})) is None  # exact keypoints
+    assert grasp_belief([Step(primitive="grasp_extremes", args=[])], look({"top left": 0.2})) is None
 
 
 def test_the_cycle_budget_overrides_everything():

@@ -32,6 +32,15 @@ class LoopPolicy(BaseModel):
     patience: int = Field(
         2, ge=1, description="until_done: cycles in a row without progress before stopping."
     )
+    doubt_below: float = Field(
+        0.0,
+        ge=0,
+        le=1,
+        description="until_done: a cycle without progress whose grasp was doubted (the lower of its grasped "
+        "keypoints' calibrated scores under this) does not count toward patience: the names, not the "
+        "garment, may be why it did not gain. The cycle budget still bounds the episode. 0: every cycle "
+        "counts; exact keypoints (no scores) always count.",
+    )
     target_tolerance: float = Field(
         0.04, gt=0, description="follow: a moved point within this (m) of its target has reached it."
     )
@@ -61,7 +70,14 @@ FAMILY_DEFAULTS: dict[str, dict] = {
     # PyBullet, where every extra cycle risked the cloth (in 54 cycles run after one that had reached 0.93
     # true coverage, 28 lowered it). No corrections by default: 1 of 5 unfold() corrections gained
     # coverage (docs/bench.md); a task file may turn them on with `loop: {max_corrections: 2}`.
-    "flatten": {"mode": "until_done", "max_cycles": 8, "patience": 2, "max_corrections": 0},
+    # doubt_below 0.4: see note_progress (clasp_cli/loop/decide.py).
+    "flatten": {
+        "mode": "until_done",
+        "max_cycles": 8,
+        "patience": 2,
+        "max_corrections": 0,
+        "doubt_below": 0.4,
+    },  # fmt: skip
     "fold": {"mode": "follow"},
     "hang": {"mode": "follow"},
     "place": {"mode": "follow"},

@@ -30,6 +30,7 @@ class LoopState:
     corrections: int = 0
     retries: int = 0
     stalled: int = 0  # until_done: cycles in a row without progress
+    doubted: int = 0  # until_done: cycles without progress not counted, their grasp doubted
     best_area: float = 0.0  # m^2, the largest garment footprint observed
 
 
@@ -83,11 +84,19 @@ def decide(
     return Decision("go_on", "the cycle reached its targets" if measure.target_errors else "cycle done")
 
 
-def note_progress(policy: LoopPolicy, state: LoopState, area: float, reference_area: float) -> None:
+def note_progress(
+    policy: LoopPolicy, state: LoopState, area: float, reference_area: float, belief: float | None = None
+) -> None:
     """Update the no-progress count after a measured cycle: progress is a footprint larger than any
-    before by at least min_progress of the estimated flat area."""
+    before by at least min_progress of the estimated flat area. A cycle without it whose grasp was
+    doubted (`belief`, the lower calibrated score of its grasped keypoints, under policy.doubt_below) is
+    not counted: with the detector's names, two lay-outs in a row that do not gain say more about the
+    names than about the garment (of the flattening failures at 9c44472, PyBullet seeds 1 and 2, 20 of
+    24 stopped so with cycles left, most on grasps scored under 0.4; docs/bench.md)."""
     if area > state.best_area + policy.min_progress * reference_area:
         state.stalled = 0
+    elif belief is not None and belief < policy.doubt_below:
+        state.doubted += 1
     else:
         state.stalled += 1
     state.best_area = max(state.best_area, area)

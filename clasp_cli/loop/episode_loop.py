@@ -94,11 +94,13 @@ class ClosedLoop:
             before, observation = observation, self._observe()
             reference = self.estimate.reference_area()
             measure = measure_cycle(before, observation, reference, targets, self.estimate.looks_flat)
-            note_progress(self.policy, self.state, observation.covered_area(), reference)
+            belief = grasp_belief(steps, planned_on)
+            note_progress(self.policy, self.state, observation.covered_area(), reference, belief)
             decision = decide(self.policy, self.state, measure, len(queue))
             if decision.action == "stop" and self.policy.mode == "until_done" and queue:
                 queue = []  # the goal is met (or progress stalled): the rest of the plan is not needed
-            self._record(kind, steps, measure, decision, started, sim_before, observation=observation)
+            self._record(kind, steps, measure, decision, started, sim_before, observation=observation,
+                         belief=belief)  # fmt: skip
             if decision.action == "stop":
                 self.stop_reason = decision.why
                 break
@@ -259,7 +261,8 @@ class ClosedLoop:
 
     # ----- records --------------------------------------------------------------------------------
     def _record(self, kind, steps, measure: CycleMeasure | None, decision: Decision, started, sim_before,
-                observation: Observation | None = None, error: str | None = None) -> None:  # fmt: skip
+                observation: Observation | None = None, error: str | None = None,
+                belief: float | None = None) -> None:  # fmt: skip
         grasp = next((s for s in steps if s.primitive in ("grasp", "unfold")), None)
         record: dict[str, Any] = {
             "cycle": len(self.records) + 1,
@@ -271,6 +274,8 @@ class ClosedLoop:
             "sim_steps": self.executor.sim_steps - sim_before,
             "wall_s": round(time.perf_counter() - started, 3),
         }
+        if belief is not None:  # detected keypoints: how much the grasp was believed (note_progress)
+            record["grasp_belief"] = round(belief, 4)
         if observation is not None:
             record["observed"] = {
                 "visible": observation.visible(),
@@ -304,6 +309,18 @@ class ClosedLoop:
             "stopped": self.stop_reason,
             "policy": self.policy.model_dump(),
         }
+
+
+def grasp_belief(steps: list[Step], planned_on: Observation) -> float | None:
+    """The lower calibrated score of the keypoints a cycle grasped, on the look its plan was made on;
+    None where they have no scores (exact keypoints) or the cycle grasped no named keypoint."""
+    grasp = next((s for s in steps if s.primitive == "grasp"), None)
+    keypoints = planned_on.keypoints.keypoints
+    names = [a.label for a in grasp.args if a.label in keypoints] if grasp else []
+    scores = [keypoints[n].score for n in names]
+    if not names or any(score is None for score in scores):
+        return None
+    return min(float(score) for score in scores if score is not None)
 
 
 def keypoint_audit(scene, observation: Observation) -> dict[str, dict]:
