@@ -9,8 +9,9 @@ any yaw). What `clasp run` sees is different: the physics-simulated initial stat
 picked, dropped and settled by the physics, used by the flattening tasks). This script builds those
 scenes for each category's unseen test garments, detects keypoints on the rendered depth, and compares
 them with the oracle (`clasp run --keypoints oracle`) over the keypoints the oracle sees: AKD and AP
-in pixels at 224 x 224, as in Table I. Each scene is detected twice, with the detector's pose search
-(the default) and without it (rows marked "no search"), on the same rendered frames.
+in pixels at 224 x 224, as in Table I. Each scene is detected three times on the same rendered frame: as
+`detect` runs (the pose search and the silhouette's names), without the silhouette's names (rows marked
+"no silhouette"), and without either (rows marked "no search").
 """
 
 from __future__ import annotations
@@ -32,8 +33,10 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
     from clasp_cli.sim import ClothScene
 
     model, oracle = ModelObserver(checkpoint), OracleObserver()
-    plain = ModelObserver(checkpoint)
-    plain.detector.pose_search = False
+    plain, searched = ModelObserver(checkpoint), ModelObserver(checkpoint)
+    plain.detector.pose_search = plain.detector.silhouette_names = False
+    searched.detector.silhouette_names = False
+    modes = ("", " no silhouette", " no search")
     errors: dict[tuple[str, str], list[float]] = {}
     jobs = [(c, s, v) for s in states for c in CATEGORIES for v in garment_variants(c, "test")[:variants]]
     with Progress() as progress:
@@ -41,7 +44,10 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
         for category, state, variant in jobs:
             with ClothScene(None, make_garment(category, variant), state, seed=seed + variant) as scene:
                 truth = oracle.observe(scene).keypoints
-                found = {"": model.observe(scene).keypoints, " no search": plain.observe(scene).keypoints}
+                found = {
+                    mode: observer.observe(scene).keypoints
+                    for mode, observer in zip(modes, (model, searched, plain), strict=True)
+                }
             for mode, keypoints in found.items():
                 for name, kp in truth.keypoints.items():
                     if kp.visible and name in keypoints.keypoints:
@@ -51,7 +57,7 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
                         )
             progress.advance(bar)
     rows = {f"{c}/{s}": summarise(np.array(e)) for (c, s), e in sorted(errors.items())}
-    for state in [s + mode for s in states for mode in ("", " no search")]:
+    for state in [s + mode for s in states for mode in modes]:
         rows[f"overall/{state}"] = summarise(
             np.concatenate([np.array(e) for (c, s), e in errors.items() if s == state])
         )

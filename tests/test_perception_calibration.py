@@ -79,14 +79,14 @@ def test_the_detector_scores_with_the_calibration_beside_its_checkpoint(checkpoi
     from clasp_cli.perception.detector import Detector
 
     camera, depth = _tshirt_frame()
-    raw = Detector.load(checkpoint_copy)
+    raw = Detector.load(checkpoint_copy, silhouette_names=False)  # no flat look's measured scores
     assert raw.calibration is None
     plain = raw.detect(depth, "tshirt", camera)
     always_half = ScoreCalibration(
         radius_px=8, weights=dict.fromkeys(FEATURES, 0.0), fitted_on="test", keypoints=1
     )
     always_half.write(checkpoint_copy.with_name("mine.calibration.json"))
-    calibrated = Detector.load(checkpoint_copy)
+    calibrated = Detector.load(checkpoint_copy, silhouette_names=False)
     assert calibrated.calibration == always_half
     found = calibrated.detect(depth, "tshirt", camera)
     assert {kp.score for kp in found.keypoints.values()} == {0.5}

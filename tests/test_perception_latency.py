@@ -99,7 +99,8 @@ def test_detect_gives_the_reference_keypoints(garment: str, turn_deg: float) -> 
     try:
         torch.set_num_threads(1)  # as benchmarks/detector_latency.py runs
         for search in (False, True):
-            detector = Detector.load(None, pose_search=search)
+            # the network and its pose search against the reference (the silhouette's names: their own tests)
+            detector = Detector.load(None, pose_search=search, silhouette_names=False)
             found = detector.detect(depth, garment)
             searched = search and garment not in IMAGE_NAMED
             want = reference_detect(detector.model, depth, garment, searched, detector.calibration)

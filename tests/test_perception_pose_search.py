@@ -56,5 +56,8 @@ def test_a_turned_tshirt_is_named_right_with_the_search_and_wrong_without(turn_d
         return float(np.mean([np.hypot(found.keypoints[n].u - k.u, found.keypoints[n].v - k.v)
                               for n, k in truth.keypoints.items() if k.visible]))  # fmt: skip
 
+    assert akd(Detector.load(None, silhouette_names=False)) < 10
+    assert akd(Detector.load(None, pose_search=False, silhouette_names=False)) > 30
+    # the silhouette names a flat garment right whether the search ran or not
     assert akd(Detector.load(None)) < 10
-    assert akd(Detector.load(None, pose_search=False)) > 30
+    assert akd(Detector.load(None, pose_search=False)) < 10

@@ -1,4 +1,4 @@
-"""The garment's flat shape fitted to its depth silhouette (clasp_cli/loop/silhouette.py)."""
+"""The garment's flat shape fitted to its depth silhouette (clasp_cli/perception/silhouette.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from clasp_cli.garments.mesh import draw_outline, variants
-from clasp_cli.loop.silhouette import fit_silhouette
+from clasp_cli.perception.silhouette import fit_silhouette
 
 METRES_PER_PX = 0.004  # about the simulated camera's
 
@@ -66,7 +66,7 @@ def test_a_flat_tshirt_with_its_sleeves_turned_down_fits_with_them_turned(varian
     """Sleeves lying at another angle than the pattern draws them: the fit turns the card's limbs (by
     about as much: the pattern's y is up, the image's down, so the signs flip), the garment reads as flat
     at its flat size, and rigid outlines fit the same mask worse."""
-    import clasp_cli.loop.silhouette as silhouette
+    import clasp_cli.perception.silhouette as silhouette
 
     outline = draw_outline("tshirt", variant)
     mask = _posed_mask("tshirt", variant, (-0.6, 0.6), angle=0.7)
@@ -104,3 +104,70 @@ def test_too_few_pixels_is_no_fit():
     mask = np.zeros((100, 100), bool)
     mask[50:53, 50:53] = True
     assert fit_silhouette(mask, METRES_PER_PX, "towel") is None
+
+
+# --- names from the silhouette (clasp_cli/perception/silhouette_names.py) ---------------------------------
+
+
+def _flat_look(category: str, angle: float):
+    """A flat unseen instance's mask (300 x 300) and its true keypoints in the mask's pixels."""
+    outline = draw_outline(category, variants(category, "test")[1])
+    polygon = np.asarray(outline.polygon, float)
+    mean = polygon.mean(axis=0)
+    turn = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+
+    def to_pixels(p):
+        return ((np.asarray(p, float) - mean) * [1.0, -1.0]) @ turn.T / METRES_PER_PX + 150
+
+    truth = {n: to_pixels(p) for n, p in outline.keypoints.items()}
+    return _mask(polygon, angle, 300), truth
+
+
+def test_misnamed_and_misplaced_keypoints_of_a_flat_garment_are_taken_from_its_outline():
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.silhouette_names import name_by_silhouette
+
+    mask, truth = _flat_look("tshirt", 2.2)
+    names = DESCRIPTORS["tshirt"]
+    seen = {n: truth[n] + [1.0, -1.0] for n in names}  # the network's places: a pixel off, named right
+    seen["left sleeve"], seen["right sleeve"] = truth["right sleeve"], truth["left sleeve"]  # swapped
+    seen["collar"] = truth["collar"] + [40.0, 0.0]  # off the garment
+    uv = np.array([seen[n] for n in names])
+    named = name_by_silhouette(uv, names, mask, METRES_PER_PX, "tshirt")
+    assert named is not None and not named.mirrored
+    assert {"left sleeve", "right sleeve", "collar"} <= set(named.moved)
+    errors = {n: float(np.linalg.norm(named.uv[i] - truth[n])) for i, n in enumerate(names)}
+    for name in ("left sleeve", "right sleeve", "collar"):
+        assert errors[name] < 8.0, name  # Table I's AP@8 radius
+    for i, name in enumerate(names):
+        if name not in named.moved:
+            assert np.array_equal(named.uv[i], uv[i]), name  # the network's place is kept
+    # Where the instance's shape differs from every train outline a right keypoint may be moved off (this
+    # T-shirt's armpits, by up to 12 px), but the look as a whole is far better named than it was.
+    before = np.mean([np.linalg.norm(uv[i] - truth[n]) for i, n in enumerate(names)])
+    assert np.mean(list(errors.values())) < before / 3
+
+
+def test_a_garment_lying_face_down_keeps_the_networks_left_and_right():
+    """The outline is the same face up and face down: where the network names left and right the other
+    way round throughout, its naming is kept rather than overruled."""
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.silhouette_names import mirror_name, name_by_silhouette
+
+    mask, truth = _flat_look("trousers", -0.9)
+    names = DESCRIPTORS["trousers"]
+    uv = np.array([truth[mirror_name(n)] for n in names])
+    named = name_by_silhouette(uv, names, mask, METRES_PER_PX, "trousers")
+    assert named is not None and named.mirrored and named.moved == ()
+
+
+def test_a_pile_keeps_the_networks_keypoints():
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.silhouette_names import name_by_silhouette
+
+    mask = np.zeros((200, 200), np.uint8)
+    for centre, radius in (((90, 100), 25), ((120, 95), 20), ((105, 125), 22)):
+        cv2.circle(mask, centre, radius, 1, -1)
+    names = DESCRIPTORS["tshirt"]
+    uv = np.full((len(names), 2), 100.0)
+    assert name_by_silhouette(uv, names, mask.astype(bool), METRES_PER_PX, "tshirt") is None

@@ -115,6 +115,12 @@ def register(app: typer.Typer) -> None:
             help="Try the garment's four axis-aligned turns and keep the one fitting its canonical layout "
             "(names right in any pose; about 4x the network time).",
         ),
+        silhouette_names: bool = typer.Option(
+            True,
+            "--silhouette-names/--no-silhouette-names",
+            help="On a garment lying flat, take keypoints the network misnamed or misplaced from the "
+            "category's outline fitted to the depth mask (about 35 ms).",
+        ),
     ) -> None:
         """Detect semantic keypoints in a depth image (simulated or from a real RGB-D camera).
 
@@ -146,7 +152,9 @@ def register(app: typer.Typer) -> None:
         except ValueError as exc:
             raise fail(str(exc)) from exc
         try:
-            detector = Detector.load(checkpoint, threads=threads, pose_search=pose_search)
+            detector = Detector.load(
+                checkpoint, threads=threads, pose_search=pose_search, silhouette_names=silhouette_names
+            )
         except CheckpointError as exc:
             raise fail(str(exc)) from exc
         camera = type("Intrinsics", (), {"fx": fx})() if fx is not None else None

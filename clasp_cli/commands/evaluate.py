@@ -37,7 +37,12 @@ def keypoints(
     pose_search: bool = typer.Option(
         True,
         "--pose-search/--no-pose-search",
-        help="Score the detector as `detect` runs it (with its pose search), or the network alone.",
+        help="Score the detector as `detect` runs it (with its pose search), or without it.",
+    ),
+    silhouette_names: bool = typer.Option(
+        True,
+        "--silhouette-names/--no-silhouette-names",
+        help="On a flat garment, take misnamed keypoints from its fitted outline, as `detect` does.",
     ),
 ) -> None:
     """Keypoint accuracy over visible keypoints, per category and overall, at 224 x 224.
@@ -67,7 +72,7 @@ def keypoints(
 
     cv2.setNumThreads(threads)  # the RANSAC/inpainting pre-processing, likewise
     try:
-        detector = Detector.load(checkpoint, pose_search=pose_search)
+        detector = Detector.load(checkpoint, pose_search=pose_search, silhouette_names=silhouette_names)
     except CheckpointError as exc:
         raise fail(str(exc)) from exc
     if coco is not None:
@@ -88,7 +93,10 @@ def keypoints(
             raise fail(str(exc)) from exc
         frames = int(detector.meta.get("train_config", {}).get("frames", 1))
         rows = evaluate_store(
-            detector.model, store, frames=frames, detector=detector if pose_search else None
+            detector.model,
+            store,
+            frames=frames,
+            detector=detector if pose_search or silhouette_names else None,
         ).summary()
         source, count, frames_per = f"{data} [{split}]", len(store), store.frames
     table = Table(title=f"keypoints on {source}: {count} sequences x {frames_per} frames")

@@ -49,7 +49,7 @@ class GarmentCard:
     appendages: tuple[str, ...] = ()  # parts sticking out of the body: fractions are measured without them
     # Parts that swing about the body on a flat garment (sleeves, legs): each the outline between two of
     # its vertices, (from, to) counter-clockwise, turning about their midpoint. The closed loop's
-    # silhouette fit (clasp_cli/loop/silhouette.py) turns them, so that a flat garment whose sleeve lies
+    # silhouette fit (clasp_cli/perception/silhouette.py) turns them, so that a flat garment whose sleeve lies
     # along its body still reads as flat.
     limbs: tuple[tuple[str, str], ...] = ()
     # Pairs of keypoints a flattening cycle holds apart, best first when `lay_edges_ranked`.

@@ -8,9 +8,9 @@ the size only when the garment lies flat in it, and how that is judged depends o
   layout to them; its stretch along the garment's two axes is the size, and only fits with a small
   residual whose outline the observed footprint fills count;
 - detected keypoints (with scores): a detector misnames keypoints, and a layout fit to misnamed ones
-  was rejected on most looks at a flat garment, so the silhouette decides instead (silhouette.py): the
-  category's train outlines fitted to the depth mask, a fit as good as SILHOUETTE_IOU within the
-  category's range of sizes.
+  was rejected on most looks at a flat garment, so the silhouette decides instead
+  (clasp_cli/perception/silhouette.py): the category's train outlines fitted to the depth mask, a fit
+  as good as SILHOUETTE_IOU within the category's range of sizes.
 
 The estimate is the mean of the accepted looks' sizes; before any it is the category's typical size. The
 reference area for the coverage estimate is that layout's outline area times the category's ratio of
@@ -89,7 +89,7 @@ class FlatEstimate:
         self.fits += 1
 
     def _update_from_silhouette(self, observation: Observation) -> None:
-        from clasp_cli.loop.silhouette import fit_silhouette, size_range, templates
+        from clasp_cli.perception.silhouette import fit_silhouette, size_range, templates
 
         fit = fit_silhouette(observation.mask, observation.metres_per_px, self.garment)
         self.silhouette_iou = None if fit is None else fit.iou

@@ -20,9 +20,11 @@ from clasp_cli.garments.ontology import CATEGORIES, DESCRIPTORS, canonical_garme
 
 if TYPE_CHECKING:
     from clasp_cli.perception.calibration import ScoreCalibration
+    from clasp_cli.perception.silhouette_names import SilhouetteNaming
 
 DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "keypoints-default.pt"
 VISIBLE_THRESHOLD = 0.5
+NOMINAL_METRES_PER_PX = 0.004  # the simulated camera's at 224 x 224, for checkpoints that record none
 
 
 def default_checkpoint() -> Path:
@@ -49,7 +51,13 @@ class ClipDetection:
 
 class Detector:
     def __init__(
-        self, model, meta: dict[str, Any], path: Path, threads: int | None = None, pose_search: bool = True
+        self,
+        model,
+        meta: dict[str, Any],
+        path: Path,
+        threads: int | None = None,
+        pose_search: bool = True,
+        silhouette_names: bool = True,
     ):
         self.model = model
         self.meta = meta
@@ -58,6 +66,10 @@ class Detector:
         # try the garment's four axis-aligned turns and keep the one that fits its canonical layout
         # (pose_search.py): names right under any in-plane pose, at one batch of four network passes
         self.pose_search = pose_search
+        # on a look whose mask a flat outline of the category fits, keypoints the network misnamed or
+        # misplaced are taken from the fitted outline (silhouette_names.py); `last_silhouette` says how
+        self.silhouette_names = silhouette_names
+        self.last_silhouette: SilhouetteNaming | None = None
         # The categories its heatmap channels were trained for: a checkpoint older than a garment card
         # lacks that card's channels (clasp_cli/perception/checkpoint.py).
         self.categories: tuple[str, ...] = tuple(meta.get("categories") or CATEGORIES)
@@ -67,7 +79,11 @@ class Detector:
 
     @classmethod
     def load(
-        cls, checkpoint: str | Path | None = None, threads: int | None = None, pose_search: bool = True
+        cls,
+        checkpoint: str | Path | None = None,
+        threads: int | None = None,
+        pose_search: bool = True,
+        silhouette_names: bool = True,
     ) -> Detector:
         """Load a keypoint checkpoint (None = the shipped default). Raises CheckpointError."""
         from clasp_cli.perception.checkpoint import CheckpointError, load_checkpoint, load_into
@@ -81,7 +97,7 @@ class Detector:
         load_into(model, payload["state_dict"], path)
         model.eval()
         meta = {**payload["meta"], "categories": list(payload["categories"])}
-        detector = cls(model, meta, path, threads, pose_search)
+        detector = cls(model, meta, path, threads, pose_search, silhouette_names)
         from clasp_cli.perception.calibration import load_calibration
 
         detector.calibration = load_calibration(path)
@@ -148,18 +164,26 @@ class Detector:
         searched = self.pose_search and category not in IMAGE_NAMED  # the category is known by now
         if searched:
             uv, peak, prob = self._search_pose(clip[0].numpy(), sl)
+        named = self._name_by_silhouette(clip[0, -1].numpy(), uv[0, sl], category)
         last = prepared[-1]
-        source_uv = last.transform.to_source(uv[0, sl])
+        source_uv = last.transform.to_source(named.uv if named else uv[0, sl])
         height, width = frames.shape[-2:]
         score = np.clip(peak[0, sl], 0.0, 1.0)
         if self.calibration is not None:  # P(within radius_px of the truth), not the raw peak
             residual = self.last_pose_residual if searched else float("nan")
             score = np.clip(self.calibration.probability(peak[0, sl], prob[0, sl], residual), 0.0, 1.0)
+        visible = prob[0, sl] >= VISIBLE_THRESHOLD
+        if named is not None:  # a flat garment: its outline keypoints all show; scores as measured
+            from clasp_cli.perception.silhouette_names import AGREED_SCORE, MOVED_SCORE
+
+            moved = np.array([n in named.moved for n in DESCRIPTORS[category]])
+            score = np.where(moved, MOVED_SCORE, np.maximum(score, AGREED_SCORE))
+            visible = visible | moved
         keypoints = {
             name: Keypoint(
                 u=float(source_uv[i, 0]),
                 v=float(source_uv[i, 1]),
-                visible=bool(prob[0, sl][i] >= VISIBLE_THRESHOLD),
+                visible=bool(visible[i]),
                 score=float(score[i]),
             )
             for i, name in enumerate(DESCRIPTORS[category])
@@ -181,11 +205,35 @@ class Detector:
         from clasp_cli.perception.inference import predict
         from clasp_cli.perception.pose_search import IMAGE_NAMED
 
+        sl = channel_layout()[category]
         if self.pose_search and category not in IMAGE_NAMED:
-            uv, peak, prob = self._search_pose(clip, channel_layout()[category])
-            return ClipDetection(uv[0], peak[0], prob[0], self.last_pose_residual)
-        uv, peak, prob = predict(self.model, torch.from_numpy(clip)[None])
-        return ClipDetection(uv[0], peak[0], prob[0], float("nan"))
+            uv, peak, prob = self._search_pose(clip, sl)
+            residual = self.last_pose_residual
+        else:
+            uv, peak, prob = predict(self.model, torch.from_numpy(clip)[None])
+            residual = float("nan")
+        named = self._name_by_silhouette(clip[-1], uv[0, sl], category)
+        if named is not None:
+            uv = uv.copy()
+            uv[0, sl] = named.uv
+        return ClipDetection(uv[0], peak[0], prob[0], residual)
+
+    def _name_by_silhouette(
+        self, frame: np.ndarray, uv: np.ndarray, category: str
+    ) -> SilhouetteNaming | None:
+        """`uv` (the category's keypoints on the network-input `frame`) checked against the outline
+        fitted to the frame's mask, where it fits a flat garment (silhouette_names.py); None otherwise,
+        and always for image-named categories (a towel's names follow the image, not its outline)."""
+        from clasp_cli.perception.pose_search import IMAGE_NAMED
+        from clasp_cli.perception.silhouette_names import name_by_silhouette
+
+        self.last_silhouette = None
+        if not self.silhouette_names or category in IMAGE_NAMED:
+            return None
+        # The input's metres per pixel sizes the outlines; without one any scale names alike.
+        mpp = float(self.meta.get("metres_per_pixel") or NOMINAL_METRES_PER_PX)
+        self.last_silhouette = name_by_silhouette(uv, DESCRIPTORS[category], frame > 0, mpp, category)
+        return self.last_silhouette
 
     def _search_pose(self, clip: np.ndarray, channels: slice):
         """The network on the clip's four axis-aligned turns (one batch); the turn whose keypoints of

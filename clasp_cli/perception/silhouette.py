@@ -30,6 +30,7 @@ class SilhouetteFit:
     template: int  # which train outline fitted best (its index among the category's train variants)
     angle: float  # the garment's x axis in the image (rad, from the image's u axis toward v)
     limb_turns: tuple[float, ...] = ()  # each card limb's turn about its pivot (rad), in the card's order
+    centre: tuple[float, float] = (0.0, 0.0)  # the mask's centroid (u, v), where the outline's lies
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,8 @@ class _Template:
     area: float  # m^2
     body: np.ndarray  # the polygon without its limbs (each cut off along its base)
     limbs: tuple[tuple[np.ndarray, np.ndarray], ...]  # (limb polygon from base to base, pivot)
+    keypoints: dict[str, np.ndarray]  # descriptor -> (x, y), the polygon's frame
+    on_limb: dict[str, int]  # descriptor -> the limb it lies on (its vertex moves with it)
 
     def posed(self, turns: np.ndarray) -> list[np.ndarray]:
         """The outline with each limb turned about its pivot by `turns` (rad), as polygons to fill."""
@@ -94,7 +97,14 @@ def templates(category: str) -> tuple[_Template, ...]:
         polygon = polygon - centroid
         keypoints = {n: np.asarray(p, float) * flip - centroid for n, p in outline.keypoints.items()}
         body, limbs = _cut_limbs(polygon, keypoints, category)
-        out.append(_Template(polygon, np.sqrt(np.maximum(variance, 1e-12)), area, body, limbs))
+        on_limb = {
+            n: i
+            for n, p in keypoints.items()
+            for i, (limb, _) in enumerate(limbs)
+            if np.min(np.linalg.norm(limb[1:-1] - p, axis=1), initial=np.inf) < 1e-9
+        }
+        spread = np.sqrt(np.maximum(variance, 1e-12))
+        out.append(_Template(polygon, spread, area, body, limbs, keypoints, on_limb))
     return tuple(out)
 
 
@@ -157,8 +167,24 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
                 template=index,
                 angle=float(angle),
                 limb_turns=tuple(float(t) for t in turns),
+                centre=(float(centre[0]), float(centre[1])),
             )
     return best
+
+
+def fitted_keypoints(fit: SilhouetteFit, category: str, metres_per_px: float) -> dict[str, np.ndarray]:
+    """Where the fitted outline puts each of the category's keypoints in the image (u, v pixels): the
+    best template's keypoints, turned with their limbs, stretched, turned and laid as the fit was."""
+    template = templates(category)[fit.template]
+    out = {}
+    for name, point in template.keypoints.items():
+        if name in template.on_limb:
+            limb = template.on_limb[name]
+            pivot = template.limbs[limb][1]
+            point = (point - pivot) @ _turn(fit.limb_turns[limb]).T + pivot
+        scaled = point / metres_per_px * np.asarray(fit.scale)
+        out[name] = scaled @ _turn(fit.angle).T + np.asarray(fit.centre)
+    return out
 
 
 COARSE = 2  # the first pass's pixel size, in mask pixels

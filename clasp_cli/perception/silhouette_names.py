@@ -1,0 +1,78 @@
+"""Keypoints of a flat garment checked against its silhouette: the outline fitted to the mask names them.
+
+The network places keypoints well but, away from the poses it was trained on, names some wrongly or puts
+one off the garment. A garment lying flat shows its pattern's outline, and the category's outline fitted
+to the mask (silhouette.py; every outline keypoint is a vertex of it, the centre lies inside) says where
+each named keypoint lies, whatever the garment's turn. So, on a look whose mask a train outline fits at
+FLAT_IOU or better, each keypoint the network puts within AGREE_PX of the outline's same-named point is
+kept (the network's place is the finer one), and any other is moved to the outline's point. A look no
+outline fits (a pile, a fold) keeps the network's keypoints untouched.
+
+The outline is mirror-symmetric, so a garment lying face down fits it as well as face up, with left and
+right swapped: the swapped naming is used where most of the network's keypoints agree with it, and more
+than with the outline's own (a network that names nothing right, e.g. without the pose search on a
+turned garment, does not get to swap the sides of a garment lying face up).
+
+Measured on simulated task scenes, docs/perception.md ("Names from the silhouette").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FLAT_IOU = 0.9  # the fitted outline covers the mask this well: the garment lies flat
+AGREE_PX = 6.0  # network and outline within this (pixels at 224 x 224): the network's place is kept
+# P(within 8 px of the truth) of a keypoint on a look the outline fits, measured on flat and rotated task
+# scenes of 25 unseen garments (5 categories x 5 instances, seed 300: 440 keypoints): the network's and
+# the outline's point agreeing 98.8% (346), the network's moved to the outline's 91.5% (94; the network's
+# own place was right for 24% of those).
+AGREED_SCORE = 0.988
+MOVED_SCORE = 0.915
+
+
+@dataclass(frozen=True)
+class SilhouetteNaming:
+    uv: np.ndarray  # (K, 2) the keypoints, in the channels' order
+    moved: tuple[str, ...]  # the keypoints taken from the outline
+    iou: float  # the outline's fit
+    mirrored: bool  # left and right swapped against the outline's own naming (face down)
+
+
+def mirror_name(name: str) -> str:
+    """'left sleeve' <-> 'right sleeve'; names without a side stay."""
+    for a, b in (("left ", "right "), ("right ", "left ")):
+        if name.startswith(a):
+            return b + name[len(a) :]
+    return name
+
+
+def name_by_silhouette(
+    uv: np.ndarray, names: tuple[str, ...], mask: np.ndarray, metres_per_px: float, category: str
+) -> SilhouetteNaming | None:
+    """The network's keypoints `uv` (K, 2; named `names`) checked against the outline fitted to `mask`
+    (see the module's docstring); None where no outline fits the mask as a flat garment."""
+    from clasp_cli.perception.silhouette import fit_silhouette, fitted_keypoints
+
+    fit = fit_silhouette(mask, metres_per_px, category)
+    if fit is None or fit.iou < FLAT_IOU:
+        return None
+    outline = fitted_keypoints(fit, category, metres_per_px)
+    if not set(names) <= set(outline):
+        return None
+    uv = np.asarray(uv, float)
+
+    def agreeing(naming: dict[str, np.ndarray]) -> int:
+        return sum(np.linalg.norm(uv[i] - naming[n]) <= AGREE_PX for i, n in enumerate(names))
+
+    mirrored_outline = {mirror_name(n): p for n, p in outline.items()}
+    swapped = agreeing(mirrored_outline)
+    mirrored = swapped > agreeing(outline) and 2 * swapped >= len(names)
+    target = mirrored_outline if mirrored else outline
+    out, moved = uv.copy(), []
+    for i, name in enumerate(names):
+        if np.linalg.norm(uv[i] - target[name]) > AGREE_PX:
+            out[i] = target[name]
+            moved.append(name)
+    return SilhouetteNaming(out, tuple(moved), fit.iou, mirrored)
