@@ -61,3 +61,23 @@ def test_a_turned_tshirt_is_named_right_with_the_search_and_wrong_without(turn_d
     # the silhouette names a flat garment right whether the search ran or not
     assert akd(Detector.load(None)) < 10
     assert akd(Detector.load(None, pose_search=False)) < 10
+
+
+def test_the_silhouettes_names_need_the_cameras_scale():
+    """The outline's size is part of telling a flat garment from a folded one, so without the camera's
+    intrinsics (no metric scale) the network's keypoints stand as found."""
+    from clasp_cli.garments.mesh import make_garment
+    from clasp_cli.perception.detector import Detector
+    from clasp_cli.sim.camera import Camera
+    from clasp_cli.sim.render import render_depth
+
+    mesh = make_garment("tshirt", 4)
+    vertices = mesh.vertices.copy()
+    vertices[:, 2] = 0.003
+    camera = Camera.top_down()
+    depth = render_depth(camera, vertices, mesh.faces).astype(np.float32)
+    detector = Detector.load(None)
+    detector.detect(depth, "tshirt", camera)
+    assert detector.last_silhouette is not None and detector.last_silhouette.iou >= 0.9
+    detector.detect(depth, "tshirt")
+    assert detector.last_silhouette is None

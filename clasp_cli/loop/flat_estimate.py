@@ -89,24 +89,19 @@ class FlatEstimate:
         self.fits += 1
 
     def _update_from_silhouette(self, observation: Observation) -> None:
-        from clasp_cli.perception.silhouette import fit_silhouette, size_range, templates
+        from clasp_cli.perception.silhouette import fit_silhouette, plausible_size, relative_size
 
         fit = fit_silhouette(observation.mask, observation.metres_per_px, self.garment)
         self.silhouette_iou = None if fit is None else fit.iou
         self.looks_flat = False
         if fit is None or fit.iou < min(SILHOUETTE_IOU, LOOKS_FLAT_IOU):
             return
-        # The fitted outline's spread over the typical one's: the garment's size along each axis, in the
-        # same terms as a layout fit's stretch.
-        bank = templates(self.garment)
-        spread = np.array(fit.scale) * bank[fit.template].spread
-        scale = spread / np.mean([t.spread for t in bank], axis=0)
-        low, high = size_range(self.garment)
-        if np.any(scale < low) or np.any(scale > high):
+        if not plausible_size(fit, self.garment):
             return
         self.looks_flat = fit.iou >= LOOKS_FLAT_IOU
         if fit.iou >= SILHOUETTE_IOU:
-            self._accept(scale)
+            # the garment's size along each axis, in the same terms as a layout fit's stretch
+            self._accept(relative_size(fit, self.garment))
 
     def _update_from_keypoints(self, observation: Observation) -> None:
         seen = [n for n in observation.visible() if n in observation.points and n in self._names]

@@ -24,7 +24,6 @@ if TYPE_CHECKING:
 
 DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "keypoints-default.pt"
 VISIBLE_THRESHOLD = 0.5
-NOMINAL_METRES_PER_PX = 0.004  # the simulated camera's at 224 x 224, for checkpoints that record none
 
 
 def default_checkpoint() -> Path:
@@ -164,7 +163,9 @@ class Detector:
         searched = self.pose_search and category not in IMAGE_NAMED  # the category is known by now
         if searched:
             uv, peak, prob = self._search_pose(clip[0].numpy(), sl)
-        named = self._name_by_silhouette(clip[0, -1].numpy(), uv[0, sl], category)
+        # only where the input is at the training scale: the outline's size is part of the test
+        scaled = fx is not None and mpp is not None
+        named = self._name_by_silhouette(clip[0, -1].numpy(), uv[0, sl], category, scaled)
         last = prepared[-1]
         source_uv = last.transform.to_source(named.uv if named else uv[0, sl])
         height, width = frames.shape[-2:]
@@ -212,26 +213,29 @@ class Detector:
         else:
             uv, peak, prob = predict(self.model, torch.from_numpy(clip)[None])
             residual = float("nan")
-        named = self._name_by_silhouette(clip[-1], uv[0, sl], category)
+        # a network-input clip (a dataset's) is at the checkpoint's scale where it records one
+        scaled = self.meta.get("metres_per_pixel") is not None
+        named = self._name_by_silhouette(clip[-1], uv[0, sl], category, scaled)
         if named is not None:
             uv = uv.copy()
             uv[0, sl] = named.uv
         return ClipDetection(uv[0], peak[0], prob[0], residual)
 
     def _name_by_silhouette(
-        self, frame: np.ndarray, uv: np.ndarray, category: str
+        self, frame: np.ndarray, uv: np.ndarray, category: str, scaled: bool
     ) -> SilhouetteNaming | None:
         """`uv` (the category's keypoints on the network-input `frame`) checked against the outline
-        fitted to the frame's mask, where it fits a flat garment (silhouette_names.py); None otherwise,
-        and always for image-named categories (a towel's names follow the image, not its outline)."""
+        fitted to the frame's mask, where it fits a flat garment of the category's size
+        (silhouette_names.py); None otherwise, always where the frame is not at the checkpoint's metres
+        per pixel (`scaled` false: no camera scale given), and for image-named categories (a towel's
+        names follow the image, not its outline)."""
         from clasp_cli.perception.pose_search import IMAGE_NAMED
         from clasp_cli.perception.silhouette_names import name_by_silhouette
 
         self.last_silhouette = None
-        if not self.silhouette_names or category in IMAGE_NAMED:
+        if not (self.silhouette_names and scaled) or category in IMAGE_NAMED:
             return None
-        # The input's metres per pixel sizes the outlines; without one any scale names alike.
-        mpp = float(self.meta.get("metres_per_pixel") or NOMINAL_METRES_PER_PX)
+        mpp = float(self.meta["metres_per_pixel"])  # the input's scale (`scaled`: known to be)
         self.last_silhouette = name_by_silhouette(uv, DESCRIPTORS[category], frame > 0, mpp, category)
         return self.last_silhouette
 

@@ -118,6 +118,22 @@ def size_range(category: str) -> tuple[np.ndarray, np.ndarray]:
     return relative.min(axis=0) / (1 + SIZE_MARGIN), relative.max(axis=0) * (1 + SIZE_MARGIN)
 
 
+def relative_size(fit: SilhouetteFit, category: str) -> np.ndarray:
+    """The fitted outline's spread along the garment's x and y over the category's typical one: the
+    garment's size per axis, in the terms of `size_range`."""
+    bank = templates(category)
+    return np.array(fit.scale) * bank[fit.template].spread / np.mean([t.spread for t in bank], axis=0)
+
+
+def plausible_size(fit: SilhouetteFit, category: str) -> bool:
+    """Whether the fit stretched its outline within the category's sizes (`size_range`): a garment folded
+    in half or by a third fits its category's outline closely, but only stretched out of any instance's
+    proportions (measured on synthetic folds: tests/test_silhouette.py)."""
+    low, high = size_range(category)
+    size = relative_size(fit, category)
+    return bool(np.all(size >= low) and np.all(size <= high))
+
+
 SIZE_MARGIN = 0.2  # replayed: 0.1 read 14 of 97 looks at a flat garment as not flat, 0.2 nine
 
 

@@ -4,9 +4,11 @@ The network places keypoints well but, away from the poses it was trained on, na
 one off the garment. A garment lying flat shows its pattern's outline, and the category's outline fitted
 to the mask (silhouette.py; every outline keypoint is a vertex of it, the centre lies inside) says where
 each named keypoint lies, whatever the garment's turn. So, on a look whose mask a train outline fits at
-FLAT_IOU or better, each keypoint the network puts within AGREE_PX of the outline's same-named point is
-kept (the network's place is the finer one), and any other is moved to the outline's point. A look no
-outline fits (a pile, a fold) keeps the network's keypoints untouched.
+FLAT_IOU or better and at a size of the category's (a garment folded in half or by a third fits closely
+too, but only stretched out of proportion: silhouette.plausible_size), each keypoint the network puts
+within AGREE_PX of the outline's same-named point is kept (the network's place is the finer one), and any
+other is moved to the outline's point. A look no outline fits so (a pile, a fold) keeps the network's
+keypoints untouched.
 
 The outline is mirror-symmetric, so a garment lying face down fits it as well as face up, with left and
 right swapped: the swapped naming is used where most of the network's keypoints agree with it, and more
@@ -52,11 +54,12 @@ def name_by_silhouette(
     uv: np.ndarray, names: tuple[str, ...], mask: np.ndarray, metres_per_px: float, category: str
 ) -> SilhouetteNaming | None:
     """The network's keypoints `uv` (K, 2; named `names`) checked against the outline fitted to `mask`
-    (see the module's docstring); None where no outline fits the mask as a flat garment."""
-    from clasp_cli.perception.silhouette import fit_silhouette, fitted_keypoints
+    (`metres_per_px` its true scale: the size decides too; see the module's docstring); None where no
+    outline fits the mask as a flat garment."""
+    from clasp_cli.perception.silhouette import fit_silhouette, fitted_keypoints, plausible_size
 
     fit = fit_silhouette(mask, metres_per_px, category)
-    if fit is None or fit.iou < FLAT_IOU:
+    if fit is None or fit.iou < FLAT_IOU or not plausible_size(fit, category):
         return None
     outline = fitted_keypoints(fit, category, metres_per_px)
     if not set(names) <= set(outline):
