@@ -36,24 +36,6 @@ def flat_mask(polygon: np.ndarray) -> np.ndarray:
     return mask.astype(bool)
 
 
-def folded(mask: np.ndarray, fraction: float, axis: int) -> np.ndarray:
-    """Folded over a line at `fraction` of the mask's extent along image `axis`: 0, the part left of the
-    line laid over to the right (across the width); 1, the part above it laid down (the opening's end:
-    the collar or waist lies at the image top)."""
-    rows, cols = np.nonzero(mask)
-    along = cols if axis == 0 else rows
-    line = along.min() + fraction * (along.max() - along.min())
-    keep = along >= line
-    out = np.zeros_like(mask)
-    out[rows[keep], cols[keep]] = True
-    over = np.round(2 * line - along[~keep]).astype(int)
-    if axis == 0:
-        out[rows[~keep], over] = True
-    else:
-        out[over, cols[~keep]] = True
-    return out
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variants", type=int, default=10)
@@ -63,12 +45,13 @@ def main() -> None:
     from clasp_cli.garments.mesh import draw_outline, variants
     from clasp_cli.perception.silhouette import fit_silhouette, plausible_size
     from clasp_cli.perception.silhouette_names import FLAT_IOU
+    from clasp_cli.testing.masks import folded_mask
 
     rows = []
     for category in ("tshirt", "trousers", "skirt", "dress", "shorts"):
         for variant in variants(category, "test")[: args.variants]:
             flat = flat_mask(draw_outline(category, variant).polygon)
-            looks = {"flat": flat, **{name: folded(flat, f, a) for name, (f, a) in FOLDS.items()}}
+            looks = {"flat": flat, **{name: folded_mask(flat, f, a) for name, (f, a) in FOLDS.items()}}
             for look, mask in looks.items():
                 fit = fit_silhouette(mask, METRES_PER_PX, category)
                 named = fit is not None and fit.iou >= FLAT_IOU and plausible_size(fit, category)

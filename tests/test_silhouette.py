@@ -161,29 +161,13 @@ def test_a_garment_lying_face_down_keeps_the_networks_left_and_right():
     assert named is not None and named.mirrored and named.moved == ()
 
 
-def _folded(mask: np.ndarray, fraction: float, axis: int) -> np.ndarray:
-    """The mask of the garment folded over a line at `fraction` of its extent along image `axis` (0: the
-    part left of the line laid over to the right, 1: the part above laid down)."""
-    rows, cols = np.nonzero(mask)
-    along = cols if axis == 0 else rows
-    line = along.min() + fraction * (along.max() - along.min())
-    out = np.zeros_like(mask)
-    keep = along >= line
-    out[rows[keep], cols[keep]] = True
-    over = np.round(2 * line - along[~keep]).astype(int)
-    if axis == 0:
-        out[rows[~keep], over] = True
-    else:
-        out[over, cols[~keep]] = True
-    return out
-
-
 @pytest.mark.parametrize("category", ["tshirt", "trousers", "dress"])
 def test_a_garment_folded_in_half_or_by_a_third_is_not_renamed_by_its_outline(category):
     """Folded, a garment can still fit its category's outline closely, but only with the outline stretched
     out of any instance's proportions: its keypoints stay the network's."""
     from clasp_cli.garments.ontology import DESCRIPTORS
     from clasp_cli.perception.silhouette_names import name_by_silhouette
+    from clasp_cli.testing.masks import folded_mask
 
     names = DESCRIPTORS[category]
     outline = draw_outline(category, variants(category, "test")[2])
@@ -191,7 +175,7 @@ def test_a_garment_folded_in_half_or_by_a_third_is_not_renamed_by_its_outline(ca
     uv = np.full((len(names), 2), 150.0)
     assert name_by_silhouette(uv, names, flat, METRES_PER_PX, category) is not None
     for fraction, axis in ((1 / 3, 0), (0.5, 0), (0.5, 1)):
-        folded = _folded(flat, fraction, axis)
+        folded = folded_mask(flat, fraction, axis)
         assert name_by_silhouette(uv, names, folded, METRES_PER_PX, category) is None, (fraction, axis)
 
 
