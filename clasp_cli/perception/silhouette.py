@@ -4,11 +4,11 @@ A detector may misname or misplace keypoints, but the mask (clasp_cli/observatio
 the garment's footprint as the camera sees it, and no naming can spoil it. A garment lying flat shows
 its pattern's outline; a pile or a fold shows something no outline of its category matches. So each
 train outline of the category (clasp_cli/garments/derived.py draws them; the test instances stay
-unseen) is laid on the mask: turned to the mask's principal axis in each of the four quarter turns
-(every category's outline is mirror-symmetric about its own y axis, so its principal axes are the
-garment's), stretched per garment axis so that its spread matches the mask's, and scored by the
-intersection over union of the two. The best fit's IoU says how much the footprint looks like a flat
-garment of the category, and its stretch how large that garment is.
+unseen) is laid on the mask: turned in 24 steps from the mask's principal axis, stretched per garment
+axis so that its spread matches the mask's, the best few refined by a climb that also turns the card's
+limbs (a T-shirt's sleeves) about their bases, and scored by the intersection over union of the two.
+The best fit's IoU says how much the footprint looks like a flat garment of the category, and its
+stretch how large that garment is.
 """
 
 from __future__ import annotations
