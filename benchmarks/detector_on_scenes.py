@@ -1,7 +1,7 @@
 """The keypoint detector on the simulator's own task scenes, against the oracle (not a test).
 
     python benchmarks/detector_on_scenes.py [--checkpoint PATH] [--states flat,rotated,crumpled]
-        [--variants 5] [--json out.json]
+        [--variants 5] [--seed 0] [--categories towel,tshirt] [--json out.json]
 
 `clasp eval keypoints` measures the detector on the dataset's test split (geometric deformations under
 any yaw). What `clasp run` sees is different: the physics-simulated initial states of the task files
@@ -22,7 +22,9 @@ import json
 import numpy as np
 
 
-def measure(checkpoint: str | None, states: list[str], variants: int, seed: int) -> dict:
+def measure(
+    checkpoint: str | None, states: list[str], variants: int, seed: int, categories: list[str] | None = None
+) -> dict:
     from rich.progress import Progress
 
     from clasp_cli.garments.mesh import make_garment
@@ -38,7 +40,12 @@ def measure(checkpoint: str | None, states: list[str], variants: int, seed: int)
     searched.detector.silhouette_names = False
     modes = ("", " no silhouette", " no search")
     errors: dict[tuple[str, str], list[float]] = {}
-    jobs = [(c, s, v) for s in states for c in CATEGORIES for v in garment_variants(c, "test")[:variants]]
+    jobs = [
+        (c, s, v)
+        for s in states
+        for c in (categories or CATEGORIES)
+        for v in garment_variants(c, "test")[:variants]
+    ]
     with Progress() as progress:
         bar = progress.add_task("scenes", total=len(jobs))
         for category, state, variant in jobs:
@@ -70,6 +77,7 @@ def main() -> None:
     parser.add_argument("--states", default="flat,rotated,crumpled")
     parser.add_argument("--variants", type=int, default=5, help="test garments per category (up to 10)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--categories", default=None, help="comma-separated (default: every category)")
     parser.add_argument("--json", default=None, help="also write the rows as JSON here")
     args = parser.parse_args()
 
@@ -78,7 +86,8 @@ def main() -> None:
     from rich.table import Table
 
     torch.set_num_threads(1)
-    rows = measure(args.checkpoint, args.states.split(","), args.variants, args.seed)
+    categories = args.categories.split(",") if args.categories else None
+    rows = measure(args.checkpoint, args.states.split(","), args.variants, args.seed, categories)
     table = Table(title="detector vs oracle on simulated task scenes (test garments)")
     for column in ("category/state", "AKD px", "median px", "AP@8", "AP@4", "AP@2", "keypoints"):
         table.add_column(column, justify="left" if column == "category/state" else "right")

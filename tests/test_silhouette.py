@@ -189,3 +189,64 @@ def test_a_pile_keeps_the_networks_keypoints():
     names = DESCRIPTORS["tshirt"]
     uv = np.full((len(names), 2), 100.0)
     assert name_by_silhouette(uv, names, mask.astype(bool), METRES_PER_PX, "tshirt") is None
+
+
+# --- a towel: named by its rectangle's image directions ----------------------------------------------------
+
+
+def _image_named(truth: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A towel's true keypoints (pixels, v down) under the names their image directions give them."""
+    from clasp_cli.garments.naming import named_by_position
+
+    up = {n: np.array([p[0], -p[1]]) for n, p in truth.items()}
+    return {n: np.array([p[0], -p[1]]) for n, p in named_by_position("towel", up).items()}
+
+
+@pytest.mark.parametrize("angle", [0.4, 1.9, -2.6])
+def test_a_turned_flat_towel_is_named_by_the_image_directions_of_its_rectangle(angle):
+    """The network finds the corners but names them as another turn would: the fitted rectangle renames
+    them by where they lie in the image, as the oracle's naming does."""
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.silhouette_names import name_by_silhouette
+
+    mask, truth = _flat_look("towel", angle)
+    named_truth = _image_named(truth)
+    names = DESCRIPTORS["towel"]
+    quarter = {
+        "top left": "top right",
+        "top right": "bottom right",
+        "bottom right": "bottom left",
+        "bottom left": "top left",
+        "top middle": "right middle",
+        "right middle": "bottom middle",
+        "bottom middle": "left middle",
+        "left middle": "top middle",
+        "center": "center",
+    }
+    uv = np.array([named_truth[quarter[n]] + [0.5, 0.5] for n in names])  # right places, names a turn off
+    named = name_by_silhouette(uv, names, mask, METRES_PER_PX, "towel")
+    assert named is not None and set(named.moved) == set(names) - {"center"}
+    for i, name in enumerate(names):
+        assert np.linalg.norm(named.uv[i] - named_truth[name]) < 8.0, name
+
+
+@pytest.mark.parametrize("fraction, axis", [(0.5, 0), (0.5, 1)])
+def test_a_folded_towel_keeps_the_networks_names(fraction, axis):
+    """Folded in half a towel is still a rectangle of a towel's size, but its corners lie stacked in
+    pairs, as the network puts them: its names stay the network's (the oracle keeps the names of before
+    the fold)."""
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.silhouette_names import name_by_silhouette
+    from clasp_cli.testing.masks import folded_mask
+
+    mask, truth = _flat_look("towel", 0.0)
+    names = DESCRIPTORS["towel"]
+    folded = folded_mask(mask, fraction, axis)
+    seen = dict(_image_named(truth))
+    for name in ("top left", "bottom left") if axis == 0 else ("top left", "top right"):
+        partner = name.replace("left", "right") if axis == 0 else name.replace("top", "bottom")
+        seen[name] = seen[partner].copy()  # laid over onto its partner
+    uv = np.array([seen[n] for n in names])
+    assert name_by_silhouette(uv, names, folded, METRES_PER_PX, "towel") is None
+    # the same places on the towel spread out are its corners (two stacked, two unmatched): not renamed
+    assert name_by_silhouette(uv, names, mask, METRES_PER_PX, "towel") is None

@@ -227,13 +227,13 @@ class Detector:
         """`uv` (the category's keypoints on the network-input `frame`) checked against the outline
         fitted to the frame's mask, where it fits a flat garment of the category's size
         (silhouette_names.py); None otherwise, always where the frame is not at the checkpoint's metres
-        per pixel (`scaled` false: no camera scale given), and for image-named categories (a towel's
-        names follow the image, not its outline)."""
-        from clasp_cli.perception.pose_search import IMAGE_NAMED
+        per pixel (`scaled` false: no camera scale given). A towel's names follow the image: its
+        rectangle's corners are named by their image directions, and only where the network's corners
+        show it spread out (silhouette_names.py)."""
         from clasp_cli.perception.silhouette_names import name_by_silhouette
 
         self.last_silhouette = None
-        if not (self.silhouette_names and scaled) or category in IMAGE_NAMED:
+        if not (self.silhouette_names and scaled):
             return None
         mpp = float(self.meta["metres_per_pixel"])  # the input's scale (`scaled`: known to be)
         self.last_silhouette = name_by_silhouette(uv, DESCRIPTORS[category], frame > 0, mpp, category)

@@ -15,6 +15,14 @@ right swapped: the swapped naming is used where most of the network's keypoints 
 than with the outline's own (a network that names nothing right, e.g. without the pose search on a
 turned garment, does not get to swap the sides of a garment lying face up).
 
+A towel is named by the image, not by its outline (a rectangle has no top of its own: its corners take the
+names of their image directions, garments/naming.py), so its fitted rectangle's corners are named that way.
+But a towel folded in half or in quarters is a rectangle too, and a plausible size of towel; its corners
+lie stacked, its names kept from before the fold (naming.py), which one look cannot tell. So a towel's
+look is named by its rectangle only where the network's four corners cover the rectangle's four, one
+each, within CORNER_MATCH of its short side: on a folded towel the network puts two corners (or more) on
+one stacked place and leaves a rectangle corner to an edge middle.
+
 Measured on simulated task scenes, docs/perception.md ("Names from the silhouette").
 """
 
@@ -32,6 +40,9 @@ AGREE_PX = 6.0  # network and outline within this (pixels at 224 x 224): the net
 # own place was right for 24% of those).
 AGREED_SCORE = 0.988
 MOVED_SCORE = 0.915
+# A towel's network corners each this fraction of the fitted rectangle's short side from their own
+# rectangle corner at most: a towel spread out, not folded (see the module's docstring)
+CORNER_MATCH = 0.25
 
 
 @dataclass(frozen=True)
@@ -65,6 +76,8 @@ def name_by_silhouette(
     if not set(names) <= set(outline):
         return None
     uv = np.asarray(uv, float)
+    if category == "towel":
+        return _name_towel(uv, names, outline, fit.iou)
 
     def agreeing(naming: dict[str, np.ndarray]) -> int:
         return sum(np.linalg.norm(uv[i] - naming[n]) <= AGREE_PX for i, n in enumerate(names))
@@ -79,3 +92,36 @@ def name_by_silhouette(
             out[i] = target[name]
             moved.append(name)
     return SilhouetteNaming(out, tuple(moved), fit.iou, mirrored)
+
+
+def _name_towel(
+    uv: np.ndarray, names: tuple[str, ...], outline: dict[str, np.ndarray], iou: float
+) -> SilhouetteNaming | None:
+    """A towel's keypoints from its fitted rectangle `outline` (pixels, the template's own names), named
+    by their image directions, where the network's corners cover the rectangle's (the module's
+    docstring); None where they do not."""
+    from itertools import permutations
+
+    from clasp_cli.garments.naming import CORNERS, named_by_position
+
+    seen = {n: uv[i] for i, n in enumerate(names)}
+    if not set(CORNERS) <= set(seen):
+        return None
+    corners = [outline[c] for c in CORNERS]  # around the rectangle
+    sides = [float(np.linalg.norm(corners[i] - corners[(i + 1) % 4])) for i in range(4)]
+    reach = CORNER_MATCH * min(sides)
+    farthest = min(
+        max(float(np.linalg.norm(seen[c] - corners[k])) for c, k in zip(CORNERS, order, strict=True))
+        for order in permutations(range(4))
+    )
+    if farthest > reach:
+        return None
+    # naming.py's image directions are the world's (x right, y up): the image's v runs down
+    up = {n: np.array([p[0], -p[1]]) for n, p in outline.items()}
+    target = {n: np.array([p[0], -p[1]]) for n, p in named_by_position("towel", up).items()}
+    out, moved = uv.copy(), []
+    for i, name in enumerate(names):
+        if np.linalg.norm(uv[i] - target[name]) > AGREE_PX:
+            out[i] = target[name]
+            moved.append(name)
+    return SilhouetteNaming(out, tuple(moved), iou, mirrored=False)
