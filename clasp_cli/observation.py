@@ -12,7 +12,7 @@ from the depth image and the camera alone.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -149,13 +149,34 @@ def without_receptacles(depth: np.ndarray, camera, scene_spec) -> np.ndarray:
     return out
 
 
+class SpreadMemory:
+    """The most table the garment has covered in this episode, as the detector measured it: what tells a
+    folded towel from a spread one, whose rectangles look alike (perception/silhouette_names.py). One per
+    episode (an observer's); a detector without the `spread_m2` keyword (a user's) is called as it is."""
+
+    def __init__(self) -> None:
+        self.largest_m2 = 0.0  # nothing seen yet: the episode's first look is its own reference
+
+    def detect(self, detector: Any, depth: np.ndarray, category: str, camera: Any) -> KeypointSet:
+        from clasp_cli.perception.detector import Detector
+
+        if not isinstance(detector, Detector):
+            return detector.detect(depth, category, camera)
+        keypoints = detector.detect(depth, category, camera, spread_m2=self.largest_m2)
+        if detector.last_area_m2 is not None:
+            self.largest_m2 = max(self.largest_m2, detector.last_area_m2)
+        return keypoints
+
+
 class ModelObserver:
-    """The shipped (or a given) keypoint detector on the scene's depth image."""
+    """The shipped (or a given) keypoint detector on the scene's depth image; one per episode (it
+    remembers how spread out the garment has been: SpreadMemory)."""
 
     def __init__(self, checkpoint: str | None = None):
         from clasp_cli.perception.detector import Detector
 
         self.detector = Detector.load(checkpoint)
+        self.spread = SpreadMemory()
 
     def observe(self, scene) -> Observation:
         from clasp_cli.perception.preprocess import DepthError
@@ -163,7 +184,7 @@ class ModelObserver:
         depth = scene.observe()
         seen = without_receptacles(depth, scene.camera, getattr(scene, "spec", None))
         try:
-            keypoints = self.detector.detect(seen, scene.garment.category, scene.camera)
+            keypoints = self.spread.detect(self.detector, seen, scene.garment.category, scene.camera)
         except DepthError as exc:
             # Nothing lies on the table where the detector looks (the garment hangs on the bar, or is in
             # the box): an observation with no keypoint seen, which the loop reads as "nothing to grasp",

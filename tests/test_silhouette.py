@@ -250,3 +250,58 @@ def test_a_folded_towel_keeps_the_networks_names(fraction, axis):
     assert name_by_silhouette(uv, names, folded, METRES_PER_PX, "towel") is None
     # the same places on the towel spread out are its corners (two stacked, two unmatched): not renamed
     assert name_by_silhouette(uv, names, mask, METRES_PER_PX, "towel") is None
+
+
+def test_in_an_episode_a_towel_is_named_by_its_rectangle_only_while_it_covers_most_of_its_largest_area():
+    """A folded towel's network corners can cover its folded rectangle as a spread towel's cover its own:
+    in an episode the towel's largest area so far tells them apart, whatever the network's corners."""
+    from clasp_cli.garments.ontology import DESCRIPTORS
+    from clasp_cli.perception.silhouette_names import name_by_silhouette
+    from clasp_cli.testing.masks import folded_mask
+
+    mask, truth = _flat_look("towel", 0.3)
+    names = DESCRIPTORS["towel"]
+    spread_m2 = float(mask.sum()) * METRES_PER_PX**2
+    nowhere = np.full((len(names), 2), 150.0)  # all at the middle: the corner rule would refuse them
+    assert name_by_silhouette(nowhere, names, mask, METRES_PER_PX, "towel") is None
+    named = name_by_silhouette(nowhere, names, mask, METRES_PER_PX, "towel", spread_m2=spread_m2)
+    assert named is not None
+    for i, name in enumerate(names):
+        assert np.linalg.norm(named.uv[i] - _image_named(truth)[name]) < 8.0, name
+    folded = folded_mask(_flat_look("towel", 0.0)[0], 0.5, 0)
+    rows, cols = np.nonzero(folded)
+    corners = {
+        "top left": (cols.min(), rows.min()),
+        "top right": (cols.max(), rows.min()),
+        "bottom right": (cols.max(), rows.max()),
+        "bottom left": (cols.min(), rows.max()),
+    }
+    uv = np.array([corners.get(n, (cols.mean(), rows.mean())) for n in names], float)
+    assert name_by_silhouette(uv, names, folded, METRES_PER_PX, "towel") is not None  # alone: looks spread
+    flat_m2 = float(_flat_look("towel", 0.0)[0].sum()) * METRES_PER_PX**2
+    assert name_by_silhouette(uv, names, folded, METRES_PER_PX, "towel", spread_m2=flat_m2) is None
+
+
+def test_the_spread_memory_hands_the_detector_the_episodes_largest_area_so_far():
+    from clasp_cli.observation import SpreadMemory
+    from clasp_cli.perception.detector import Detector
+
+    class Recording(Detector):
+        def __init__(self, areas):
+            self.areas, self.given = iter(areas), []
+
+        def detect(self, depth, garment, camera=None, spread_m2=None):
+            self.given.append(spread_m2)
+            self.last_area_m2 = next(self.areas)
+            return "keypoints"
+
+    detector, memory = Recording([0.09, 0.2, 0.1, None]), SpreadMemory()
+    for _ in range(4):
+        assert memory.detect(detector, np.zeros((4, 4)), "towel", None) == "keypoints"
+    assert detector.given == [0.0, 0.09, 0.2, 0.2]
+
+    class Theirs:  # a user's detector, without the keyword: called as it is
+        def detect(self, depth, garment, camera=None):
+            return "theirs"
+
+    assert memory.detect(Theirs(), np.zeros((4, 4)), "towel", None) == "theirs"

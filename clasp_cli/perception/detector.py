@@ -69,6 +69,7 @@ class Detector:
         # misplaced are taken from the fitted outline (silhouette_names.py); `last_silhouette` says how
         self.silhouette_names = silhouette_names
         self.last_silhouette: SilhouetteNaming | None = None
+        self.last_area_m2: float | None = None  # the last look's garment area (None: no camera scale)
         # The categories its heatmap channels were trained for: a checkpoint older than a garment card
         # lacks that card's channels (clasp_cli/perception/checkpoint.py).
         self.categories: tuple[str, ...] = tuple(meta.get("categories") or CATEGORIES)
@@ -106,13 +107,20 @@ class Detector:
     def config(self):
         return self.model.config
 
-    def detect(self, depth: np.ndarray, garment: str | None, camera: Any = None) -> KeypointSet:
-        return self.detect_full(depth, garment, camera).keypoints
+    def detect(
+        self, depth: np.ndarray, garment: str | None, camera: Any = None, spread_m2: float | None = None
+    ) -> KeypointSet:
+        return self.detect_full(depth, garment, camera, spread_m2).keypoints
 
-    def detect_full(self, depth: np.ndarray, garment: str | None, camera: Any = None) -> Detection:
+    def detect_full(
+        self, depth: np.ndarray, garment: str | None, camera: Any = None, spread_m2: float | None = None
+    ) -> Detection:
         """``depth`` (H, W) metres (0 = missing) or a (T, H, W) clip; ``garment`` a category name or
         None to pick the category whose heatmaps peak highest; ``camera`` (optional, with ``fx``)
-        lets the crop match the training images' metres per pixel."""
+        lets the crop match the training images' metres per pixel. ``spread_m2``: the most table the
+        garment has covered in this episode so far, where an episode knows it (observation.py's
+        SpreadMemory): a towel covering much less is folded, and its rectangle does not name it
+        (silhouette_names.py). `last_area_m2` is the area this look's garment covers (None unscaled)."""
         import torch
 
         from clasp_cli.perception.channels import channel_layout
@@ -165,7 +173,7 @@ class Detector:
             uv, peak, prob = self._search_pose(clip[0].numpy(), sl)
         # only where the input is at the training scale: the outline's size is part of the test
         scaled = fx is not None and mpp is not None
-        named = self._name_by_silhouette(clip[0, -1].numpy(), uv[0, sl], category, scaled)
+        named = self._name_by_silhouette(clip[0, -1].numpy(), uv[0, sl], category, scaled, spread_m2)
         last = prepared[-1]
         source_uv = last.transform.to_source(named.uv if named else uv[0, sl])
         height, width = frames.shape[-2:]
@@ -222,7 +230,7 @@ class Detector:
         return ClipDetection(uv[0], peak[0], prob[0], residual)
 
     def _name_by_silhouette(
-        self, frame: np.ndarray, uv: np.ndarray, category: str, scaled: bool
+        self, frame: np.ndarray, uv: np.ndarray, category: str, scaled: bool, spread_m2: float | None = None
     ) -> SilhouetteNaming | None:
         """`uv` (the category's keypoints on the network-input `frame`) checked against the outline
         fitted to the frame's mask, where it fits a flat garment of the category's size
@@ -232,11 +240,17 @@ class Detector:
         show it spread out (silhouette_names.py)."""
         from clasp_cli.perception.silhouette_names import name_by_silhouette
 
-        self.last_silhouette = None
-        if not (self.silhouette_names and scaled):
+        self.last_silhouette = self.last_area_m2 = None
+        if not scaled:
             return None
         mpp = float(self.meta["metres_per_pixel"])  # the input's scale (`scaled`: known to be)
-        self.last_silhouette = name_by_silhouette(uv, DESCRIPTORS[category], frame > 0, mpp, category)
+        mask = frame > 0
+        self.last_area_m2 = float(mask.sum()) * mpp**2
+        if not self.silhouette_names:
+            return None
+        self.last_silhouette = name_by_silhouette(
+            uv, DESCRIPTORS[category], mask, mpp, category, spread_m2=spread_m2
+        )
         return self.last_silhouette
 
     def _search_pose(self, clip: np.ndarray, channels: slice):

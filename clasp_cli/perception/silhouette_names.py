@@ -17,11 +17,17 @@ turned garment, does not get to swap the sides of a garment lying face up).
 
 A towel is named by the image, not by its outline (a rectangle has no top of its own: its corners take the
 names of their image directions, garments/naming.py), so its fitted rectangle's corners are named that way.
-But a towel folded in half or in quarters is a rectangle too, and a plausible size of towel; its corners
-lie stacked, its names kept from before the fold (naming.py), which one look cannot tell. So a towel's
-look is named by its rectangle only where the network's four corners cover the rectangle's four, one
-each, within CORNER_MATCH of its short side: on a folded towel the network puts two corners (or more) on
-one stacked place and leaves a rectangle corner to an edge middle.
+But a towel folded in half is a rectangle too, and of a plausible towel's size; its corners lie stacked
+and keep the names they had before the fold (naming.py), which the image no longer shows. So a towel's
+look is named by its rectangle only where it lies spread out:
+- in an episode (`spread_m2`, the most table the towel has covered in it so far, 0 on its first look:
+  observation.py's SpreadMemory), where its mask covers at least SPREAD_SHARE of that: folded in half it
+  covers half, by a third two thirds. An episode's first look is taken as spread out where the rectangle
+  fits it (a task starts from a flat towel or a pile, which no rectangle fits);
+- on a look alone, where the network's four corners cover the rectangle's four, one each, within
+  CORNER_MATCH of its short side. Folded, the network often puts two corners on one stacked place; but
+  it also spreads its corners over a folded towel's rectangle (seen in episodes), which is why an
+  episode's memory decides where there is one.
 
 Measured on simulated task scenes, docs/perception.md ("Names from the silhouette").
 """
@@ -43,6 +49,7 @@ MOVED_SCORE = 0.915
 # A towel's network corners each this fraction of the fitted rectangle's short side from their own
 # rectangle corner at most: a towel spread out, not folded (see the module's docstring)
 CORNER_MATCH = 0.25
+SPREAD_SHARE = 0.8  # of the episode's largest towel area: a towel this spread out is not folded
 
 
 @dataclass(frozen=True)
@@ -62,11 +69,17 @@ def mirror_name(name: str) -> str:
 
 
 def name_by_silhouette(
-    uv: np.ndarray, names: tuple[str, ...], mask: np.ndarray, metres_per_px: float, category: str
+    uv: np.ndarray,
+    names: tuple[str, ...],
+    mask: np.ndarray,
+    metres_per_px: float,
+    category: str,
+    spread_m2: float | None = None,
 ) -> SilhouetteNaming | None:
     """The network's keypoints `uv` (K, 2; named `names`) checked against the outline fitted to `mask`
     (`metres_per_px` its true scale: the size decides too; see the module's docstring); None where no
-    outline fits the mask as a flat garment."""
+    outline fits the mask as a flat garment. `spread_m2`: a towel's largest area in this episode so far
+    (0: its first look; None: a look alone)."""
     from clasp_cli.perception.silhouette import fit_silhouette, fitted_keypoints, plausible_size
 
     fit = fit_silhouette(mask, metres_per_px, category)
@@ -77,7 +90,11 @@ def name_by_silhouette(
         return None
     uv = np.asarray(uv, float)
     if category == "towel":
-        return _name_towel(uv, names, outline, fit.iou)
+        if spread_m2 is None:
+            spread = _corners_spread(uv, names, outline)
+        else:
+            spread = float(np.count_nonzero(mask)) * metres_per_px**2 >= SPREAD_SHARE * spread_m2
+        return _name_towel(uv, names, outline, fit.iou) if spread else None
 
     def agreeing(naming: dict[str, np.ndarray]) -> int:
         return sum(np.linalg.norm(uv[i] - naming[n]) <= AGREE_PX for i, n in enumerate(names))
@@ -94,28 +111,32 @@ def name_by_silhouette(
     return SilhouetteNaming(out, tuple(moved), fit.iou, mirrored)
 
 
-def _name_towel(
-    uv: np.ndarray, names: tuple[str, ...], outline: dict[str, np.ndarray], iou: float
-) -> SilhouetteNaming | None:
-    """A towel's keypoints from its fitted rectangle `outline` (pixels, the template's own names), named
-    by their image directions, where the network's corners cover the rectangle's (the module's
-    docstring); None where they do not."""
+def _corners_spread(uv: np.ndarray, names: tuple[str, ...], outline: dict[str, np.ndarray]) -> bool:
+    """Whether the network's four towel corners each lie near their own corner of the fitted rectangle
+    `outline` (pixels; within CORNER_MATCH of its short side): the towel, seen alone, is spread out."""
     from itertools import permutations
 
-    from clasp_cli.garments.naming import CORNERS, named_by_position
+    from clasp_cli.garments.naming import CORNERS
 
     seen = {n: uv[i] for i, n in enumerate(names)}
     if not set(CORNERS) <= set(seen):
-        return None
+        return False
     corners = [outline[c] for c in CORNERS]  # around the rectangle
     sides = [float(np.linalg.norm(corners[i] - corners[(i + 1) % 4])) for i in range(4)]
-    reach = CORNER_MATCH * min(sides)
     farthest = min(
         max(float(np.linalg.norm(seen[c] - corners[k])) for c, k in zip(CORNERS, order, strict=True))
         for order in permutations(range(4))
     )
-    if farthest > reach:
-        return None
+    return farthest <= CORNER_MATCH * min(sides)
+
+
+def _name_towel(
+    uv: np.ndarray, names: tuple[str, ...], outline: dict[str, np.ndarray], iou: float
+) -> SilhouetteNaming:
+    """A spread-out towel's keypoints from its fitted rectangle `outline` (pixels, the template's own
+    names), named by their image directions as the oracle's are (garments/naming.py)."""
+    from clasp_cli.garments.naming import named_by_position
+
     # naming.py's image directions are the world's (x right, y up): the image's v runs down
     up = {n: np.array([p[0], -p[1]]) for n, p in outline.items()}
     target = {n: np.array([p[0], -p[1]]) for n, p in named_by_position("towel", up).items()}

@@ -20,7 +20,7 @@ import numpy as np
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.garments.ontology import DESCRIPTORS
-from clasp_cli.observation import Observation, cloth_mask, ground_detections
+from clasp_cli.observation import Observation, SpreadMemory, cloth_mask, ground_detections
 from clasp_cli.robot.depth_io import load_depth
 from clasp_cli.robot.intrinsics import Intrinsics
 from clasp_cli.robot.reproject import to_top_down
@@ -56,6 +56,7 @@ class FrameObserver:
     next_frames: Iterator[str] = field(default_factory=lambda: iter(()))
     on_cycle_end: Callable[[], None] | None = None
     frames_seen: list[str] = field(default_factory=list)
+    spread: SpreadMemory = field(default_factory=SpreadMemory)  # the session is one episode
 
     def table_from_camera(self) -> np.ndarray:
         return invert(self.workspace.base_from_table()) @ self.camera.base_from_camera
@@ -74,7 +75,7 @@ class FrameObserver:
         top = to_top_down(depth, intr, self.table_from_camera(), self.view)
         clearance = self.workspace.clearance_m
         try:
-            keypoints = self.detector.detect(top, self.category, self.view)
+            keypoints = self.spread.detect(self.detector, top, self.category, self.view)
         except DepthError:
             # nothing on the table where the detector looks (the garment is on the bar or in the box)
             unseen = {n: Keypoint(u=0.0, v=0.0, visible=False, score=0.0) for n in DESCRIPTORS[self.category]}
