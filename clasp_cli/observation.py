@@ -168,6 +168,56 @@ class SpreadMemory:
         return keypoints
 
 
+class CarriedNames:
+    """A towel's names carried through its folds, from the last look the names were sure of
+    (perception/fold_names.py). One per episode (an observer's): the loop reports each played cycle's
+    moves (`after_cycle`), and each look of a folded towel is named by where the folds took the points."""
+
+    def __init__(self) -> None:
+        self.points: dict[str, np.ndarray] | None = None  # None: no chain (nothing sure, or broken)
+
+    def after_cycle(self, moves) -> None:
+        """A played cycle's (grasped at, let go at) pairs; none (not a fold) ends the chain."""
+        from clasp_cli.perception.fold_names import fold_across
+
+        if self.points is not None:
+            self.points = fold_across(self.points, moves) if moves else None
+
+    def name(self, observation: Observation, spread: bool, mask: np.ndarray) -> Observation:
+        """`observation` of a towel, renamed by the carried names where the look is of a folded towel
+        (`spread` false: its rectangle did not name it) and a chain runs; a spread look starts one."""
+        from clasp_cli.perception.fold_names import PREDICTED_SCORE, SNAPPED_SCORE, snap_to_seen
+
+        if spread:
+            self.points = {
+                n: observation.points[n].copy() for n in observation.visible() if n in observation.points
+            }
+            return observation
+        if self.points is None or not self.points:
+            return observation
+        seen = {n: observation.points[n] for n in observation.visible() if n in observation.points}
+        carried, snapped = snap_to_seen(self.points, seen)
+        names = list(carried)
+        uv = np.asarray(observation.camera.project(np.array([carried[n] for n in names])), dtype=float)
+        keypoints = KeypointSet(
+            garment=observation.keypoints.garment,
+            image_size=observation.keypoints.image_size,
+            keypoints={
+                n: Keypoint(
+                    u=float(uv[i, 0]),
+                    v=float(uv[i, 1]),
+                    visible=True,
+                    score=SNAPPED_SCORE if n in snapped else PREDICTED_SCORE,
+                )
+                for i, n in enumerate(names)
+            },
+        )
+        points, moved = ground_detections(keypoints, observation.depth, observation.camera, mask)
+        self.points = {n: points[n].copy() for n in names}
+        return Observation(observation.depth, keypoints, points, observation.camera,
+                           clearance=observation.clearance, snapped=moved)  # fmt: skip
+
+
 class ModelObserver:
     """The shipped (or a given) keypoint detector on the scene's depth image; one per episode (it
     remembers how spread out the garment has been: SpreadMemory)."""
@@ -177,6 +227,11 @@ class ModelObserver:
 
         self.detector = Detector.load(checkpoint)
         self.spread = SpreadMemory()
+        self.carried = CarriedNames()
+
+    def after_cycle(self, moves) -> None:
+        """The closed loop's report of a played cycle (see CarriedNames)."""
+        self.carried.after_cycle(moves)
 
     def observe(self, scene) -> Observation:
         from clasp_cli.perception.preprocess import DepthError
@@ -196,8 +251,23 @@ class ModelObserver:
             self.last_error = str(exc)
             return Observation(depth, keypoints, {}, scene.camera)
         # the garment alone (the receptacles shown as bare table), so no keypoint is moved onto the box
-        points, snapped = ground_detections(keypoints, depth, scene.camera, cloth_mask(seen, scene.camera))
-        return Observation(depth, keypoints, points, scene.camera, snapped=snapped)
+        mask = cloth_mask(seen, scene.camera)
+        points, snapped = ground_detections(keypoints, depth, scene.camera, mask)
+        observation = Observation(depth, keypoints, points, scene.camera, snapped=snapped)
+        return carry_names(self.carried, self.detector, observation, mask)
+
+
+def carry_names(
+    carried: CarriedNames, detector: Any, observation: Observation, mask: np.ndarray
+) -> Observation:
+    """`observation` renamed by `carried` where it is of a towel (the one image-named category) and
+    `detector` is ours (it says whether the towel's rectangle named the look, i.e. it lay spread)."""
+    from clasp_cli.perception.detector import Detector
+    from clasp_cli.perception.pose_search import IMAGE_NAMED
+
+    if observation.keypoints.garment not in IMAGE_NAMED or not isinstance(detector, Detector):
+        return observation
+    return carried.name(observation, detector.last_silhouette is not None, mask)
 
 
 def make_observer(kind: str, checkpoint: str | None = None) -> Observer:

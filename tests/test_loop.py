@@ -345,3 +345,27 @@ def test_an_audited_episode_records_how_far_each_seen_keypoint_lay_from_the_trut
         assert "true_coverage" in cycle
         errors = cycle["observed"]["audit"]["error_m"]
         assert errors and max(errors.values()) < 1e-6
+
+
+def test_the_loop_tells_an_observer_that_listens_where_each_fold_took_hold_and_carried_it(monkeypatch):
+    """An observer with `after_cycle` (one that carries a towel's names through folds) hears each
+    played cycle's (grasped at, carried to) pairs: a fold's, or none for a cycle that is no fold."""
+    import clasp_cli.observation as observation
+
+    heard = []
+
+    class Listening(observation.OracleObserver):
+        def after_cycle(self, moves):
+            heard.append([(np.round(g[:2], 3), np.round(t[:2], 3)) for g, t in moves])
+
+    monkeypatch.setattr(observation, "make_observer", lambda kind, checkpoint=None: Listening())
+    scene = towel()
+    start = {n: np.round(p[:2], 3) for n, p in scene.keypoints_3d().items()}
+    result = _run("fold-towel", scene, FOLD)
+    assert len(heard) == len(result.cycles) == 1 and len(heard[0]) == 2
+    (left_from, left_to), (right_from, right_to) = heard[0]
+    assert np.allclose(left_from, start["top left"], atol=0.02) and np.allclose(
+        left_to, start["top right"], atol=0.02
+    )
+    assert np.allclose(right_from, start["bottom left"], atol=0.02)
+    assert np.allclose(right_to, start["bottom right"], atol=0.02)

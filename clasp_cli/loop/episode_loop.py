@@ -157,12 +157,16 @@ class ClosedLoop:
         self._still_held, self._still_over_bar = {}, None
         targets: dict[str, np.ndarray] = {}
         opened: dict[str, np.ndarray] = {}  # held label -> where its gripper opened
+        grasped_at: dict[str, np.ndarray] = {}  # grasped label -> where the grasp took hold
         for index, step in enumerate(steps):
             if self.on_step is not None:
                 self.on_step(index, len(steps), step)
             use = grounding
             if self.library[step.primitive].effect == "acquire":
                 carried.update(a.name for a in step.args if isinstance(a, KeypointArg))
+                for arg in step.args:
+                    if isinstance(arg, KeypointArg | BetweenArg | AcrossArg):
+                        grasped_at[arg.label] = grounding.point(arg)
             if step.primitive == "moveto":
                 use = target_grounding
                 for label, arg in zip(list(arm_state.held.values()), step.args, strict=False):
@@ -179,6 +183,17 @@ class ClosedLoop:
             except Snagged:
                 self._still_held, self._still_over_bar = held_before, over_bar_before
                 raise
+        # a fold's moves, for an observer that carries names through folds (observation.CarriedNames):
+        # where each grasp took hold and the keypoint target it was carried to (where the cloth lands; a
+        # fold lets go short of it, the cloth draping on), for every grasp; or none (the cycle was no fold)
+        moves = [
+            (grasped_at[label], targets[label])
+            for label in targets
+            if label in opened and label in grasped_at
+        ]
+        report = getattr(self.observer, "after_cycle", None)
+        if report is not None:
+            report(moves if grasped_at and len(moves) == len(grasped_at) else [])
         return {label: (target, opened[label]) for label, target in targets.items() if label in opened}
 
     def _carried_since(self, planned_on: Observation) -> set[str]:

@@ -20,7 +20,14 @@ import numpy as np
 
 from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
 from clasp_cli.garments.ontology import DESCRIPTORS
-from clasp_cli.observation import Observation, SpreadMemory, cloth_mask, ground_detections
+from clasp_cli.observation import (
+    CarriedNames,
+    Observation,
+    SpreadMemory,
+    carry_names,
+    cloth_mask,
+    ground_detections,
+)
 from clasp_cli.robot.depth_io import load_depth
 from clasp_cli.robot.intrinsics import Intrinsics
 from clasp_cli.robot.reproject import to_top_down
@@ -57,6 +64,7 @@ class FrameObserver:
     on_cycle_end: Callable[[], None] | None = None
     frames_seen: list[str] = field(default_factory=list)
     spread: SpreadMemory = field(default_factory=SpreadMemory)  # the session is one episode
+    carried: CarriedNames = field(default_factory=CarriedNames)
 
     def table_from_camera(self) -> np.ndarray:
         return invert(self.workspace.base_from_table()) @ self.camera.base_from_camera
@@ -82,8 +90,14 @@ class FrameObserver:
             size = (int(top.shape[1]), int(top.shape[0]))
             empty = KeypointSet(garment=self.category, image_size=size, keypoints=unseen)
             return Observation(top, empty, {}, self.view, clearance=clearance)
-        points, snapped = ground_detections(keypoints, top, self.view, cloth_mask(top, self.view, clearance))
-        return Observation(top, keypoints, points, self.view, clearance=clearance, snapped=snapped)
+        mask = cloth_mask(top, self.view, clearance)
+        points, snapped = ground_detections(keypoints, top, self.view, mask)
+        observation = Observation(top, keypoints, points, self.view, clearance=clearance, snapped=snapped)
+        return carry_names(self.carried, self.detector, observation, mask)
+
+    def after_cycle(self, moves) -> None:
+        """The closed loop's report of a played cycle (observation.CarriedNames)."""
+        self.carried.after_cycle(moves)
 
     def observe(self, scene=None) -> Observation:
         if self.on_cycle_end is not None:

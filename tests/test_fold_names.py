@@ -1,0 +1,124 @@
+"""A towel's names carried through its folds (perception/fold_names.py, observation.CarriedNames)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clasp_cli.perception.fold_names import SNAP_M, fold_across, snap_to_seen
+
+W, H = 0.4, 0.3  # a towel lying flat, centred at the origin (x right, y up: the image's directions)
+TOWEL = {
+    "top left": (-W / 2, H / 2), "top right": (W / 2, H / 2),
+    "bottom left": (-W / 2, -H / 2), "bottom right": (W / 2, -H / 2),
+    "top middle": (0, H / 2), "bottom middle": (0, -H / 2),
+    "left middle": (-W / 2, 0), "right middle": (W / 2, 0), "center": (0, 0),
+}  # fmt: skip
+
+
+def _points(layout=TOWEL):
+    return {n: np.array([x, y, 0.005]) for n, (x, y) in layout.items()}
+
+
+def _xy(points, name):
+    return points[name][:2]
+
+
+def test_a_fold_from_left_to_right_lays_the_left_half_on_the_right_and_keeps_the_fold_line():
+    towel = _points()
+    moves = [(towel["top left"], towel["top right"]), (towel["bottom left"], towel["bottom right"])]
+    folded = fold_across(towel, moves)
+    for left, right in (
+        ("top left", "top right"),
+        ("bottom left", "bottom right"),
+        ("left middle", "right middle"),
+    ):
+        assert _xy(folded, left) == pytest.approx(_xy(towel, right))
+    for name in ("top right", "bottom right", "right middle", "top middle", "bottom middle", "center"):
+        assert _xy(folded, name) == pytest.approx(_xy(towel, name))  # on the far side, or on the crease
+
+
+def test_a_diagonal_fold_mirrors_the_grasped_corner_onto_the_opposite_one():
+    towel = _points({**TOWEL, "top left": (-0.15, 0.15), "bottom right": (0.15, -0.15),
+                     "top right": (0.15, 0.15), "bottom left": (-0.15, -0.15)})  # fmt: skip
+    folded = fold_across(towel, [(towel["top left"], towel["bottom right"])])
+    assert _xy(folded, "top left") == pytest.approx(_xy(towel, "bottom right"))
+    assert _xy(folded, "top right") == pytest.approx(_xy(towel, "top right"))  # on the crease
+    assert _xy(folded, "bottom right") == pytest.approx(_xy(towel, "bottom right"))
+
+
+def test_no_moves_or_moves_that_go_nowhere_leave_the_points():
+    towel = _points()
+    assert all(np.array_equal(fold_across(towel, [])[n], towel[n]) for n in towel)
+    still = [(towel["center"], towel["center"])]
+    assert all(np.array_equal(fold_across(towel, still)[n], towel[n]) for n in towel)
+
+
+def test_predicted_points_take_the_nearest_seen_point_of_any_name_within_the_snap_radius():
+    predicted = {"a": np.array([0.0, 0.0, 0.0]), "b": np.array([0.2, 0.0, 0.0])}
+    seen = {"x": np.array([0.01, 0.01, 0.01]), "y": np.array([0.2 + 2 * SNAP_M, 0.0, 0.0])}
+    out, snapped = snap_to_seen(predicted, seen)
+    assert snapped == {"a"} and np.array_equal(out["a"], seen["x"])
+    assert np.array_equal(out["b"], predicted["b"])  # nothing seen near it: the prediction stands
+
+
+class _Camera:
+    """A top-down camera over the origin, 2 mm a pixel."""
+
+    camera_height, fx, fy, width, height = 1.0, 500.0, 500.0, 300, 300
+
+    def project(self, points):
+        p = np.asarray(points, float).reshape(-1, 3)
+        return np.stack([150 + p[:, 0] * 500.0, 150 - p[:, 1] * 500.0], axis=1)
+
+    def backproject(self, u, v, depth):
+        u, v = np.asarray(u, float), np.asarray(v, float)
+        return np.stack([(u - 150) / 500.0, (150 - v) / 500.0, 1.0 - np.asarray(depth, float)], axis=-1)
+
+
+def _look(points: dict[str, np.ndarray], mask: np.ndarray):
+    from clasp_cli.dsl.keypoints import Keypoint, KeypointSet
+    from clasp_cli.observation import Observation
+
+    camera = _Camera()
+    uv = camera.project(np.array(list(points.values())))
+    keypoints = KeypointSet(
+        garment="towel",
+        image_size=(300, 300),
+        keypoints={
+            n: Keypoint(u=float(u), v=float(v), visible=True, score=0.8)
+            for n, (u, v) in zip(points, uv, strict=True)
+        },
+    )
+    depth = np.where(mask, 0.995, 1.0)
+    return Observation(depth, keypoints, dict(points), camera)
+
+
+def test_a_folded_towels_look_is_named_by_where_the_fold_took_each_point_not_by_the_network():
+    from clasp_cli.observation import CarriedNames
+
+    towel = _points()
+    mask = np.zeros((300, 300), bool)
+    mask[75:226, 50:251] = True  # the spread towel, 0.4 x 0.3 m
+    carried = CarriedNames()
+    first = _look(towel, mask)
+    assert carried.name(first, spread=True, mask=mask) is first  # a spread look starts the chain
+    carried.after_cycle(
+        [(towel["top left"], towel["top right"]), (towel["bottom left"], towel["bottom right"])]
+    )
+    # The network names the folded towel (the right half) as a towel of its own: its "bottom middle" is
+    # the middle of the folded towel's bottom edge, its "bottom left" the fold's end.
+    half = {"top left": (0, H / 2), "top right": (W / 2, H / 2), "bottom left": (0, -H / 2),
+            "bottom right": (W / 2, -H / 2), "top middle": (W / 4, H / 2), "bottom middle": (W / 4, -H / 2),
+            "left middle": (0, 0), "right middle": (W / 2, 0), "center": (W / 4, 0)}  # fmt: skip
+    folded_mask = np.zeros((300, 300), bool)
+    folded_mask[75:226, 150:251] = True
+    named = carried.name(_look(_points(half), folded_mask), spread=False, mask=folded_mask)
+    assert _xy(named.points, "bottom middle") == pytest.approx((0.0, -H / 2), abs=0.005)  # the fold's end
+    assert _xy(named.points, "bottom left") == pytest.approx((W / 2, -H / 2), abs=0.005)  # on bottom right
+    assert _xy(named.points, "center") == pytest.approx((0.0, 0.0), abs=0.005)
+    assert set(named.visible()) == set(TOWEL)
+    # a cycle that is no fold (no moves) ends the chain: the next look keeps the network's names
+    carried.after_cycle([])
+    look = _look(_points(half), folded_mask)
+    assert carried.name(look, spread=False, mask=folded_mask) is look
