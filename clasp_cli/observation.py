@@ -169,9 +169,9 @@ class SpreadMemory:
 
 
 class CarriedNames:
-    """A towel's names carried through its folds, from the last look the names were sure of
+    """A garment's names carried through its folds, from the last look whose names were sure
     (perception/fold_names.py). One per episode (an observer's): the loop reports each played cycle's
-    moves (`after_cycle`), and each look of a folded towel is named by where the folds took the points."""
+    moves (`after_cycle`), and each look of the folded garment is named by where the folds took them."""
 
     def __init__(self) -> None:
         self.points: dict[str, np.ndarray] | None = None  # None: no chain (nothing sure, or broken)
@@ -184,8 +184,8 @@ class CarriedNames:
             self.points = fold_across(self.points, moves) if moves else None
 
     def name(self, observation: Observation, spread: bool, mask: np.ndarray) -> Observation:
-        """`observation` of a towel, renamed by the carried names where the look is of a folded towel
-        (`spread` false: its rectangle did not name it) and a chain runs; a spread look starts one."""
+        """`observation` renamed by the carried names where the look is of a folded garment (`spread`
+        false: no flat outline named it) and a chain runs; a look of the garment lying flat starts one."""
         from clasp_cli.perception.fold_names import PREDICTED_SCORE, SNAPPED_SCORE, snap_to_seen
 
         if spread:
@@ -260,12 +260,11 @@ class ModelObserver:
 def carry_names(
     carried: CarriedNames, detector: Any, observation: Observation, mask: np.ndarray
 ) -> Observation:
-    """`observation` renamed by `carried` where it is of a towel (the one image-named category) and
-    `detector` is ours (it says whether the towel's rectangle named the look, i.e. it lay spread)."""
+    """`observation` renamed by `carried` where `detector` is ours (it says whether the garment's
+    outline named the look, i.e. it lay flat: then the look starts the chain)."""
     from clasp_cli.perception.detector import Detector
-    from clasp_cli.perception.pose_search import IMAGE_NAMED
 
-    if observation.keypoints.garment not in IMAGE_NAMED or not isinstance(detector, Detector):
+    if not isinstance(detector, Detector):
         return observation
     return carried.name(observation, detector.last_silhouette is not None, mask)
 

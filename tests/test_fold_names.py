@@ -122,3 +122,12 @@ def test_a_folded_towels_look_is_named_by_where_the_fold_took_each_point_not_by_
     carried.after_cycle([])
     look = _look(_points(half), folded_mask)
     assert carried.name(look, spread=False, mask=folded_mask) is look
+
+
+def test_the_networks_own_point_of_a_name_is_taken_where_it_agrees_with_the_prediction():
+    """A garment named by its pattern (a T-shirt): where the network's point of the predicted name lies
+    near the prediction it is the network's place that is kept, even with another name's point nearer."""
+    predicted = {"left hem": np.array([0.10, -0.20, 0.0])}
+    seen = {"left hem": np.array([0.14, -0.20, 0.0]), "right hem": np.array([0.11, -0.20, 0.0])}
+    out, snapped = snap_to_seen(predicted, seen)
+    assert snapped == {"left hem"} and np.array_equal(out["left hem"], seen["left hem"])

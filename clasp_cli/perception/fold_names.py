@@ -1,22 +1,25 @@
-"""A towel's names carried through its folds: where each named point went, predicted from the robot's moves.
+"""Names carried through folds: where each named point went, predicted from the robot's moves.
 
-A towel is named by the image (garments/naming.py): spread out, its corners take the names of their image
-directions. Folded, its corners lie stacked and keep the names they had before the fold, which the image
-no longer shows: the network, trained on image-direction names (perception/dataset/labels.py), names the
-folded towel's rectangle as if it were a towel, so after "fold left to right" its "bottom middle" is the
-middle of the folded towel's bottom edge where the fold's own names put it at the fold's end. The robot
-knows what it did, though. A fold cycle grasps points and lets them go elsewhere; a towel is a sheet, so
-the fold's crease is the line halfway between where the grasps took hold and where they let go
-(perpendicular to the way they moved), and every point on the grasped side of it is laid over, mirrored
-across it. So, from the last look the names were sure of (a spread towel, named by its rectangle:
-silhouette_names.py), each fold moves the named points by that mirror, and the next look's names are the
-predicted points, each moved onto the network's nearest point (of any name) within SNAP_M: the network
-finds the folded towel's corners and edge middles well, only not their names.
-
-Only towels: the other garments' names belong to their pattern, not the image, and the network gives a
-folded T-shirt's sleeve its own name (their folds move limbs, which a mirror of everything past a crease
-would not describe). The chain starts again at every look of the towel spread out, and ends at any cycle
-that is not a fold (a flattening stretch, a receptacle): their moves are not mirrors.
+After a fold a garment's keypoints lie stacked, the ones underneath hidden, and a towel's keep the names
+they had before the fold, which the image no longer shows (garments/naming.py: spread out, a towel's
+corners take the names of their image directions). The network, trained on single frames, names a folded
+towel's rectangle as if it were a towel (perception/dataset/labels.py): after "fold left to right" its
+"bottom middle" is the middle of the folded towel's bottom edge, where the fold's own names put it at the
+fold's end; and it guesses where a folded T-shirt's hidden hem lies. The robot knows what it did, though.
+A fold cycle grasps points and carries them to targets; cloth folds like a sheet, so the crease is the
+line halfway between where the grasps took hold and where they were carried (across the way they moved),
+and every point on the grasped side of it is laid over, mirrored across it. So, from the last look whose
+names were sure (a garment lying flat, named by its fitted outline: silhouette_names.py), each fold moves
+the named points by that mirror, and the next look names each point:
+- by the network's own point of that name, where it lies within AGREE_M of the prediction (the network
+  saw it, and places it finer);
+- else by the network's nearest point of any name within SNAP_M (it finds a folded towel's corners and
+  edge middles well, only not their names);
+- else where the fold put it (a point under the fold, which nothing shows).
+A sleeve or a leg folded onto the body is not a sheet folded whole, but its points lie past the crease
+and are mirrored near where they land; the body's points on the far side stay. The chain starts again
+at every look of the garment lying flat, and ends at any cycle that is not a fold (a flattening stretch,
+a receptacle): their moves are no mirrors.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-SNAP_M = 0.04  # a predicted point takes the network's nearest point within this (m, on the table)
+AGREE_M = 0.06  # the network's point of the same name this near the prediction is taken (m, on the table)
+SNAP_M = 0.04  # else a predicted point takes the network's nearest point of any name within this
 # Scores of carried names (P(right) as the planner and the loop read them): not measured per keypoint
 # yet; the snapped ones are as sure as the network's place, the predicted-only ones a fold's guess.
 SNAPPED_SCORE = 0.9
@@ -61,11 +65,17 @@ def fold_across(points: dict[str, np.ndarray], moves: Sequence[Move]) -> dict[st
 def snap_to_seen(
     predicted: dict[str, np.ndarray], seen: dict[str, np.ndarray]
 ) -> tuple[dict[str, np.ndarray], set[str]]:
-    """Each predicted point moved onto the nearest of the look's `seen` points (any name) within SNAP_M
-    (table plane); returns the points and the names that snapped."""
+    """Each predicted point named from the look's `seen` points (name -> world point): its own name's
+    within AGREE_M, else the nearest of any name within SNAP_M, else the prediction (table plane; see
+    the module's docstring). Returns the points and the names taken from the look."""
     candidates = [np.asarray(p, float) for p in seen.values()]
     out, snapped = {}, set()
     for name, point in predicted.items():
+        own = seen.get(name)
+        if own is not None and float(np.linalg.norm(np.asarray(own, float)[:2] - point[:2])) <= AGREE_M:
+            out[name] = np.asarray(own, float).copy()
+            snapped.add(name)
+            continue
         if candidates:
             distances = [float(np.linalg.norm(c[:2] - point[:2])) for c in candidates]
             nearest = int(np.argmin(distances))
