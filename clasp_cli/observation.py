@@ -171,23 +171,34 @@ class SpreadMemory:
 class CarriedNames:
     """A garment's names carried through its folds, from the last look whose names were sure
     (perception/fold_names.py). One per episode (an observer's): the loop reports each played cycle's
-    moves (`after_cycle`), and each look of the folded garment is named by where the folds took them."""
+    moves (`after_cycle`) or that nothing moved (`held_still`), and each look of the folded garment is
+    named by where the folds took them. A look with no report since the one before (a gym step, the open
+    loop's end, a snag) ends the chain: what moved the cloth is not known."""
 
     def __init__(self) -> None:
         self.points: dict[str, np.ndarray] | None = None  # None: no chain (nothing sure, or broken)
+        self._reported = False  # a cycle was reported since the last look
 
     def after_cycle(self, moves) -> None:
-        """A played cycle's (grasped at, let go at) pairs; none (not a fold) ends the chain."""
+        """A played cycle's (grasped at, carried to) pairs; none (not a fold) ends the chain."""
         from clasp_cli.perception.fold_names import fold_across
 
         if self.points is not None:
             self.points = fold_across(self.points, moves) if moves else None
+        self._reported = True
+
+    def held_still(self) -> None:
+        """A cycle that moved nothing (its grasp found no cloth): the points stay."""
+        self._reported = True
 
     def name(self, observation: Observation, spread: bool, mask: np.ndarray) -> Observation:
         """`observation` renamed by the carried names where the look is of a folded garment (`spread`
         false: no flat outline named it) and a chain runs; a look of the garment lying flat starts one."""
         from clasp_cli.perception.fold_names import PREDICTED_SCORE, SNAPPED_SCORE, snap_to_seen
 
+        reported, self._reported = self._reported, False
+        if not (spread or reported):
+            self.points = None
         if spread:
             self.points = {
                 n: observation.points[n].copy() for n in observation.visible() if n in observation.points
@@ -232,6 +243,10 @@ class ModelObserver:
     def after_cycle(self, moves) -> None:
         """The closed loop's report of a played cycle (see CarriedNames)."""
         self.carried.after_cycle(moves)
+
+    def held_still(self) -> None:
+        """The closed loop's report of a cycle that moved nothing (see CarriedNames)."""
+        self.carried.held_still()
 
     def observe(self, scene) -> Observation:
         from clasp_cli.perception.preprocess import DepthError

@@ -131,3 +131,21 @@ def test_the_networks_own_point_of_a_name_is_taken_where_it_agrees_with_the_pred
     seen = {"left hem": np.array([0.14, -0.20, 0.0]), "right hem": np.array([0.11, -0.20, 0.0])}
     out, snapped = snap_to_seen(predicted, seen)
     assert snapped == {"left hem"} and np.array_equal(out["left hem"], seen["left hem"])
+
+
+def test_a_look_with_no_cycle_reported_since_the_last_ends_the_chain_and_a_still_cycle_keeps_it():
+    """Names are carried only through what the robot reported: a look after an unreported move (a gym
+    step, a snag) keeps the network's names; a grasp that found no cloth moved nothing."""
+    from clasp_cli.observation import CarriedNames
+
+    towel = _points()
+    mask = np.zeros((300, 300), bool)
+    mask[75:226, 50:251] = True
+    shifted = {n: p + [0.1, 0.0, 0.0] for n, p in towel.items()}  # moved by something unreported
+    carried = CarriedNames()
+    carried.name(_look(towel, mask), spread=True, mask=mask)
+    carried.held_still()
+    kept = carried.name(_look(shifted, mask), spread=False, mask=mask)
+    assert kept.points.keys() == towel.keys() and kept.keypoints.keypoints["center"].score < 0.8  # carried
+    look = _look(shifted, mask)
+    assert carried.name(look, spread=False, mask=mask) is look and carried.points is None

@@ -67,6 +67,7 @@ class ClosedLoop:
                 targets = self._play(steps, observation, planned_on)
             except GraspFailed as exc:
                 self._let_go()
+                getattr(self.observer, "held_still", lambda: None)()  # the cloth did not move
                 observation = self._observe()
                 decision = decide(self.policy, self.state, None, len(queue), grasp_failed=True)
                 self._record(kind, steps, None, decision, started, sim_before, error=str(exc))

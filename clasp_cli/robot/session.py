@@ -99,6 +99,10 @@ class FrameObserver:
         """The closed loop's report of a played cycle (observation.CarriedNames)."""
         self.carried.after_cycle(moves)
 
+    def held_still(self) -> None:
+        """The closed loop's report of a cycle that moved nothing (observation.CarriedNames)."""
+        self.carried.held_still()
+
     def observe(self, scene=None) -> Observation:
         if self.on_cycle_end is not None:
             self.on_cycle_end()
