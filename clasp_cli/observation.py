@@ -178,13 +178,15 @@ class CarriedNames:
     def __init__(self) -> None:
         self.points: dict[str, np.ndarray] | None = None  # None: no chain (nothing sure, or broken)
         self._reported = False  # a cycle was reported since the last look
+        self.limbs: dict[str, int] = {}  # keypoint -> the limb it lies on (the garment's card)
 
     def after_cycle(self, moves) -> None:
-        """A played cycle's (grasped at, carried to) pairs; none (not a fold) ends the chain."""
+        """A played cycle's (grasped label, grasped at, carried to) triples; none (not a fold) ends the
+        chain."""
         from clasp_cli.perception.fold_names import fold_across
 
         if self.points is not None:
-            self.points = fold_across(self.points, moves) if moves else None
+            self.points = fold_across(self.points, moves, self.limbs) if moves else None
         self._reported = True
 
     def held_still(self) -> None:
@@ -194,12 +196,20 @@ class CarriedNames:
     def name(self, observation: Observation, spread: bool, mask: np.ndarray) -> Observation:
         """`observation` renamed by the carried names where the look is of a folded garment (`spread`
         false: no flat outline named it) and a chain runs; a look of the garment lying flat starts one."""
-        from clasp_cli.perception.fold_names import PREDICTED_SCORE, SNAPPED_SCORE, snap_to_seen
+        from clasp_cli.perception.fold_names import PREDICTED_SCORE, SNAPPED_SCORE, agrees_with, snap_to_seen
 
         reported, self._reported = self._reported, False
         if not (spread or reported):
             self.points = None
+        # A flat look starts the chain again, unless a running chain disagrees with its outline's names:
+        # a T-shirt with both sleeves tucked fits the outline too, but its body alone is nearly a
+        # rectangle, which the outline may fit end for end (its hems named shoulders)
+        if spread and reported and self.points and not agrees_with(self.points, observation.points):
+            spread = False
         if spread:
+            from clasp_cli.perception.silhouette import templates
+
+            self.limbs = templates(observation.keypoints.garment)[0].on_limb
             self.points = {
                 n: observation.points[n].copy() for n in observation.visible() if n in observation.points
             }

@@ -26,7 +26,10 @@ def _xy(points, name):
 
 def test_a_fold_from_left_to_right_lays_the_left_half_on_the_right_and_keeps_the_fold_line():
     towel = _points()
-    moves = [(towel["top left"], towel["top right"]), (towel["bottom left"], towel["bottom right"])]
+    moves = [
+        ("top left", towel["top left"], towel["top right"]),
+        ("bottom left", towel["bottom left"], towel["bottom right"]),
+    ]
     folded = fold_across(towel, moves)
     for left, right in (
         ("top left", "top right"),
@@ -41,7 +44,7 @@ def test_a_fold_from_left_to_right_lays_the_left_half_on_the_right_and_keeps_the
 def test_a_diagonal_fold_mirrors_the_grasped_corner_onto_the_opposite_one():
     towel = _points({**TOWEL, "top left": (-0.15, 0.15), "bottom right": (0.15, -0.15),
                      "top right": (0.15, 0.15), "bottom left": (-0.15, -0.15)})  # fmt: skip
-    folded = fold_across(towel, [(towel["top left"], towel["bottom right"])])
+    folded = fold_across(towel, [("top left", towel["top left"], towel["bottom right"])])
     assert _xy(folded, "top left") == pytest.approx(_xy(towel, "bottom right"))
     assert _xy(folded, "top right") == pytest.approx(_xy(towel, "top right"))  # on the crease
     assert _xy(folded, "bottom right") == pytest.approx(_xy(towel, "bottom right"))
@@ -50,7 +53,7 @@ def test_a_diagonal_fold_mirrors_the_grasped_corner_onto_the_opposite_one():
 def test_no_moves_or_moves_that_go_nowhere_leave_the_points():
     towel = _points()
     assert all(np.array_equal(fold_across(towel, [])[n], towel[n]) for n in towel)
-    still = [(towel["center"], towel["center"])]
+    still = [("center", towel["center"], towel["center"])]
     assert all(np.array_equal(fold_across(towel, still)[n], towel[n]) for n in towel)
 
 
@@ -104,7 +107,10 @@ def test_a_folded_towels_look_is_named_by_where_the_fold_took_each_point_not_by_
     first = _look(towel, mask)
     assert carried.name(first, spread=True, mask=mask) is first  # a spread look starts the chain
     carried.after_cycle(
-        [(towel["top left"], towel["top right"]), (towel["bottom left"], towel["bottom right"])]
+        [
+            ("top left", towel["top left"], towel["top right"]),
+            ("bottom left", towel["bottom left"], towel["bottom right"]),
+        ]
     )
     # The network names the folded towel (the right half) as a towel of its own: its "bottom middle" is
     # the middle of the folded towel's bottom edge, its "bottom left" the fold's end.
@@ -149,3 +155,42 @@ def test_a_look_with_no_cycle_reported_since_the_last_ends_the_chain_and_a_still
     assert kept.points.keys() == towel.keys() and kept.keypoints.keypoints["center"].score < 0.8  # carried
     look = _look(shifted, mask)
     assert carried.name(look, spread=False, mask=mask) is look and carried.points is None
+
+
+def test_a_sleeve_folded_onto_the_body_moves_the_sleeve_alone():
+    """Where every grasp holds a point of one limb (a T-shirt's sleeve), the limb turns at its seam: the
+    shoulders and armpits past the halfway line stay where they are."""
+    shirt = {
+        "left sleeve": np.array([-0.30, 0.15, 0.0]), "left shoulder": np.array([-0.20, 0.20, 0.0]),
+        "left armpit": np.array([-0.14, 0.05, 0.0]), "center": np.array([0.0, 0.0, 0.0]),
+    }  # fmt: skip
+    target = np.array([-0.05, 0.05, 0.0])
+    tucked = fold_across(shirt, [("left sleeve", shirt["left sleeve"], target)], limbs={"left sleeve": 1})
+    assert _xy(tucked, "left sleeve") == pytest.approx(target[:2])
+    for name in ("left shoulder", "left armpit", "center"):
+        assert np.array_equal(tucked[name], shirt[name])
+    as_a_sheet = fold_across(shirt, [("left sleeve", shirt["left sleeve"], target)])
+    assert not np.allclose(as_a_sheet["left shoulder"], shirt["left shoulder"])  # what the limb rule avoids
+
+
+def test_a_flat_look_whose_outline_names_disagree_with_the_running_chain_does_not_restart_it():
+    """A T-shirt with both sleeves tucked fits its outline as a flat shirt, but nearly a rectangle, the
+    outline may lie end for end: where most of its names are far from the chain's predictions the chain
+    goes on (the look is named by the predictions); where they agree it starts afresh."""
+    from clasp_cli.observation import CarriedNames
+    from clasp_cli.perception.fold_names import agrees_with
+
+    towel = _points()
+    turned = {n: towel[m] for n, m in zip(towel, reversed(list(towel)), strict=True)}  # end for end
+    assert agrees_with(towel, towel) and not agrees_with(towel, turned)
+    mask = np.zeros((300, 300), bool)
+    mask[75:226, 50:251] = True
+    carried = CarriedNames()
+    carried.name(_look(towel, mask), spread=True, mask=mask)
+    carried.held_still()
+    named = carried.name(_look(turned, mask), spread=True, mask=mask)
+    for name in towel:
+        assert _xy(named.points, name) == pytest.approx(_xy(towel, name), abs=0.005)
+    carried.held_still()
+    again = _look(towel, mask)
+    assert carried.name(again, spread=True, mask=mask) is again  # agreeing: a fresh start, as seen

@@ -348,15 +348,16 @@ def test_an_audited_episode_records_how_far_each_seen_keypoint_lay_from_the_trut
 
 
 def test_the_loop_tells_an_observer_that_listens_where_each_fold_took_hold_and_carried_it(monkeypatch):
-    """An observer with `after_cycle` (one that carries a towel's names through folds) hears each
-    played cycle's (grasped at, carried to) pairs: a fold's, or none for a cycle that is no fold."""
+    """An observer with `after_cycle` (one that carries a towel's names through folds) hears each played
+    cycle's (grasped label, grasped at, carried to) triples: a fold's, or none for a cycle that is no
+    fold."""
     import clasp_cli.observation as observation
 
     heard = []
 
     class Listening(observation.OracleObserver):
         def after_cycle(self, moves):
-            heard.append([(np.round(g[:2], 3), np.round(t[:2], 3)) for g, t in moves])
+            heard.append([(np.round(g[:2], 3), np.round(t[:2], 3)) for _, g, t in moves])
 
     monkeypatch.setattr(observation, "make_observer", lambda kind, checkpoint=None: Listening())
     scene = towel()

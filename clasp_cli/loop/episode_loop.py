@@ -185,10 +185,11 @@ class ClosedLoop:
                 self._still_held, self._still_over_bar = held_before, over_bar_before
                 raise
         # a fold's moves, for an observer that carries names through folds (observation.CarriedNames):
-        # where each grasp took hold and the keypoint target it was carried to (where the cloth lands; a
-        # fold lets go short of it, the cloth draping on), for every grasp; or none (the cycle was no fold)
+        # what each grasp held, where it took hold and the keypoint target it was carried to (where the
+        # cloth lands; a fold lets go short of it, the cloth draping on), for every grasp; or none (the
+        # cycle was no fold)
         moves = [
-            (grasped_at[label], targets[label])
+            (label, grasped_at[label], targets[label])
             for label in targets
             if label in opened and label in grasped_at
         ]

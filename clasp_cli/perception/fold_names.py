@@ -16,8 +16,15 @@ the named points by that mirror, and the next look names each point:
 - else by the network's nearest point of any name within SNAP_M (it finds a folded towel's corners and
   edge middles well, only not their names);
 - else where the fold put it (a point under the fold, which nothing shows).
-A sleeve or a leg folded onto the body is not a sheet folded whole, but its points lie past the crease
-and are mirrored near where they land; the body's points on the far side stay. The chain starts again
+A look of the garment lying flat again (named by its outline) starts the chain afresh where its names
+agree with the chain's (most of its points within AGREE_M of their predictions); where they do not,
+the outline was fitted end for end (a T-shirt with both sleeves tucked is nearly a rectangle) and the
+chain goes on.
+A sleeve folded onto the body is not a sheet folded whole: its crease is the shoulder seam, not halfway
+along the move, and a mirror of everything past the halfway line laid a tucked sleeve's shoulder and
+armpit onto the body (a T-shirt's storage fold). So where every grasp holds a point of one limb (the
+card's `limbs`, the outline's turning parts: silhouette.py), only that limb's points move, each grasped
+one to where it was carried. The chain starts again
 at every look of the garment lying flat, and ends at any cycle that is not a fold (a flattening stretch,
 a receptacle): their moves are no mirrors.
 """
@@ -35,30 +42,39 @@ SNAP_M = 0.04  # else a predicted point takes the network's nearest point of any
 SNAPPED_SCORE = 0.9
 PREDICTED_SCORE = 0.6
 
-Move = tuple[np.ndarray, np.ndarray]  # (where a grasp took hold, where its gripper let go), world (m)
+# (the grasped label: a keypoint's name or a place's, where the grasp took hold, where it was carried to)
+Move = tuple[str, np.ndarray, np.ndarray]
 
 
-def fold_across(points: dict[str, np.ndarray], moves: Sequence[Move]) -> dict[str, np.ndarray]:
+def fold_across(
+    points: dict[str, np.ndarray], moves: Sequence[Move], limbs: dict[str, int] | None = None
+) -> dict[str, np.ndarray]:
     """`points` (name -> world point) after a fold whose grasps moved as `moves`: the crease halfway
     along the moves, every point on the grasped side of it mirrored across it (in the table plane; the
-    height is the next look's). No moves, or moves that go nowhere: the points as they were."""
+    height is the next look's). `limbs` (keypoint name -> its limb, silhouette.py's `on_limb`): where
+    every grasp holds a point of one limb, only the grasped points move, to where they were carried. No
+    moves, or moves that go nowhere: the points as they were."""
+    out = {n: np.asarray(p, float).copy() for n, p in points.items()}
     if not moves:
-        return {n: np.asarray(p, float).copy() for n, p in points.items()}
-    start = np.array([np.asarray(g, float)[:2] for g, _ in moves])
-    end = np.array([np.asarray(t, float)[:2] for _, t in moves])
+        return out
+    held_limbs = {(limbs or {}).get(label) for label, _, _ in moves}
+    if len(held_limbs) == 1 and None not in held_limbs:  # a sleeve tucked: the body stays
+        for label, _, carried_to in moves:
+            if label in out:
+                out[label][:2] = np.asarray(carried_to, float)[:2]
+        return out
+    start = np.array([np.asarray(g, float)[:2] for _, g, _ in moves])
+    end = np.array([np.asarray(t, float)[:2] for _, _, t in moves])
     way = (end - start).mean(axis=0)
     length = float(np.linalg.norm(way))
     if length < 1e-6:
-        return {n: np.asarray(p, float).copy() for n, p in points.items()}
+        return out
     normal = way / length  # from the grasped side across the crease
     crease = ((start + end) / 2).mean(axis=0)
-    out = {}
-    for name, point in points.items():
-        p = np.asarray(point, float).copy()
+    for p in out.values():
         side = float(np.dot(p[:2] - crease, normal))
         if side < 0:
             p[:2] -= 2 * side * normal
-        out[name] = p
     return out
 
 
@@ -85,3 +101,13 @@ def snap_to_seen(
                 continue
         out[name] = np.asarray(point, float).copy()
     return out, snapped
+
+
+def agrees_with(predicted: dict[str, np.ndarray], seen: dict[str, np.ndarray]) -> bool:
+    """Whether most of the names in both lie within AGREE_M of each other (table plane)."""
+    common = [n for n in predicted if n in seen]
+    near = sum(
+        float(np.linalg.norm(np.asarray(predicted[n], float)[:2] - np.asarray(seen[n], float)[:2])) <= AGREE_M
+        for n in common
+    )
+    return bool(common) and 2 * near > len(common)
