@@ -91,3 +91,24 @@ def _flat_errors(detector, category: str) -> np.ndarray:
 def test_shipped_checkpoint_finds_keypoints_on_the_canonical_pose(detector, category: str) -> None:
     errors = _flat_errors(detector, category)
     assert np.median(errors) < 4.0 and np.mean(errors <= 8.0) >= 0.6, (np.median(errors), errors.max())
+
+
+def test_a_towel_under_any_yaw_is_named_by_its_rectangles_image_directions(detector) -> None:
+    """A spread towel's keypoints come from its fitted rectangle, named by their image directions as the
+    labels and the oracle name them; where the episode saw it cover twice the table (folded in half
+    since), the rectangle does not name it and the network's keypoints stand."""
+    errors, plain = [], []
+    for variant in (4, 9, 14):
+        camera, depth, uv, visible = _frame("towel", variant, seed=100 + variant)
+        found = detector.detect(depth, "towel", camera)
+        assert detector.last_silhouette is not None
+        pred = np.array([[found.keypoints[n].u, found.keypoints[n].v] for n in DESCRIPTORS["towel"]])
+        errors += list(np.linalg.norm(pred - uv, axis=1)[visible])
+        area = detector.last_area_m2
+        network = detector.detect(depth, "towel", camera, spread_m2=2 * area)
+        assert detector.last_silhouette is None
+        pred = np.array([[network.keypoints[n].u, network.keypoints[n].v] for n in DESCRIPTORS["towel"]])
+        plain += list(np.linalg.norm(pred - uv, axis=1)[visible])
+    errors, plain = np.array(errors), np.array(plain)
+    assert np.mean(errors <= 8.0) >= 0.9 and np.median(errors) < 3.0, errors.round(1)
+    assert np.mean(errors) <= np.mean(plain), (np.mean(errors), np.mean(plain))
