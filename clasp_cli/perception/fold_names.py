@@ -37,10 +37,12 @@ import numpy as np
 
 AGREE_M = 0.06  # the network's point of the same name this near the prediction is taken (m, on the table)
 SNAP_M = 0.04  # else a predicted point takes the network's nearest point of any name within this
-# Scores of carried names (P(right) as the planner and the loop read them): not measured per keypoint
-# yet; the snapped ones are as sure as the network's place, the predicted-only ones a fold's guess.
-SNAPPED_SCORE = 0.9
-PREDICTED_SCORE = 0.6
+# Scores of carried names: P(within 8 px, 3.2 cm, of the truth), measured on the looks after the folds of
+# the seven multi-step fold tasks, rotated starts, MuJoCo, 10 trials each (`clasp bench --audit-coverage`,
+# 922b568; docs/bench/rotated-multistep-audit-model-mujoco-922b568.jsonl): taken from the look 70.5% of
+# 947, predicted only 69.5% of 433. (The loop reads scores on flattening only, where no names are carried.)
+SNAPPED_SCORE = 0.71
+PREDICTED_SCORE = 0.70
 
 # (the grasped label: a keypoint's name or a place's, where the grasp took hold, where it was carried to)
 Move = tuple[str, np.ndarray, np.ndarray]
