@@ -220,18 +220,21 @@ class CarriedNames:
         carried, snapped = snap_to_seen(self.points, seen)
         names = list(carried)
         uv = np.asarray(observation.camera.project(np.array([carried[n] for n in names])), dtype=float)
+        named = {
+            n: Keypoint(
+                u=float(uv[i, 0]),
+                v=float(uv[i, 1]),
+                visible=True,
+                score=SNAPPED_SCORE if n in snapped else PREDICTED_SCORE,
+            )
+            for i, n in enumerate(names)
+        }
+        # a keypoint the chain does not hold (unseen on the flat look) stays as the network found it
+        others = {n: kp for n, kp in observation.keypoints.keypoints.items() if n not in named}
         keypoints = KeypointSet(
             garment=observation.keypoints.garment,
             image_size=observation.keypoints.image_size,
-            keypoints={
-                n: Keypoint(
-                    u=float(uv[i, 0]),
-                    v=float(uv[i, 1]),
-                    visible=True,
-                    score=SNAPPED_SCORE if n in snapped else PREDICTED_SCORE,
-                )
-                for i, n in enumerate(names)
-            },
+            keypoints={n: named.get(n) or others[n] for n in observation.keypoints.keypoints},
         )
         points, moved = ground_detections(keypoints, observation.depth, observation.camera, mask)
         self.points = {n: points[n].copy() for n in names}

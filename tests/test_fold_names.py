@@ -194,3 +194,24 @@ def test_a_flat_look_whose_outline_names_disagree_with_the_running_chain_does_no
     carried.held_still()
     again = _look(towel, mask)
     assert carried.name(again, spread=True, mask=mask) is again  # agreeing: a fresh start, as seen
+
+
+def test_a_keypoint_the_chain_does_not_hold_keeps_the_networks_place():
+    """A keypoint unseen on the flat look that started the chain is not carried: the folded look keeps
+    the network's point for it, and every keypoint the network gave is still there."""
+    from clasp_cli.observation import CarriedNames
+
+    towel = _points()
+    mask = np.zeros((300, 300), bool)
+    mask[75:226, 50:251] = True
+    first = _look(towel, mask)
+    first.keypoints.keypoints["center"] = first.keypoints.keypoints["center"].model_copy(
+        update={"visible": False}
+    )
+    carried = CarriedNames()
+    carried.name(first, spread=True, mask=mask)
+    carried.held_still()
+    look = _look(towel, mask)
+    named = carried.name(look, spread=False, mask=mask)
+    assert list(named.keypoints.keypoints) == list(look.keypoints.keypoints)
+    assert named.keypoints.keypoints["center"] == look.keypoints.keypoints["center"]
