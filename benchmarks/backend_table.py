@@ -80,6 +80,8 @@ def table_ii(first_summary: str, second_summary: str, first: str, second: str) -
     for group, cells in a.items():
         for cell in cells:
             twin = twins[group][cell["name"]]
+            if not cell["trials"] and not twin["trials"]:
+                continue  # a task neither bench ran (e.g. flattening in a fold/hang/place run)
             cols = []
             for c in (cell, twin):
                 low, high = c["ci95"]
