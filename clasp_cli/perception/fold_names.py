@@ -16,17 +16,17 @@ the named points by that mirror, and the next look names each point:
 - else by the network's nearest point of any name within SNAP_M (it finds a folded towel's corners and
   edge middles well, only not their names);
 - else where the fold put it (a point under the fold, which nothing shows).
-A look of the garment lying flat again (named by its outline) starts the chain afresh where its names
-agree with the chain's (most of its points within AGREE_M of their predictions); where they do not,
-the outline was fitted end for end (a T-shirt with both sleeves tucked is nearly a rectangle) and the
-chain goes on.
+
 A sleeve folded onto the body is not a sheet folded whole: its crease is the shoulder seam, not halfway
 along the move, and a mirror of everything past the halfway line laid a tucked sleeve's shoulder and
 armpit onto the body (a T-shirt's storage fold). So where every grasp holds a point of one limb (the
-card's `limbs`, the outline's turning parts: silhouette.py), only that limb's points move, each grasped
-one to where it was carried. The chain starts again
-at every look of the garment lying flat, and ends at any cycle that is not a fold (a flattening stretch,
-a receptacle): their moves are no mirrors.
+card's `limbs`, the outline's turning parts: silhouette.py), only the grasped points move, each to where
+it was carried.
+
+The chain ends at any cycle that is not a fold (a flattening stretch, a receptacle: their moves are no
+mirrors). A look of the garment lying flat again starts it afresh where the outline's names agree with
+the chain's (most points within AGREE_M of their predictions); where they do not, the outline was fitted
+end for end (a T-shirt with both sleeves tucked is nearly a rectangle) and the chain goes on.
 """
 
 from __future__ import annotations
