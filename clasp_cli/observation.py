@@ -214,7 +214,7 @@ class CarriedNames:
                 n: observation.points[n].copy() for n in observation.visible() if n in observation.points
             }
             return observation
-        if self.points is None or not self.points:
+        if not self.points:
             return observation
         seen = {n: observation.points[n] for n in observation.visible() if n in observation.points}
         carried, snapped = snap_to_seen(self.points, seen)
