@@ -201,6 +201,7 @@ class CarriedNames:
         reported, self._reported = self._reported, False
         if not (spread or reported):
             self.points = None
+        seen = {n: observation.points[n] for n in observation.visible() if n in observation.points}
         # A flat look starts the chain again, unless a running chain disagrees with its outline's names:
         # a T-shirt with both sleeves tucked fits the outline too, but its body alone is nearly a
         # rectangle, which the outline may fit end for end (its hems named shoulders)
@@ -210,13 +211,10 @@ class CarriedNames:
             from clasp_cli.perception.silhouette import templates
 
             self.limbs = templates(observation.keypoints.garment)[0].on_limb
-            self.points = {
-                n: observation.points[n].copy() for n in observation.visible() if n in observation.points
-            }
+            self.points = {n: p.copy() for n, p in seen.items()}
             return observation
         if not self.points:
             return observation
-        seen = {n: observation.points[n] for n in observation.visible() if n in observation.points}
         carried, snapped = snap_to_seen(self.points, seen)
         names = list(carried)
         uv = np.asarray(observation.camera.project(np.array([carried[n] for n in names])), dtype=float)
