@@ -6,7 +6,9 @@
 Times the parts of `Detector.detect` on a rendered T-shirt frame with sensor noise (one thread, batch
 1): depth pre-processing (crop, RANSAC table plane, inpainting, mask), the network (encoder, heatmap
 head, decoding), and the whole detect without and with the pose search (the frame as it lies and four
-turns of it: five network passes in one batch; `Detector.load(pose_search=...)`, on by default).
+turns of it: five network passes in one batch; `Detector.load(pose_search=...)`, on by default), and
+the look of an episode (`detect` given the camera, as the observers call it: the input at the training
+scale and a flat garment named by its outline too) on that T-shirt and on a flat towel.
 
 --compare REF: REF is another checkout of the project (`git worktree add /tmp/det-old <commit>`). The
 same measurements run in two worker processes, one importing REF's clasp_cli and one this checkout's,
@@ -29,7 +31,10 @@ from pathlib import Path
 
 import numpy as np
 
-PARTS = ("preprocess", "network", "detect", "detect_pose_search")
+# the last two: `detect` as an episode's observer calls it, with the camera, so that the input is at the
+# training scale and a flat garment's outline names it (silhouette_names.py): a T-shirt (searched) and a
+# towel (named by its fitted rectangle, not searched)
+PARTS = ("preprocess", "network", "detect", "detect_pose_search", "episode_look_tshirt", "episode_look_towel")
 ROOT = Path(__file__).resolve().parents[1]
 GARMENTS = ("tshirt", "towel", "trousers", "skirt")
 
@@ -74,7 +79,10 @@ class Bench:
         cv2.setNumThreads(threads)
         self.plain = Detector.load(checkpoint, pose_search=False)
         self.search = Detector.load(checkpoint, pose_search=True)
-        self.depth = frame()
+        from clasp_cli.sim.camera import Camera
+
+        self.camera = Camera.top_down()
+        self.depth, self.towel = frame(), frame("towel")
         for _ in range(2):  # warm-up
             self.time_once()
 
@@ -93,7 +101,11 @@ class Bench:
         t3 = time.perf_counter()
         self.search.detect(self.depth, "tshirt")
         t4 = time.perf_counter()
-        return dict(zip(PARTS, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True))
+        self.search.detect(self.depth, "tshirt", self.camera)
+        t5 = time.perf_counter()
+        self.search.detect(self.towel, "towel", self.camera)
+        t6 = time.perf_counter()
+        return dict(zip(PARTS, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5), strict=True))
 
     def outputs(self) -> list[dict]:
         from clasp_cli.perception.preprocess import (
