@@ -152,8 +152,13 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
     bank = templates(category)
     coarse = _Canvas(rows // COARSE, cols // COARSE, centre / COARSE)
 
+    scored: dict[tuple[float, int], float] = {}  # the scouts' turns are scored again with every template
+
     def coarse_iou(angle: float, index: int) -> float:
-        return coarse.iou([bank[index].polygon], _stretch(angle, index), angle, metres_per_px * COARSE)
+        if (angle, index) not in scored:
+            stretch = _stretch(angle, index)
+            scored[angle, index] = coarse.iou([bank[index].polygon], stretch, angle, metres_per_px * COARSE)
+        return scored[angle, index]
 
     def _stretch(angle: float, index: int) -> np.ndarray:
         turn = _turn(angle)  # the mask's spread along the garment's axes, from its covariance (m)
@@ -165,7 +170,7 @@ def fit_silhouette(mask: np.ndarray, metres_per_px: float, category: str) -> Sil
     # turns from it, all at a quarter of the mask's pixels, and the best few turns go on.
     scouts = range(0, len(bank), max(1, len(bank) // SCOUTS))
     turns = major + np.arange(TURNS) * (2 * np.pi / TURNS)
-    by_turn = sorted(turns, key=lambda a: -max(coarse_iou(a, i) for i in scouts))[:KEPT_TURNS]
+    by_turn = sorted(turns.tolist(), key=lambda a: -max(coarse_iou(a, i) for i in scouts))[:KEPT_TURNS]
     # Every template at those turns, then the best few refined and scored again at full size.
     order = sorted(((a, i) for a in by_turn for i in range(len(bank))), key=lambda c: -coarse_iou(*c))
     ranked = [(a, i, _stretch(a, i)) for a, i in order]
@@ -228,8 +233,13 @@ def _refine(canvas, template, angle, stretch, metres_per_px):
     limbs = len(template.limbs)
     params = np.array([np.log(stretch[0]), np.log(stretch[1]), angle, *np.zeros(limbs)])
 
+    known: dict[bytes, float] = {}  # the climb steps back onto points it has scored: score each once
+
     def score(p):
-        return canvas.iou(template.posed(p[3:]), np.exp(p[:2]), float(p[2]), metres_per_px)
+        key = p.tobytes()
+        if key not in known:
+            known[key] = canvas.iou(template.posed(p[3:]), np.exp(p[:2]), float(p[2]), metres_per_px)
+        return known[key]
 
     rigid = np.array([*REFINE_STEPS, *[0.0] * limbs])
     params, current = _climb(score, params, score(params), rigid, halvings=0)
