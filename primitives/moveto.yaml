@@ -18,4 +18,5 @@ parameters:
   hang_cross_margin: {default: 0.04, unit: m, description: "How far above the bar the middle of the hanging garment passes when it is carried across (measured: crossing 8 cm above the bar stretched the held edge 6-7x; this hung towel v6, T-shirt v24 and skirt v29 with at most 2.9x)."}
   hang_clearance: {default: 0.06, unit: m, description: How far beyond the hanger bar the held points are carried.}
   box_drop_height: {default: 0.06, unit: m, description: Height above the box floor at which the garment is lowered.}
+  max_carry_height: {default: 0.99, unit: m, description: "Highest the held points are lifted to carry a garment into a box: the simulated workspace's top (1.0 m) less 1 cm. A garment too long to clear the walls below it is carried this high and brushes over the wall (measured: trousers test instance 14 asked for 1.0003 m on PyBullet and 1.005 m on MuJoCo and failed all 9 of its 120-trial placings there)."}
   hang_stretch: {default: 1.25, unit: "1", description: "How much longer a garment hangs from one held edge than it lies (measured in the simulator: 0.35 m towel hung 0.42 m)."}

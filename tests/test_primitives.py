@@ -138,6 +138,24 @@ def test_box_path_ends_low_inside_the_box():
         assert wp[:, 2].max() > 0.4  # lifted so the garment hangs free before lowering
 
 
+def test_a_garment_too_long_to_clear_the_box_walls_is_carried_only_as_high_as_the_arms_reach():
+    # a 1 m long sheet held by one edge would hang 1.25 m: clearing the walls asks 1.4 m, over the
+    # workspace's top; it goes as high as max_carry_height instead of failing outside the workspace
+    box = BoxSpec(position=(0.0, 0.78), inner_size=(0.55, 0.78), wall_height=0.1)
+    points = {"top left": np.array([-0.2, 0.3, 0.003]), "top right": np.array([0.2, 0.3, 0.003])}
+    points |= {"bottom left": np.array([-0.2, -0.7, 0.003]), "bottom right": np.array([0.2, -0.7, 0.003])}
+    grounding = Grounding(points, SceneSpec(box=box))
+    state, library = ArmState(), default_primitives()
+    for line in ('grasp("top left", "top right")', "moveto(box)"):
+        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
+        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
+    (motion,) = phases
+    reach = library["moveto"].param("max_carry_height")
+    assert reach < 1.0  # under the simulated workspace's top
+    for wp in motion.waypoints.values():
+        assert wp[:, 2].max() == pytest.approx(reach)
+
+
 def test_pull_stretches_by_the_ratio():
     phases, state = expand_plan('garment towel\ngrasp("left middle", "right middle")\npull()\n')
     before = np.linalg.norm(np.subtract(TOWEL["right middle"], TOWEL["left middle"])[:2])

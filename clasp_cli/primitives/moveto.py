@@ -128,8 +128,10 @@ def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     lay = min(hang, 2 * (half_depth - margin))
     entry = centre - direction * lay / 2  # the laid garment ends up centred in the box
     hanging = hang * ctx.param("hang_stretch")  # a garment held by one edge stretches under its weight
-    top = hanging + floor + box.wall_height + 0.04  # its free end clears the walls while carried
-    touch = floor + hanging + 0.01  # the hanging end just above the floor, well inside the near wall
+    # its free end clears the walls while carried, as high as the arms reach
+    reach = ctx.param("max_carry_height")
+    top = min(hanging + floor + box.wall_height + 0.04, reach)
+    touch = min(floor + hanging + 0.01, reach)  # the hanging end just above the floor, inside the near wall
     side = np.cross(np.array([0.0, 0.0, 1.0]), direction)
     out: dict[str, np.ndarray] = {}
     for arm, start, offset in zip(arms, starts, _turned_offsets(starts, side), strict=True):
