@@ -156,6 +156,46 @@ def test_a_garment_too_long_to_clear_the_box_walls_is_carried_only_as_high_as_th
         assert wp[:, 2].max() == pytest.approx(reach)
 
 
+def _box_motion(points: dict[str, np.ndarray], box: BoxSpec):
+    grounding = Grounding(points, SceneSpec(box=box))
+    state, library = ArmState(), default_primitives()
+    for line in ('grasp("top left", "top right")', "moveto(box)"):
+        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
+        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
+    (motion,) = phases
+    return motion, library["moveto"]
+
+
+def test_the_hanging_end_is_carried_clear_of_the_walls_and_laid_down_well_inside_the_near_wall():
+    # a 0.47 m towel held by its far edge, carried into a box 0.58 m deep that lies beyond it (+y)
+    box = BoxSpec(position=(0.0, 0.62), inner_size=(0.62, 0.58), wall_height=0.1)
+    points = {"top left": np.array([-0.27, 0.2, 0.003]), "top right": np.array([0.27, 0.2, 0.003])}
+    points |= {"bottom left": np.array([-0.27, -0.27, 0.003]), "bottom right": np.array([0.27, -0.27, 0.003])}
+    motion, spec = _box_motion(points, box)
+    near_wall, far_wall = 0.62 - 0.29, 0.62 + 0.29
+    hanging = 0.47 * spec.param("hang_stretch")
+    for wp in motion.waypoints.values():
+        start, lifted_up, over, down, rest = wp
+        # the hanging end passes the walls with the clearance to spare
+        assert over[2] - hanging >= box.wall_height + spec.param("box_wall_clearance") - 1e-9
+        assert lifted_up[2] == pytest.approx(over[2])
+        # it is lowered straight down at least the near margin inside the near wall ...
+        np.testing.assert_allclose(down[:2], over[:2])
+        assert down[1] - near_wall >= spec.param("box_near_margin") - 1e-9
+        # ... and laid towards the far wall, the held edge short of it by the far margin
+        assert rest[1] > down[1] and far_wall - rest[1] >= spec.param("box_far_margin") - 1e-9
+        assert rest[2] < box.wall_height
+
+
+def test_a_garment_that_fits_the_box_is_laid_centred_in_it():
+    box = BoxSpec(position=(0.0, 0.78), inner_size=(0.55, 0.78), wall_height=0.1)
+    points = {"top left": np.array([-0.2, 0.2, 0.003]), "top right": np.array([0.2, 0.2, 0.003])}
+    points |= {"bottom left": np.array([-0.2, -0.2, 0.003]), "bottom right": np.array([0.2, -0.2, 0.003])}
+    motion, _ = _box_motion(points, box)
+    for wp in motion.waypoints.values():
+        assert (wp[3][1] + wp[4][1]) / 2 == pytest.approx(0.78)  # 0.4 m laid from y 0.58 to 0.98
+
+
 def test_pull_stretches_by_the_ratio():
     phases, state = expand_plan('garment towel\ngrasp("left middle", "right middle")\npull()\n')
     before = np.linalg.norm(np.subtract(TOWEL["right middle"], TOWEL["left middle"])[:2])

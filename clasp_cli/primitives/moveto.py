@@ -124,13 +124,16 @@ def _to_box(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     hang = float(np.max(np.abs((points - mid) @ direction))) if len(points) else 0.3
     scene = ctx.grounding.scene
     floor = scene.floor_z() if scene is not None else 0.0  # the surface the garment lies on in the box
-    margin = 0.06
-    lay = min(hang, 2 * (half_depth - margin))
-    entry = centre - direction * lay / 2  # the laid garment ends up centred in the box
+    # The hanging end trails the carry and lands nearer the near wall than the grippers: it gets the
+    # wider margin. A garment longer than the floor between the margins is laid with its held edge short
+    # of the far wall (the rest bunches behind it).
+    near, far = ctx.param("box_near_margin"), ctx.param("box_far_margin")
+    lay = min(hang, 2 * half_depth - near - far)
+    entry = centre - direction * min(lay / 2, half_depth - near)  # centred in the box where it fits
     hanging = hang * ctx.param("hang_stretch")  # a garment held by one edge stretches under its weight
     # its free end clears the walls while carried, as high as the arms reach
     reach = ctx.param("max_carry_height")
-    top = min(hanging + floor + box.wall_height + 0.04, reach)
+    top = min(hanging + floor + box.wall_height + ctx.param("box_wall_clearance"), reach)
     touch = min(floor + hanging + 0.01, reach)  # the hanging end just above the floor, inside the near wall
     side = np.cross(np.array([0.0, 0.0, 1.0]), direction)
     out: dict[str, np.ndarray] = {}
