@@ -125,6 +125,28 @@ def test_hanger_path_crosses_the_bar_and_drapes_on_the_far_side():
         assert wp[-1][2] < 0.40  # and below its top: the garment hangs over the bar
 
 
+def test_a_long_garment_is_carried_further_beyond_the_bar_and_crosses_no_higher_than_the_arms_reach():
+    # trousers 0.71 m long held by the hems at y 0.2, a bar at 0.55 m: crossing with the bar at its middle
+    # would ask over 1 m; it crosses at max_carry_height and is carried beyond the bar by the ratio
+    hanger = HangerSpec(position=(0.0, 0.42, 0.55), length=0.8)
+    points = {"top left": np.array([-0.19, 0.2, 0.003]), "top right": np.array([0.19, 0.2, 0.003])}
+    points |= {"bottom left": np.array([-0.19, -0.51, 0.003]), "bottom right": np.array([0.19, -0.51, 0.003])}
+    grounding = Grounding(points, SceneSpec(hanger=hanger))
+    state, library = ArmState(), default_primitives()
+    for line in ('grasp("top left", "top right")', "moveto(hanger)"):
+        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
+        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
+    (motion,) = phases
+    spec = library["moveto"]
+    hanging = 0.71 * spec.param("hang_stretch")
+    for wp in motion.waypoints.values():
+        start, up, near, over, down = wp
+        assert over[2] == pytest.approx(spec.param("max_carry_height"))
+        assert over[1] - 0.42 == pytest.approx(spec.param("hang_clearance_ratio") * hanging)
+        assert over[1] - 0.42 > spec.param("hang_clearance")
+        np.testing.assert_allclose(down[:2], over[:2])  # then straight down the far side
+
+
 def test_box_path_ends_low_inside_the_box():
     box = BoxSpec(position=(0.85, 0.0), inner_size=(0.5, 0.5), wall_height=0.1)
     phases, _ = expand_plan(

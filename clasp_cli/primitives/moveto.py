@@ -79,12 +79,17 @@ def _to_hanger(ctx: ExpandContext, arms: list[str]) -> dict[str, np.ndarray]:
     # table (it would be dragged along and hang on the near side only).
     hanging = length * ctx.param("hang_stretch")
     above = min(
-        max(bar_top + hanging / 2 + ctx.param("hang_cross_margin"), hanging + 0.05, bar_top + 0.08), 0.95
+        max(bar_top + hanging / 2 + ctx.param("hang_cross_margin"), hanging + 0.05, bar_top + 0.08),
+        ctx.param("max_carry_height"),
     )
+    # A long garment cannot cross that high (the arms' reach): the bar meets it above its middle and
+    # most of it stays on the near side. Carrying the held points further beyond the bar, in proportion
+    # to the length, pulls more of it over.
+    beyond = max(ctx.param("hang_clearance"), ctx.param("hang_clearance_ratio") * hanging)
     out: dict[str, np.ndarray] = {}
     for arm, start, offset in zip(arms, starts, _turned_offsets(starts, along), strict=True):
         near = lifted(foot + offset - across * 0.10, above)
-        over = lifted(foot + offset + across * ctx.param("hang_clearance"), above)
+        over = lifted(foot + offset + across * beyond, above)
         down = lifted(over, bar_top - drop)
         out[arm] = np.array([start, lifted(start, above), near, over, down])
         ctx.state.positions[arm] = down
