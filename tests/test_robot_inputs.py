@@ -111,6 +111,28 @@ def test_inputs_that_cannot_work_say_what_to_give(tmp_path):
     assert hang.exit_code == 1 and "add `hanger:`" in hang.output
 
 
+def test_a_cell_plays_with_its_own_primitive_parameters():
+    from clasp_cli.dsl.primitive_spec import default_primitives
+    from clasp_cli.robot.workspace import Workspace
+
+    simulator = default_primitives()["moveto"]
+    builtin = Workspace().primitives()["moveto"]
+    # the built-in Pandas lift lower than the simulated workspace's top, and cross the bar closer
+    assert builtin.param("max_carry_height") == 0.95 < simulator.param("max_carry_height")
+    assert builtin.param("hang_clearance_ratio") == 0.0 < simulator.param("hang_clearance_ratio")
+    assert builtin.param("place_height") == simulator.param("place_height")  # the rest as the simulator's
+    tall = Workspace(primitive_parameters={"moveto": {"max_carry_height": 1.2}}).primitives()["moveto"]
+    assert tall.param("max_carry_height") == 1.2 and tall.param("hang_clearance_ratio") == 0.2
+
+
+def test_a_workspace_naming_an_unknown_primitive_parameter_is_reported_at_its_line(tmp_path):
+    (tmp_path / "cell.yaml").write_text("primitive_parameters:\n  moveto:\n    max_lift: 0.9\n")
+    run = invoke(["validate", str(tmp_path / "cell.yaml")])
+    assert run.exit_code == 1 and "cell.yaml:" in run.output
+    assert "max_lift" in run.output and "max_carry_height" in run.output  # what it could have meant
+    assert "Traceback" not in run.output
+
+
 def test_clasp_validate_knows_a_workspace_file(repo, tmp_path):
     assert invoke(["validate", str(repo / "examples" / "robot" / "workspace.yaml")]).exit_code == 0
     (tmp_path / "cell.yaml").write_text("arms:\n  left:\n    model: ur5\n")

@@ -119,6 +119,23 @@ class PrimitiveLibrary:
     def names(self) -> list[str]:
         return list(self.specs)
 
+    def with_parameters(self, values: dict[str, dict[str, float]]) -> PrimitiveLibrary:
+        """A copy in which `values[primitive][parameter]` replaces that parameter's value in every task
+        family (a robot cell's own limits, e.g. how high its arms reach)."""
+        specs = dict(self.specs)
+        for name, changes in values.items():
+            if name not in specs:
+                raise KeyError(f"no primitive {name!r}")
+            parameters = dict(specs[name].parameters)
+            for key, value in changes.items():
+                if key not in parameters:
+                    raise KeyError(f"primitive {name!r} has no parameter {key!r}")
+                parameters[key] = parameters[key].model_copy(
+                    update={"default": float(value), "by_family": {}}
+                )
+            specs[name] = specs[name].model_copy(update={"parameters": parameters})
+        return PrimitiveLibrary(specs, self.sources)
+
     @classmethod
     def from_dir(cls, folder: Path) -> PrimitiveLibrary:
         # Imported here so that a spec file error is reported through the same loader as any YAML file.

@@ -32,12 +32,12 @@ if TYPE_CHECKING:  # at run time, imported inside the methods that use them (as 
 class ClosedLoop:
     def __init__(self, spec, policy: LoopPolicy, scene: ExecutionBackend, observer: Observer,
                  executor: Executor, estimate: FlatEstimate, clock, planner=None, on_step=None,
-                 on_cycle=None):  # fmt: skip
+                 on_cycle=None, library=None):  # fmt: skip
         self.spec, self.policy, self.scene, self.observer = spec, policy, scene, observer
         self.executor, self.estimate, self.clock = executor, estimate, clock
         self.on_step, self.on_cycle = on_step, on_cycle
         self.task = spec.task.task
-        self.library = default_primitives()
+        self.library = library if library is not None else default_primitives()  # a robot cell's own
         self.records: list[dict[str, Any]] = []
         self.state = LoopState()
         self.stop_reason = ""

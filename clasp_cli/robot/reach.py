@@ -9,7 +9,6 @@ import numpy as np
 def example_chunks(loaded, workspace, variant: int):
     """The example plan of a task on a flat instance, played on the recording robot: (chunks, labels)."""
     from clasp_cli.dsl.plan_text import step_text
-    from clasp_cli.dsl.primitive_spec import default_primitives
     from clasp_cli.execution import Executor
     from clasp_cli.garments import make_garment
     from clasp_cli.primitives import ArmState, ExpandContext, Grounding, expand_step
@@ -25,7 +24,7 @@ def example_chunks(loaded, workspace, variant: int):
     executor = Executor(robot)
     grounding = Grounding(points, task.scene, flat={k: p[:2] for k, p in points.items()})
     state = ArmState(positions=robot.gripper_positions())
-    library, labels = default_primitives(), []
+    library, labels = workspace.primitives(), []
     for index, step in enumerate(loaded.example.steps):
         before = len(executor.record)
         context = ExpandContext(library[step.primitive], grounding, state, task.family)

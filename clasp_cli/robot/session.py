@@ -258,7 +258,17 @@ def run_execute(
 
             observer.on_cycle_end = close_cycle
             loop = ClosedLoop(
-                spec, policy, robot, observer, executor, estimate, clock, planner, on_step, on_cycle
+                spec,
+                policy,
+                robot,
+                observer,
+                executor,
+                estimate,
+                clock,
+                planner,
+                on_step,
+                on_cycle,
+                library=workspace.primitives(),
             )
             try:
                 failure = loop.run(plan, observation)
@@ -267,7 +277,8 @@ def run_execute(
                 result.stopped = "no next frame: stopped after the cycle written last"
             result.cycles, result.loop = loop.records, loop.summary()
         else:
-            result.stopped = _play_whole(plan, observation, task, executor, estimate, labels)
+            library = workspace.primitives()
+            result.stopped = _play_whole(plan, observation, task, executor, estimate, labels, library)
             close_cycle()
             result.loop = {"mode": "open"}
     result.timings["wall"] = time.perf_counter() - started
@@ -276,13 +287,11 @@ def run_execute(
     return result
 
 
-def _play_whole(plan, observation: Observation, task, executor, estimate, labels: list[str]) -> str:
+def _play_whole(plan, observation: Observation, task, executor, estimate, labels: list[str], library) -> str:
     """Every step of the plan, grounded on the one observation (nothing new can be seen)."""
-    from clasp_cli.dsl.primitive_spec import default_primitives
     from clasp_cli.execution import ExecutionFailed
     from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
 
-    library = default_primitives()
     grounding = Grounding(
         observation.points, task.scene, flat=estimate.layout(), surface=observation.mask_points()
     )

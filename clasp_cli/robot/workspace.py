@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from clasp_cli.dsl.arms import HOME
 from clasp_cli.dsl.scene import BoxSpec, HangerSpec, SceneSpec
@@ -136,10 +136,32 @@ class Workspace(_Strict):
         "lifted, the hand has no table to touch, and the lifts over a hanger bar or a box wall (up to "
         "0.95 m) need the lean: the fingers point out nearly level there.",
     )  # fmt: skip
+    primitive_parameters: dict[str, dict[str, float]] = Field(
+        default_factory=lambda: {"moveto": {"max_carry_height": 0.95, "hang_clearance_ratio": 0.0}},
+        description="Primitive parameters (primitives/*.yaml) this cell plays with instead of the "
+        "simulator's, by primitive and parameter name. The built-in cell's two Pandas lift no higher than "
+        "0.95 m and cross the hanger bar only 6 cm beyond it (hang_clearance): the simulator's 0.99 m, "
+        "and carrying long garments further beyond the bar, are out of their reach over the bar's far side.",
+    )  # fmt: skip
     control_rate_hz: float = Field(120.0, gt=0, le=2000, description="Trajectory samples per second.")
     clearance_m: float = Field(
         0.004, gt=0, le=0.05, description="Depth closer than the table by more than this is cloth (mm noise)."
     )
+
+    @field_validator("primitive_parameters")
+    @classmethod
+    def _known_parameters(cls, value: dict[str, dict[str, float]]) -> dict[str, dict[str, float]]:
+        from clasp_cli.dsl.primitive_spec import default_primitives
+
+        library = default_primitives()
+        for name, changes in value.items():
+            if name not in library:
+                raise ValueError(f"no primitive {name!r}; the primitives are {', '.join(library.names())}")
+            unknown = [key for key in changes if key not in library[name].parameters]
+            if unknown:
+                known = ", ".join(library[name].parameters)
+                raise ValueError(f"{name} has no parameter {unknown[0]!r}; its parameters are {known}")
+        return value
 
     @model_validator(mode="after")
     def _both_arms(self) -> Workspace:
@@ -147,6 +169,12 @@ class Workspace(_Strict):
         if missing:
             raise ValueError(f"arms: {' and '.join(missing)} missing; plans use both arms by name")
         return self
+
+    def primitives(self):
+        """The primitive library with this cell's limits in place of the simulator's."""
+        from clasp_cli.dsl.primitive_spec import default_primitives
+
+        return default_primitives().with_parameters(self.primitive_parameters)
 
     def mounts(self):
         """Per arm: (robot description, its base's pose in the base frame), for robot/kinematics.py."""
@@ -178,7 +206,9 @@ class Workspace(_Strict):
 
 
 # Keys only a workspace file has (plans and task files have none of them): how `clasp validate` knows one.
-WORKSPACE_KEYS = frozenset({"frame", "table", "camera", "arms", "control_rate_hz", "clearance_m"})
+WORKSPACE_KEYS = frozenset(
+    {"frame", "table", "camera", "arms", "control_rate_hz", "clearance_m", "primitive_parameters"}
+)
 
 
 def is_workspace_data(data) -> bool:

@@ -23,3 +23,7 @@ max_tool_tilt_deg: 45      # how far a hand may lean from straight down at the t
 max_lifted_tilt_deg: 85    # and lifted 0.5 m or more (from 0.2 m the limit grows): over the bar, into the box
 control_rate_hz: 120       # trajectory samples per second
 clearance_m: 0.0015        # depth this much above the table is cloth (raise it for a noisy camera)
+primitive_parameters:      # primitives/*.yaml values this cell plays with instead of the simulator's
+  moveto:
+    max_carry_height: 0.95   # the Pandas' reach over the bar's far side (the simulator lifts to 0.99 m)
+    hang_clearance_ratio: 0  # cross the bar only hang_clearance (6 cm) beyond it, within their reach
