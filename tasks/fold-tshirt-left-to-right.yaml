@@ -17,6 +17,6 @@ success:
     - through: [collar, center]
       moving: left hem
 example_plan:
-  - grasp: [left sleeve, left hem]
-  - moveto: [right sleeve, right hem]
+  - grasp: [left shoulder, left hem]
+  - moveto: [right shoulder, right hem]
   - release: []

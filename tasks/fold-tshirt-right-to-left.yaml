@@ -17,6 +17,6 @@ success:
     - through: [collar, center]
       moving: right hem
 example_plan:
-  - grasp: [right sleeve, right hem]
-  - moveto: [left sleeve, left hem]
+  - grasp: [right shoulder, right hem]
+  - moveto: [left shoulder, left hem]
   - release: []

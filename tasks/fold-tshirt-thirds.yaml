@@ -19,9 +19,9 @@ success:
     - through: [{between: [left shoulder, right shoulder, 0.6667]}, {between: [left hem, right hem, 0.6667]}]
       moving: right hem
 example_plan:
-  - grasp: [left sleeve, left hem]
-  - moveto: [{between: [left sleeve, right sleeve, 0.853]}, {between: [left hem, right hem, 0.6667]}]
+  - grasp: [left shoulder, left hem]
+  - moveto: [{between: [left shoulder, right shoulder, 0.6667]}, {between: [left hem, right hem, 0.6667]}]
   - release: []
-  - grasp: [right sleeve, right hem]
-  - moveto: [{between: [left sleeve, right sleeve, 0.147]}, {between: [left hem, right hem, 0.3333]}]
+  - grasp: [right shoulder, right hem]
+  - moveto: [{between: [left shoulder, right shoulder, 0.3333]}, {between: [left hem, right hem, 0.3333]}]
   - release: []

@@ -19,8 +19,8 @@ success:
     - through: [{between: [left hem, left shoulder, 0.5]}, {between: [right hem, right shoulder, 0.5]}]
       moving: right hem
 example_plan:
-  - grasp: [left sleeve, left hem]
-  - moveto: [right sleeve, right hem]
+  - grasp: [left shoulder, left hem]
+  - moveto: [right shoulder, right hem]
   - release: []
   - grasp: [{between: [left hem, right hem, 0.5]}, right hem]
   - moveto: [{between: [left shoulder, right shoulder, 0.5]}, right shoulder]

@@ -554,16 +554,16 @@ cases:
     instruction: fold the T-shirt from right to left
     garment: tshirt
     expected: |
-      grasp("right sleeve", "right hem")
-      moveto("left sleeve", "left hem")
+      grasp("right shoulder", "right hem")
+      moveto("left shoulder", "left hem")
       release()
   - id: direction-17
     category: direction
     instruction: fold the left side of the tee over the right side
     garment: tshirt
     expected: |
-      grasp("left sleeve", "left hem")
-      moveto("right sleeve", "right hem")
+      grasp("left shoulder", "left hem")
+      moveto("right shoulder", "right hem")
       release()
   - id: sleeves-01
     category: sleeves
@@ -603,8 +603,8 @@ cases:
     instruction: fold the T-shirt in half two times
     garment: tshirt
     expected: |
-      grasp("left sleeve", "left hem")
-      moveto("right sleeve", "right hem")
+      grasp("left shoulder", "left hem")
+      moveto("right shoulder", "right hem")
       release()
       grasp(between("left hem", "right hem", 0.5), "right hem")
       moveto(between("left shoulder", "right shoulder", 0.5), "right shoulder")
@@ -614,11 +614,11 @@ cases:
     instruction: fold the T-shirt into thirds
     garment: tshirt
     expected: |
-      grasp("left sleeve", "left hem")
-      moveto(between("left sleeve", "right sleeve", 0.853), between("left hem", "right hem", 0.667))
+      grasp("left shoulder", "left hem")
+      moveto(between("left shoulder", "right shoulder", 0.667), between("left hem", "right hem", 0.667))
       release()
-      grasp("right sleeve", "right hem")
-      moveto(between("left sleeve", "right sleeve", 0.147), between("left hem", "right hem", 0.333))
+      grasp("right shoulder", "right hem")
+      moveto(between("left shoulder", "right shoulder", 0.333), between("left hem", "right hem", 0.333))
       release()
   - id: corner-06
     category: corner

@@ -33,7 +33,7 @@ cases:
   - {id: blind-14, category: flatten, instruction: smooth out the wrinkled pants, garment: trousers,
      expected: "grasp(\"left waist\", \"right leg outer\")\npull()\nrelease()\ngrasp(\"right waist\", \"left leg outer\")\npull()\nrelease()\n"}
   - {id: blind-15, category: direction, instruction: fold the T-shirt from left to right, garment: tshirt,
-     expected: "grasp(\"left sleeve\", \"left hem\")\nmoveto(\"right sleeve\", \"right hem\")\nrelease()\n"}
+     expected: "grasp(\"left shoulder\", \"left hem\")\nmoveto(\"right shoulder\", \"right hem\")\nrelease()\n"}
   - {id: blind-16, category: direction, instruction: fold the top half of the T-shirt down over the bottom half, garment: tshirt,
      expected: "grasp(\"left shoulder\", \"right shoulder\")\nmoveto(\"left hem\", \"right hem\")\nrelease()\n"}
   - {id: blind-17, category: direction, instruction: "fold the trousers in half, waist to cuffs", garment: trousers,

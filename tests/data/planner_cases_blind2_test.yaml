@@ -53,7 +53,7 @@ cases:
     category: typo
     instruction: plz fold teh t-shirt from left to right
     garment: tshirt
-    expected: "grasp(\"left sleeve\", \"left hem\")\nmoveto(\"right sleeve\", \"right hem\")\nrelease()\n"
+    expected: "grasp(\"left shoulder\", \"left hem\")\nmoveto(\"right shoulder\", \"right hem\")\nrelease()\n"
   - id: b2t-09
     category: typo
     instruction: fold the towel from bottm to top

@@ -136,10 +136,8 @@ def contact_points(state: ClothState, line: FoldLine, single: bool, candidates) 
     `candidates(vertex) -> bool` says whether a vertex can be named in a plan (visible, or on a segment
     between visible keypoints). One point: the farthest from the line (a corner for diagonal folds, the
     tip for a sleeve). Two points: the pair of far points most spread along the fold line, scored as
-    spread plus distance from the line; taken from the body first (shoulder and hem), from the sleeves
-    too only when the body offers no pair. A sleeve's tip farther across the line than the body point it
-    hangs beside is then held instead of that point: carried by the shoulder, a sleeve flops and lands
-    off its target (T-shirt thirds on MuJoCo: mean fold error 4.8% -> 2.5% holding the sleeve).
+    spread plus distance from the line; taken from the body first (shoulder and hem, the sleeve follows
+    the shoulder), from the sleeves too only when the body offers no pair.
     """
     moving = [v for v in state.moving_vertices(line) if candidates(v)]
     if not moving:
@@ -152,21 +150,8 @@ def contact_points(state: ClothState, line: FoldLine, single: bool, candidates) 
     for pool in ([v for v in moving if not v.appendage], moving):
         pair = _far_pair(pool, line, along, 0.3 * (high - low))
         if pair is not None:
-            return _sleeve_for_shoulder(pair, moving, line, along)
+            return pair
     return [farthest]  # the moving side ends in a point: hold it with one arm
-
-
-def _sleeve_for_shoulder(pair: list[Vertex], moving: list[Vertex], line: FoldLine, along) -> list[Vertex]:
-    """The pair with each body point replaced by the sleeve tip nearest it along the fold line, where the
-    tip lies farther across the line (so it lands on the tip's reflection, not wherever it flops)."""
-    out = list(pair)
-    for tip in (v for v in moving if v.appendage):
-        near = min(range(len(out)), key=lambda i: abs(float(np.dot(tip.point - out[i].point, along))))
-        deeper = -line.signed(tip.point) > -line.signed(out[near].point)
-        apart = abs(float(np.dot(tip.point - out[1 - near].point, along))) > _EPS  # still two points
-        if deeper and apart and not out[near].appendage:
-            out[near] = tip
-    return out
 
 
 def _far_pair(
