@@ -125,19 +125,24 @@ def test_hanger_path_crosses_the_bar_and_drapes_on_the_far_side():
         assert wp[-1][2] < 0.40  # and below its top: the garment hangs over the bar
 
 
+def _carried(points: dict[str, np.ndarray], scene: SceneSpec, receptacle: str):
+    """The moveto(receptacle) motion after grasping the two top corners of `points`, and moveto's spec."""
+    grounding = Grounding(points, scene)
+    state, library = ArmState(), default_primitives()
+    for line in ('grasp("top left", "top right")', f"moveto({receptacle})"):
+        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
+        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
+    (motion,) = phases
+    return motion, library["moveto"]
+
+
 def test_a_long_garment_is_carried_further_beyond_the_bar_and_crosses_no_higher_than_the_arms_reach():
     # trousers 0.71 m long held by the hems at y 0.2, a bar at 0.55 m: crossing with the bar at its middle
     # would ask over 1 m; it crosses at max_carry_height and is carried beyond the bar by the ratio
     hanger = HangerSpec(position=(0.0, 0.42, 0.55), length=0.8)
     points = {"top left": np.array([-0.19, 0.2, 0.003]), "top right": np.array([0.19, 0.2, 0.003])}
     points |= {"bottom left": np.array([-0.19, -0.51, 0.003]), "bottom right": np.array([0.19, -0.51, 0.003])}
-    grounding = Grounding(points, SceneSpec(hanger=hanger))
-    state, library = ArmState(), default_primitives()
-    for line in ('grasp("top left", "top right")', "moveto(hanger)"):
-        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
-        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
-    (motion,) = phases
-    spec = library["moveto"]
+    motion, spec = _carried(points, SceneSpec(hanger=hanger), "hanger")
     hanging = 0.71 * spec.param("hang_stretch")
     for wp in motion.waypoints.values():
         start, up, near, over, down = wp
@@ -166,26 +171,11 @@ def test_a_garment_too_long_to_clear_the_box_walls_is_carried_only_as_high_as_th
     box = BoxSpec(position=(0.0, 0.78), inner_size=(0.55, 0.78), wall_height=0.1)
     points = {"top left": np.array([-0.2, 0.3, 0.003]), "top right": np.array([0.2, 0.3, 0.003])}
     points |= {"bottom left": np.array([-0.2, -0.7, 0.003]), "bottom right": np.array([0.2, -0.7, 0.003])}
-    grounding = Grounding(points, SceneSpec(box=box))
-    state, library = ArmState(), default_primitives()
-    for line in ('grasp("top left", "top right")', "moveto(box)"):
-        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
-        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
-    (motion,) = phases
-    reach = library["moveto"].param("max_carry_height")
+    motion, spec = _carried(points, SceneSpec(box=box), "box")
+    reach = spec.param("max_carry_height")
     assert reach < 1.0  # under the simulated workspace's top
     for wp in motion.waypoints.values():
         assert wp[:, 2].max() == pytest.approx(reach)
-
-
-def _box_motion(points: dict[str, np.ndarray], box: BoxSpec):
-    grounding = Grounding(points, SceneSpec(box=box))
-    state, library = ArmState(), default_primitives()
-    for line in ('grasp("top left", "top right")', "moveto(box)"):
-        step = parse_plan_text(f"garment towel\n{line}\n").steps[0]
-        phases = expand_step(step, ExpandContext(library[step.primitive], grounding, state))
-    (motion,) = phases
-    return motion, library["moveto"]
 
 
 def test_the_hanging_end_is_carried_clear_of_the_walls_and_laid_down_well_inside_the_near_wall():
@@ -193,7 +183,7 @@ def test_the_hanging_end_is_carried_clear_of_the_walls_and_laid_down_well_inside
     box = BoxSpec(position=(0.0, 0.62), inner_size=(0.62, 0.58), wall_height=0.1)
     points = {"top left": np.array([-0.27, 0.2, 0.003]), "top right": np.array([0.27, 0.2, 0.003])}
     points |= {"bottom left": np.array([-0.27, -0.27, 0.003]), "bottom right": np.array([0.27, -0.27, 0.003])}
-    motion, spec = _box_motion(points, box)
+    motion, spec = _carried(points, SceneSpec(box=box), "box")
     near_wall, far_wall = 0.62 - 0.29, 0.62 + 0.29
     hanging = 0.47 * spec.param("hang_stretch")
     for wp in motion.waypoints.values():
@@ -213,7 +203,7 @@ def test_a_garment_that_fits_the_box_is_laid_centred_in_it():
     box = BoxSpec(position=(0.0, 0.78), inner_size=(0.55, 0.78), wall_height=0.1)
     points = {"top left": np.array([-0.2, 0.2, 0.003]), "top right": np.array([0.2, 0.2, 0.003])}
     points |= {"bottom left": np.array([-0.2, -0.2, 0.003]), "bottom right": np.array([0.2, -0.2, 0.003])}
-    motion, _ = _box_motion(points, box)
+    motion, _ = _carried(points, SceneSpec(box=box), "box")
     for wp in motion.waypoints.values():
         assert (wp[3][1] + wp[4][1]) / 2 == pytest.approx(0.78)  # 0.4 m laid from y 0.58 to 0.98
 
