@@ -50,6 +50,9 @@ class EpisodeSpec:
     initial_state: str | None = None  # override the task's
     resolution: float | None = None  # garment node spacing in metres (None: the garments' default)
     backend: str = DEFAULT_BACKEND  # cloth physics engine (clasp_cli/sim/backends.py)
+    # the primitive library plays are expanded with (None: the simulator's, primitives/*.yaml); a robot
+    # cell's own parameters with `clasp run --arms` (robot/workspace.py primitive_parameters)
+    primitives: Any = None
 
 
 @dataclass
@@ -293,7 +296,17 @@ def run_episode(
                 from clasp_cli.loop.episode_loop import ClosedLoop
 
                 loop = ClosedLoop(
-                    spec, policy, scene, observer, executor, estimate, clock, planner, on_step, on_cycle
+                    spec,
+                    policy,
+                    scene,
+                    observer,
+                    executor,
+                    estimate,
+                    clock,
+                    planner,
+                    on_step,
+                    on_cycle,
+                    library=spec.primitives,
                 )
                 audit = None
                 if spec.audit_coverage:  # what the detector got wrong on the look the plan was made on
@@ -380,7 +393,7 @@ def _open_loop(spec, plan, scene, observation, observer, executor, estimate, clo
     from clasp_cli.loop.plan_frame import targets_now
     from clasp_cli.primitives import ArmState, ExpandContext, Grounding, PrimitiveError, expand_step
 
-    library = default_primitives()
+    library = spec.primitives if spec.primitives is not None else default_primitives()
     task = spec.task.task
     state = ArmState(positions={a: np.array(p, dtype=float) for a, p in scene.gripper_positions().items()})
     planned_on = observation

@@ -370,3 +370,22 @@ def test_the_loop_tells_an_observer_that_listens_where_each_fold_took_hold_and_c
     )
     assert np.allclose(right_from, start["bottom left"], atol=0.02)
     assert np.allclose(right_to, start["bottom right"], atol=0.02)
+
+
+def test_an_episode_plays_with_the_primitive_library_it_is_given():
+    # `clasp run --arms` expands with the robot cell's parameters (a lower lift over the bar), not the
+    # simulator's
+    from clasp_cli.dsl.primitive_spec import default_primitives
+
+    loaded = _task("hang-towel")
+    lower = default_primitives().with_parameters({"moveto": {"max_carry_height": 0.6}})
+    highest = {}
+    for name, library in (("simulator", None), ("cell", lower)):
+        scene = towel()
+        spec = EpisodeSpec(task=loaded, instruction=loaded.task.instructions[0], variant=0, resolution=0.04,
+                           primitives=library)  # fmt: skip
+        result = run_episode(spec, make_scene=scene.built)
+        plays = [t for chunk in result.motion for t in chunk.trajectories.values()]
+        highest[name] = max(float(t.positions[:, 2].max()) for t in plays)
+    assert highest["cell"] == pytest.approx(0.6)
+    assert highest["simulator"] > 0.6

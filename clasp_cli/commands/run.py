@@ -276,6 +276,7 @@ def run(
         max_cycles=max_cycles,
         backend=backend,
         initial_state=initial_state,
+        primitives=workspace.primitives() if workspace is not None else None,
     )
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
