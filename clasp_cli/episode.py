@@ -295,19 +295,8 @@ def run_episode(
             if not spec.open_loop:
                 from clasp_cli.loop.episode_loop import ClosedLoop
 
-                loop = ClosedLoop(
-                    spec,
-                    policy,
-                    scene,
-                    observer,
-                    executor,
-                    estimate,
-                    clock,
-                    planner,
-                    on_step,
-                    on_cycle,
-                    library=spec.primitives,
-                )
+                loop = ClosedLoop(spec, policy, scene, observer, executor, estimate, clock, planner, on_step,
+                                  on_cycle, library=spec.primitives)  # fmt: skip
                 audit = None
                 if spec.audit_coverage:  # what the detector got wrong on the look the plan was made on
                     from clasp_cli.loop.episode_loop import keypoint_audit

@@ -257,19 +257,8 @@ def run_execute(
             from clasp_cli.loop.episode_loop import ClosedLoop
 
             observer.on_cycle_end = close_cycle
-            loop = ClosedLoop(
-                spec,
-                policy,
-                robot,
-                observer,
-                executor,
-                estimate,
-                clock,
-                planner,
-                on_step,
-                on_cycle,
-                library=workspace.primitives(),
-            )
+            loop = ClosedLoop(spec, policy, robot, observer, executor, estimate, clock, planner, on_step,
+                              on_cycle, library=workspace.primitives())  # fmt: skip
             try:
                 failure = loop.run(plan, observation)
                 result.stopped = failure or loop.stop_reason
