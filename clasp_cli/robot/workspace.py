@@ -139,7 +139,8 @@ class Workspace(_Strict):
     primitive_parameters: dict[str, dict[str, float]] = Field(
         default_factory=lambda: {"moveto": {"max_carry_height": 0.95, "hang_clearance_ratio": 0.0}},
         description="Primitive parameters (primitives/*.yaml) this cell plays with instead of the "
-        "simulator's, by primitive and parameter name. The built-in cell's two Pandas lift no higher than "
+        "simulator's, by primitive and parameter name; those not named keep the simulator's values, and a "
+        "file without this key gets the built-in cell's. The built-in cell's two Pandas lift no higher than "
         "0.95 m and cross the hanger bar only 6 cm beyond it (hang_clearance): the simulator's 0.99 m, "
         "and carrying long garments further beyond the bar, are out of their reach over the bar's far side.",
     )  # fmt: skip
