@@ -125,11 +125,12 @@ class PrimitiveLibrary:
         specs = dict(self.specs)
         for name, changes in values.items():
             if name not in specs:
-                raise KeyError(f"no primitive {name!r}")
+                raise ValueError(f"no primitive {name!r}; the primitives are {', '.join(specs)}")
             parameters = dict(specs[name].parameters)
             for key, value in changes.items():
                 if key not in parameters:
-                    raise KeyError(f"primitive {name!r} has no parameter {key!r}")
+                    known = ", ".join(parameters)
+                    raise ValueError(f"{name} has no parameter {key!r}; its parameters are {known}")
                 parameters[key] = parameters[key].model_copy(
                     update={"default": float(value), "by_family": {}}
                 )

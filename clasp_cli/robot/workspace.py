@@ -154,14 +154,7 @@ class Workspace(_Strict):
     def _known_parameters(cls, value: dict[str, dict[str, float]]) -> dict[str, dict[str, float]]:
         from clasp_cli.dsl.primitive_spec import default_primitives
 
-        library = default_primitives()
-        for name, changes in value.items():
-            if name not in library:
-                raise ValueError(f"no primitive {name!r}; the primitives are {', '.join(library.names())}")
-            unknown = [key for key in changes if key not in library[name].parameters]
-            if unknown:
-                known = ", ".join(library[name].parameters)
-                raise ValueError(f"{name} has no parameter {unknown[0]!r}; its parameters are {known}")
+        default_primitives().with_parameters(value)  # names a primitive or parameter it lacks: ValueError
         return value
 
     @model_validator(mode="after")
