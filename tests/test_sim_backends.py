@@ -131,7 +131,7 @@ def _lift_and_drop(isolated: bool) -> np.ndarray:
 
     mesh = make_garment("towel", 1, resolution=0.05)
     with ClothScene(None, mesh, "flat", seed=0, backend="mujoco", isolated=isolated) as scene:
-        corner = mesh.vertices[mesh.keypoint_vertices["top left"]] + np.array([0.0, 0.0, 0.004])
+        corner = scene.keypoints_3d()["top left"] + np.array([0.0, 0.0, 0.004])
         assert scene.grasp("left", corner, 0.03).ok
         scene.follow({"left": np.linspace(corner, corner + [0.25, -0.1, 0.2], 40)})
         scene.release("left")

@@ -85,8 +85,9 @@ def test_grasp_with_no_cloth_in_reach_fails_with_a_reason(make_scene, towel):
         outside = scene.grasp("right", (0.0, 0.0, -0.5), radius=0.02)
         assert not outside.ok and "workspace" in outside.reason
         assert scene.status.ok and scene.gripper_state()["right"].nodes == ()
-        assert scene.grasp("left", towel.vertices[0] + [0, 0, 0.003], 0.02).ok
-        again = scene.grasp("left", towel.vertices[0], 0.02)
+        first_node = scene.node_positions()[0]
+        assert scene.grasp("left", first_node + [0, 0, 0.003], 0.02).ok
+        again = scene.grasp("left", first_node, 0.02)
         assert not again.ok and "already holds" in again.reason
         with pytest.raises(ValueError, match="unknown arm"):
             scene.grasp("middle", (0, 0, 0), 0.02)
@@ -117,7 +118,9 @@ def test_cloth_dropped_into_the_box_stays_inside_its_walls(make_scene, towel):
     box = BoxSpec(position=(0.05, -0.05), inner_size=(0.45, 0.40), wall_height=0.1, wall_thickness=0.04)
     with make_scene(SceneSpec(box=box), towel) as scene:
         assert scene.box_floor_z == pytest.approx(0.01)
-        scene.set_node_positions(scene.node_positions() + [0.05, -0.05, 0.12])
+        canonical = towel.vertices.copy()  # centred on the box whatever the flat start's shift
+        canonical[:, 2] = scene.rest_height
+        scene.set_node_positions(canonical + [0.05, -0.05, 0.12])
         scene.step(150)
         nodes = scene.node_positions()
         assert scene.status.ok, scene.status.reason
@@ -155,6 +158,35 @@ def test_a_dead_physics_worker_fails_the_status_instead_of_raising(make_scene, t
         assert not status.ok and "simulation process died" in status.reason
         assert not scene.grasp("left", (0, 0, 0.003), 0.05).ok
         assert scene.node_positions().shape == (towel.num_nodes, 3), "the last state stays readable"
+
+
+def _yaw_and_shift(nodes: np.ndarray, flat: np.ndarray) -> tuple[float, np.ndarray]:
+    """The rigid in-plane motion taking the canonical `flat` nodes to `nodes` (about flat's box centre)."""
+    centre = 0.5 * (flat[:, :2].min(axis=0) + flat[:, :2].max(axis=0))
+    a, b = flat[:, :2] - centre, nodes[:, :2] - centre
+    yaw = np.arctan2(np.sum(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]), np.sum(a * b))
+    return float(yaw), (b - a @ np.array([[np.cos(yaw), np.sin(yaw)], [-np.sin(yaw), np.cos(yaw)]])).mean(0)
+
+
+def test_flat_state_is_the_canonical_pose_laid_a_little_differently_for_every_seed(make_scene, towel):
+    from clasp_cli.sim.initial import FLAT_SHIFT, FLAT_YAW
+
+    starts = []
+    for seed in range(6):
+        with make_scene(None, towel, "flat", seed=seed) as scene:
+            nodes = scene.node_positions()
+            assert np.allclose(nodes[:, 2], scene.rest_height)
+            yaw, shift = _yaw_and_shift(nodes, towel.vertices)
+            assert abs(yaw) <= FLAT_YAW + 1e-9 and np.all(np.abs(shift) <= FLAT_SHIFT + 1e-9)
+            lo, hi = scene.camera.view_footprint()
+            assert np.all(nodes[:, :2] > lo) and np.all(nodes[:, :2] < hi)
+            named = scene.keypoints_3d()  # a small turn keeps every corner's name
+            assert named["top left"][0] < named["center"][0] < named["bottom right"][0]
+            assert named["bottom left"][1] < named["center"][1] < named["top right"][1]
+            starts.append((yaw, *shift))
+    assert len({np.round(s, 4).tobytes() for s in np.array(starts)}) == 6, "no two seeds start alike"
+    with make_scene(None, towel, "flat", seed=4) as again:
+        assert np.allclose(_yaw_and_shift(again.node_positions(), towel.vertices)[0], starts[4][0])
 
 
 def test_rotated_state_is_turned_and_shifted_but_stays_in_view(make_scene, towel):

@@ -1,6 +1,10 @@
 """Initial cloth states by name: flat, rotated and crumpled, all reproducible from a numpy Generator.
 
-flat: the canonical pose (centred, opening toward the image top) resting on the table.
+flat: the canonical pose (centred, opening toward the image top) resting on the table, shifted by up to
+    `FLAT_SHIFT` along each table axis and turned by up to `FLAT_YAW` about its centre, both drawn from
+    the seed: laid by hand, as a person lays a garment out for the robot. Without it a flat task's 120
+    bench trials were the same 10-40 episodes over and over (one per garment instance), and their
+    intervals counted repeats as evidence.
 rotated: flat, turned by a random yaw and shifted by a random translation that keeps the whole garment
     inside the camera's view.
 crumpled: a rotated garment picked up by a random node, lifted, dragged and dropped, then picked and
@@ -19,6 +23,11 @@ from clasp_cli.sim.camera import Camera
 
 STATES: tuple[str, ...] = ("flat", "rotated", "crumpled")
 VIEW_MARGIN = 0.03  # metres kept between a placed garment and the edge of the camera's view
+# A flat start's spread around the canonical pose. Small enough that every name still means what it does
+# on the canonical pose (a towel's corners are named by where they lie: at 15 degrees the top left corner
+# is still the top left one); large enough that no two trials start alike.
+FLAT_SHIFT = 0.05  # metres, uniform in [-FLAT_SHIFT, FLAT_SHIFT] along x and along y
+FLAT_YAW = math.radians(15.0)  # radians, uniform in [-FLAT_YAW, FLAT_YAW]
 
 
 def check_state(name: str) -> str:
@@ -38,11 +47,40 @@ def random_placement(
 ) -> np.ndarray:
     """The flat garment turned by a uniform random yaw and shifted randomly, staying in view."""
     yaw = float(rng.uniform(0.0, 2.0 * math.pi))
+    return _placed(vertices, yaw, rng, camera, rest_z, max_shift=None, about_centre=False)
+
+
+def flat_placement(
+    vertices: np.ndarray, rng: np.random.Generator, camera: Camera, rest_z: float
+) -> np.ndarray:
+    """The canonical pose turned by at most FLAT_YAW about its centre and shifted by at most FLAT_SHIFT
+    along each axis, staying in view (a shift that would leave the view is drawn from what is left)."""
+    yaw = float(rng.uniform(-FLAT_YAW, FLAT_YAW))
+    return _placed(vertices, yaw, rng, camera, rest_z, max_shift=FLAT_SHIFT, about_centre=True)
+
+
+def _placed(
+    vertices: np.ndarray,
+    yaw: float,
+    rng: np.random.Generator,
+    camera: Camera,
+    rest_z: float,
+    *,
+    max_shift: float | None,
+    about_centre: bool,
+) -> np.ndarray:
+    """(x, y) turned by `yaw` (about the garment's bounding-box centre, or the origin), then shifted by a
+    uniform draw per axis among the shifts that keep it VIEW_MARGIN inside the view (and within
+    `max_shift` of none, if given); lying at `rest_z`."""
     c, s = math.cos(yaw), math.sin(yaw)
-    xy = np.asarray(vertices, dtype=float)[:, :2] @ np.array([[c, s], [-s, c]])
+    xy = np.asarray(vertices, dtype=float)[:, :2]
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0)) if about_centre else np.zeros(2)
+    xy = (xy - centre) @ np.array([[c, s], [-s, c]]) + centre
     view_lo, view_hi = camera.view_footprint()
     lo = view_lo + VIEW_MARGIN - xy.min(axis=0)  # smallest shift keeping the low edge in view
     hi = view_hi - VIEW_MARGIN - xy.max(axis=0)
+    if max_shift is not None:
+        lo, hi = np.maximum(lo, -max_shift), np.minimum(hi, max_shift)
     shift = np.array([rng.uniform(a, b) if a < b else 0.5 * (a + b) for a, b in zip(lo, hi, strict=True)])
     out = np.empty((len(xy), 3))
     out[:, :2] = xy + shift

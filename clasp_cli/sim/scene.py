@@ -105,6 +105,8 @@ class ClothScene:
             self._engine = LocalEngine(setup)
         self._take(self._engine.first)
         try:
+            if state == "flat":
+                self.set_node_positions(initial.flat_placement(rest, rng, self.camera, self.params.margin))
             if state in ("rotated", "crumpled"):
                 self.set_node_positions(initial.random_placement(rest, rng, self.camera, self.params.margin))
             if state == "crumpled":
