@@ -100,7 +100,14 @@ class TaskSpec(_Strict):
     description: str | None = None
     instructions: list[str] = Field(min_length=1, description="Phrasings of the instruction.")
     scene: SceneSpec = Field(default_factory=SceneSpec)
-    initial_state: Literal["flat", "rotated", "crumpled"] = "flat"
+    initial_state: Literal["flat", "rotated", "crumpled"] = Field(
+        "flat",
+        description=(
+            "How the garment starts, drawn from the trial's seed: flat (the canonical pose, shifted up to 5 cm"
+            " and turned up to 15 degrees), rotated (any yaw, anywhere in view) or crumpled (a rotated"
+            " garment picked up and dropped once or twice)."
+        ),
+    )
     success: SuccessCriterion
     max_steps: int = Field(12, ge=1, description="Step budget for a plan.")
     loop: LoopPolicy | None = Field(
