@@ -2,7 +2,8 @@
 expanded in a workspace (default: the built-in one), timed, and solved in joint space (IK at every
 knot, joint limits, the arms' clearance: clasp_cli/robot/joint_space.py).
 
-    python benchmarks/robot_reach.py [--workspace cell.yaml] [--instances 3] [--json out.json]
+    python benchmarks/robot_reach.py [--workspace cell.yaml] [--instances 3] [--flat-seeds N]
+        [--json out.json]
 
 Prints per task how many instances the arms can play, and the first failure's message.
 """
@@ -22,6 +23,12 @@ def main(argv: list[str] | None = None) -> int:
         "--instances", type=int, default=3, help="garment instances per task (train and test)"
     )
     parser.add_argument("--tasks", default="*", help="task id pattern")
+    parser.add_argument(
+        "--flat-seeds",
+        type=int,
+        default=0,
+        help="also lay each instance as the flat starts of seeds 0..N-1 do (default: canonical pose only)",
+    )
     parser.add_argument(
         "--max-tilt", type=float, default=None, help="largest tool lean, degrees (default: the workspace's)"
     )
@@ -48,22 +55,25 @@ def main(argv: list[str] | None = None) -> int:
             pool = variants(loaded.task.garment, "train")[: (args.instances + 1) // 2]
             pool += variants(loaded.task.garment, "test")[: args.instances // 2]
             ok, first_failure = 0, ""
-            for variant in pool:
-                chunks, labels = example_chunks(loaded, workspace, int(variant))
+            cases = [(int(v), seed) for v in pool for seed in [None, *range(args.flat_seeds)]]
+            for variant, seed in cases:
+                chunks, labels = example_chunks(loaded, workspace, variant, seed)
+                where = {} if seed is None else {"seed": seed}
                 try:
                     plan = to_joint_space(
                         chunks, labels, arms, workspace.base_from_table(), MotionLimits.uniform()
                     )
                     ok += 1
-                    records.append({"task": task_id, "variant": int(variant), "ok": True,
+                    records.append({"task": task_id, "variant": variant, **where, "ok": True,
                                     "duration_s": round(plan.duration, 3),
                                     "tracking_error_mm": round(plan.tracking_error_m * 1000, 3),
                                     "min_clearance_cm": round(plan.min_clearance_m * 100, 2)})  # fmt: skip
                 except RobotMotionError as exc:
                     first_failure = first_failure or str(exc)
-                    records.append({"task": task_id, "variant": int(variant), "ok": False, "error": str(exc)})
-            total_ok, total = total_ok + ok, total + len(pool)
-            print(f"{task_id:28s} {ok}/{len(pool)}  {first_failure}", flush=True)
+                    records.append({"task": task_id, "variant": variant, **where, "ok": False,
+                                    "error": str(exc)})  # fmt: skip
+            total_ok, total = total_ok + ok, total + len(cases)
+            print(f"{task_id:28s} {ok}/{len(cases)}  {first_failure}", flush=True)
     print(f"all: {total_ok}/{total} task instances playable ({time.perf_counter() - started:.0f} s)")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as out:

@@ -29,11 +29,11 @@ def _playable_tasks() -> list[str]:
     return [task_id for task_id in default_tasks().ids() if task_id not in REFUSED]
 
 
-def solve(task_id: str, variant: int, workspace: Workspace | None = None):
+def solve(task_id: str, variant: int, workspace: Workspace | None = None, seed: int | None = None):
     from clasp_cli.dsl.task_library import default_tasks
 
     workspace = workspace or Workspace()
-    chunks, labels = example_chunks(default_tasks()[task_id], workspace, variant)
+    chunks, labels = example_chunks(default_tasks()[task_id], workspace, variant, seed)
     with workspace.dual_arm() as arms:
         plan = to_joint_space(chunks, labels, arms, workspace.base_from_table(), MotionLimits.uniform())
         return chunks, plan, arms.arms
@@ -53,6 +53,15 @@ def _check_reach(task_ids, splits=("train",)):
 
 def test_the_built_in_arms_play_a_fold_a_flattening_a_hanging_and_a_placing():
     _check_reach(REACHABLE_FAST)
+
+
+def test_a_garment_laid_off_the_canonical_pose_is_played_where_it_lies():
+    canonical, _, _ = solve("place-towel", 0)
+    laid, plan, _ = solve("place-towel", 0, seed=3)  # the flat start of seed 3: shifted and turned
+    assert plan.tracking_error_m < 2e-3 and plan.min_clearance_m >= 0.01
+    reach = {arm: t.positions[-1] for arm, t in canonical[0].trajectories.items()}  # at the first grasp
+    laid_reach = {arm: t.positions[-1] for arm, t in laid[0].trajectories.items()}
+    assert any(np.linalg.norm(reach[arm] - laid_reach[arm]) > 0.01 for arm in reach)
 
 
 @pytest.mark.slow

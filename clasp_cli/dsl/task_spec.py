@@ -103,8 +103,8 @@ class TaskSpec(_Strict):
     initial_state: Literal["flat", "rotated", "crumpled"] = Field(
         "flat",
         description=(
-            "How the garment starts, drawn from the trial's seed: flat (the canonical pose, shifted up to 5 cm"
-            " and turned up to 15 degrees), rotated (any yaw, anywhere in view) or crumpled (a rotated"
+            "How the garment starts, drawn from the trial's seed: flat (the canonical pose, shifted up to"
+            " 5 cm and turned up to 15 degrees), rotated (any yaw, anywhere in view) or crumpled (a rotated"
             " garment picked up and dropped once or twice)."
         ),
     )
