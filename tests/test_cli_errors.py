@@ -206,3 +206,31 @@ def test_task_text_reaches_the_terminal_without_escape_sequences_or_markup(tmp_p
         default_tasks.cache_clear()
     assert result.exit_code == 0 and "\x1b" not in result.output and "\x07" not in result.output
     assert "[red]towel" in result.output, "markup shown as text, not applied"
+
+
+def test_a_task_whose_box_covers_the_garment_is_refused_naming_the_file_and_field(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from clasp_cli.commands import _common
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.paths import task_dirs
+
+    text = (task_dirs()[0] / "place-towel.yaml").read_text()
+    boxed = text.replace("id: place-towel\n", "id: place-towel-boxed\n").replace(
+        "position: [0.0, 0.58]", "position: [0.0, 0.0]"
+    )
+    assert boxed != text.replace("id: place-towel\n", "id: place-towel-boxed\n")
+    (tmp_path / "place-towel-boxed.yaml").write_text(boxed)
+    monkeypatch.setenv("CLASP_TASK_PATH", str(tmp_path))
+    monkeypatch.setenv("COLUMNS", "300")
+    monkeypatch.setitem(_common._warned, "tasks", True)
+    default_tasks.cache_clear()
+    try:
+        result = CliRunner().invoke(
+            cli.app, ["run", "--task", "place-towel-boxed", "--no-gif", "-o", str(tmp_path / "out")]
+        )
+    finally:
+        default_tasks.cache_clear()
+    assert result.exit_code == 1, result.output
+    assert "place-towel-boxed.yaml" in result.output and "scene.box.position" in result.output
+    assert "Traceback" not in result.output and "internal error" not in result.output

@@ -115,16 +115,16 @@ def test_cloth_dropped_over_the_hanger_drapes_over_the_bar(make_scene, towel):
 
 
 def test_cloth_dropped_into_the_box_stays_inside_its_walls(make_scene, towel):
-    box = BoxSpec(position=(0.05, -0.05), inner_size=(0.45, 0.40), wall_height=0.1, wall_thickness=0.04)
-    with make_scene(SceneSpec(box=box), towel) as scene:
+    box = BoxSpec(position=(0.05, -0.75), inner_size=(0.45, 0.40), wall_height=0.1, wall_thickness=0.04)
+    with make_scene(SceneSpec(box=box), towel) as scene:  # the towel starts beside it, then is dropped in
         assert scene.box_floor_z == pytest.approx(0.01)
-        canonical = towel.vertices.copy()  # centred on the box whatever the flat start's shift
+        canonical = towel.vertices.copy()
         canonical[:, 2] = scene.rest_height
-        scene.set_node_positions(canonical + [0.05, -0.05, 0.12])
+        scene.set_node_positions(canonical + [0.05, -0.75, 0.12])
         scene.step(150)
         nodes = scene.node_positions()
         assert scene.status.ok, scene.status.reason
-        assert np.all(np.abs(nodes[:, 0] - 0.05) < 0.225) and np.all(np.abs(nodes[:, 1] + 0.05) < 0.2)
+        assert np.all(np.abs(nodes[:, 0] - 0.05) < 0.225) and np.all(np.abs(nodes[:, 1] + 0.75) < 0.2)
         assert nodes[:, 2].min() > scene.box_floor_z - 0.002 and nodes[:, 2].max() < 0.03
 
 
@@ -187,6 +187,31 @@ def test_flat_state_is_the_canonical_pose_laid_a_little_differently_for_every_se
     assert len({np.round(s, 4).tobytes() for s in np.array(starts)}) == 6, "no two seeds start alike"
     with make_scene(None, towel, "flat", seed=4) as again:
         assert np.allclose(_yaw_and_shift(again.node_positions(), towel.vertices)[0], starts[4][0])
+
+
+@pytest.mark.parametrize("state", ["flat", "rotated"])
+def test_no_start_lies_on_or_in_the_box(state):
+    from clasp_cli.dsl.task_library import default_tasks
+    from clasp_cli.sim import initial
+    from clasp_cli.sim.camera import Camera
+    from clasp_cli.sim.rigid import scene_parts
+
+    scene = default_tasks()["place-trousers"].task.scene  # its near wall 1 cm from the longest waist
+    keep_out = initial.keep_out_parts(scene_parts(scene))
+    assert {p.name for p in keep_out} == {
+        "box floor",
+        "box wall +x",
+        "box wall -x",
+        "box wall +y",
+        "box wall -y",
+    }
+    near_wall = scene.box.position[1] - scene.box.inner_size[1] / 2 - scene.box.wall_thickness
+    rest = initial.flat_pose(make_garment("trousers", 14).vertices, 0.003)  # 0.72 m long
+    assert rest[:, 1].max() > near_wall, "its canonical pose reaches into the wall"
+    place = initial.flat_placement if state == "flat" else initial.random_placement
+    for seed in range(8):
+        placed = place(rest, np.random.default_rng(seed), Camera(), 0.003, keep_out)
+        assert placed[:, 1].max() <= near_wall - initial.KEEP_OUT_MARGIN + 1e-9
 
 
 def test_rotated_state_is_turned_and_shifted_but_stays_in_view(make_scene, towel):

@@ -315,6 +315,7 @@ def run(
 
         from clasp_cli.garments import GarmentError
         from clasp_cli.perception.errors import CheckpointError
+        from clasp_cli.sim.initial import InitialStateError
 
         try:
             result = run_episode(spec, on_step=on_step, on_cycle=None if as_json else on_cycle)
@@ -322,6 +323,8 @@ def run(
             raise fail_dsl(exc) from None
         except (GarmentError, CheckpointError) as exc:
             raise fail(str(exc)) from None
+        except InitialStateError as exc:  # the task file's scene has no room for the garment
+            raise fail(f"{loaded.path}: {exc}") from None
     from clasp_cli.episode_files import write_episode
 
     for warning in result.planning.get("warnings", []):

@@ -15,11 +15,13 @@ crumpled: a rotated garment picked up by a random node, lifted, dragged and drop
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from clasp_cli.sim.camera import Camera
+from clasp_cli.sim.rigid import BoxPart, Part
 
 STATES: tuple[str, ...] = ("flat", "rotated", "crumpled")
 VIEW_MARGIN = 0.03  # metres kept between a placed garment and the edge of the camera's view
@@ -28,6 +30,16 @@ VIEW_MARGIN = 0.03  # metres kept between a placed garment and the edge of the c
 # is still the top left one); large enough that no two trials start alike.
 FLAT_SHIFT = 0.05  # metres, uniform in [-FLAT_SHIFT, FLAT_SHIFT] along x and along y
 FLAT_YAW = math.radians(15.0)  # radians, uniform in [-FLAT_YAW, FLAT_YAW]
+# A garment never starts on or in the box: its nodes are teleported into place, and a node inside a wall
+# stays caught in it (measured: trousers laid 2-3 cm toward the box had their waist in its near wall and
+# 16-82% of them ended outside the box; the canonical pose of trousers test instance 14 already reached
+# 0.8 cm into it). Draws that come nearer than this are drawn again, at most MAX_PLACEMENT_TRIES times.
+KEEP_OUT_MARGIN = 0.02  # metres
+MAX_PLACEMENT_TRIES = 200
+
+
+class InitialStateError(ValueError):
+    """The scene leaves no room for the garment's start (a task file's box where the garment lies)."""
 
 
 def check_state(name: str) -> str:
@@ -43,20 +55,69 @@ def flat_pose(vertices: np.ndarray, rest_z: float) -> np.ndarray:
 
 
 def random_placement(
-    vertices: np.ndarray, rng: np.random.Generator, camera: Camera, rest_z: float
+    vertices: np.ndarray,
+    rng: np.random.Generator,
+    camera: Camera,
+    rest_z: float,
+    keep_out: Sequence[BoxPart] = (),
 ) -> np.ndarray:
-    """The flat garment turned by a uniform random yaw and shifted randomly, staying in view."""
-    yaw = float(rng.uniform(0.0, 2.0 * math.pi))
-    return _placed(vertices, yaw, rng, camera, rest_z, max_shift=None, about_centre=False)
+    """The flat garment turned by a uniform random yaw and shifted randomly, staying in view and clear
+    of `keep_out` (the box's floor and walls: `keep_out_parts`)."""
+
+    def draw() -> np.ndarray:
+        yaw = float(rng.uniform(0.0, 2.0 * math.pi))
+        return _placed(vertices, yaw, rng, camera, rest_z, max_shift=None, about_centre=False)
+
+    return _clear_placement(draw, keep_out)
 
 
 def flat_placement(
-    vertices: np.ndarray, rng: np.random.Generator, camera: Camera, rest_z: float
+    vertices: np.ndarray,
+    rng: np.random.Generator,
+    camera: Camera,
+    rest_z: float,
+    keep_out: Sequence[BoxPart] = (),
 ) -> np.ndarray:
     """The canonical pose turned by at most FLAT_YAW about its centre and shifted by at most FLAT_SHIFT
-    along each axis, staying in view (a shift that would leave the view is drawn from what is left)."""
-    yaw = float(rng.uniform(-FLAT_YAW, FLAT_YAW))
-    return _placed(vertices, yaw, rng, camera, rest_z, max_shift=FLAT_SHIFT, about_centre=True)
+    along each axis, staying in view (a shift that would leave the view is drawn from what is left) and
+    clear of `keep_out`."""
+
+    def draw() -> np.ndarray:
+        yaw = float(rng.uniform(-FLAT_YAW, FLAT_YAW))
+        return _placed(vertices, yaw, rng, camera, rest_z, max_shift=FLAT_SHIFT, about_centre=True)
+
+    return _clear_placement(draw, keep_out)
+
+
+def keep_out_parts(parts: Sequence[Part]) -> list[BoxPart]:
+    """The rigid parts a garment must not start on or in: those standing on the table (the box's floor
+    and walls; the table itself and the hanger's bar high above it are not)."""
+    return [
+        p for p in parts if isinstance(p, BoxPart) and p.name != "table" and p.centre[2] - p.half[2] < 0.05
+    ]
+
+
+def _clear_placement(draw: Callable[[], np.ndarray], keep_out: Sequence[BoxPart]) -> np.ndarray:
+    """The first of `draw()`'s placements that keeps KEEP_OUT_MARGIN from every keep-out part. A scene
+    without any takes the first draw, so its generator's later draws (a pile's crumpling) stay those of
+    a scene without the check."""
+    for _ in range(MAX_PLACEMENT_TRIES):
+        placed = draw()
+        if not any(_overlaps(placed[:, :2], part) for part in keep_out):
+            return placed
+    names = ", ".join(sorted({p.name for p in keep_out}))
+    raise InitialStateError(
+        f"no start in {MAX_PLACEMENT_TRIES} draws kept the garment {KEEP_OUT_MARGIN * 100:.0f} cm clear of"
+        f" {names}: move the box further from the garment (scene.box.position)"
+    )
+
+
+def _overlaps(xy: np.ndarray, part: BoxPart) -> bool:
+    """Whether any point lies over the part's footprint grown by KEEP_OUT_MARGIN."""
+    c, s = math.cos(part.yaw), math.sin(part.yaw)
+    local = (xy - np.asarray(part.centre[:2])) @ np.array([[c, -s], [s, c]])  # into the part's axes
+    half = np.asarray(part.half[:2]) + KEEP_OUT_MARGIN
+    return bool(np.any(np.all(np.abs(local) < half, axis=1)))
 
 
 def _placed(

@@ -105,10 +105,13 @@ class ClothScene:
             self._engine = LocalEngine(setup)
         self._take(self._engine.first)
         try:
+            keep_out = initial.keep_out_parts(scene_parts(self.spec))
             if state == "flat":
-                self.set_node_positions(initial.flat_placement(rest, rng, self.camera, self.params.margin))
+                placed = initial.flat_placement(rest, rng, self.camera, self.params.margin, keep_out)
+                self.set_node_positions(placed)
             if state in ("rotated", "crumpled"):
-                self.set_node_positions(initial.random_placement(rest, rng, self.camera, self.params.margin))
+                placed = initial.random_placement(rest, rng, self.camera, self.params.margin, keep_out)
+                self.set_node_positions(placed)
             if state == "crumpled":
                 self._crumple(rng)
         except BaseException:
