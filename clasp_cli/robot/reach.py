@@ -19,12 +19,14 @@ def example_chunks(loaded, workspace, variant: int, seed: int | None = None):
     from clasp_cli.robot.session import task_in_workspace
     from clasp_cli.sim import initial
     from clasp_cli.sim.camera import Camera
+    from clasp_cli.sim.rigid import scene_parts
 
     task = task_in_workspace(loaded, workspace).task
     mesh = make_garment(task.garment, variant)
     rest = initial.flat_pose(mesh.vertices, 0.003)  # the cloth's resting height (its collision margin)
-    if seed is not None:  # the first draw of the scene's generator, as ClothScene makes it
-        rest = initial.flat_placement(rest, np.random.default_rng(seed), Camera(), 0.003)
+    if seed is not None:  # the scene generator's first draws, as ClothScene makes them
+        keep_out = initial.keep_out_parts(scene_parts(task.scene))
+        rest = initial.flat_placement(rest, np.random.default_rng(seed), Camera(), 0.003, keep_out)
     points = {n: rest[i].copy() for n, i in mesh.keypoint_vertices.items()}
     dt = 1 / workspace.control_rate_hz
     robot = RecordingRobot.for_garment(task.garment, dt, Camera(), workspace.home(), task.scene.floor_z())
