@@ -42,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     from clasp_cli.robot.joint_space import RobotMotionError, to_joint_space
     from clasp_cli.robot.reach import example_chunks
     from clasp_cli.robot.workspace import load_workspace
+    from clasp_cli.sim.initial import InitialStateError
 
     workspace, _ = load_workspace(args.workspace)
     library = default_tasks()
@@ -57,8 +58,14 @@ def main(argv: list[str] | None = None) -> int:
             ok, first_failure = 0, ""
             cases = [(int(v), seed) for v in pool for seed in [None, *range(args.flat_seeds)]]
             for variant, seed in cases:
-                chunks, labels = example_chunks(loaded, workspace, variant, seed)
                 where = {} if seed is None else {"seed": seed}
+                try:
+                    chunks, labels = example_chunks(loaded, workspace, variant, seed)
+                except InitialStateError as exc:  # the garment cannot lie there clear of the cell's box
+                    first_failure = first_failure or str(exc)
+                    records.append({"task": task_id, "variant": variant, **where, "ok": False,
+                                    "error": str(exc)})  # fmt: skip
+                    continue
                 try:
                     plan = to_joint_space(
                         chunks, labels, arms, workspace.base_from_table(), MotionLimits.uniform()
