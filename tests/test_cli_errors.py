@@ -184,53 +184,46 @@ def test_a_line_separator_before_a_yaml_error_does_not_shift_the_caret(tmp_path)
     assert spans[0] == spans[1], "PyYAML counts U+2028 as a line break; the file's lines do not"
 
 
-def test_task_text_reaches_the_terminal_without_escape_sequences_or_markup(tmp_path, monkeypatch):
+def _invoke_with_task_file(tmp_path, monkeypatch, shipped: str, new_id: str, edit, args: list[str]):
+    """`clasp ARGS` with the shipped task file `shipped`, renamed `new_id` and edited, on CLASP_TASK_PATH."""
     from typer.testing import CliRunner
 
     from clasp_cli.commands import _common
     from clasp_cli.dsl.task_library import default_tasks
     from clasp_cli.paths import task_dirs
 
-    text = (task_dirs()[0] / "fold-towel.yaml").read_text()
-    evil = text.replace("id: fold-towel\n", "id: fold-towel-evil\n").replace(
-        "  - fold the towel in half from left to right\n", '  - "fold \\e]0;pwned\\a the [red]towel"\n', 1
-    )
-    (tmp_path / "fold-towel-evil.yaml").write_text(evil)
-    monkeypatch.setenv("CLASP_TASK_PATH", str(tmp_path))
-    monkeypatch.setenv("COLUMNS", "200")
-    monkeypatch.setitem(_common._warned, "tasks", True)
-    default_tasks.cache_clear()
-    try:
-        result = CliRunner().invoke(cli.app, ["tasks", "list", "fold-towel-evil"])
-    finally:
-        default_tasks.cache_clear()
-    assert result.exit_code == 0 and "\x1b" not in result.output and "\x07" not in result.output
-    assert "[red]towel" in result.output, "markup shown as text, not applied"
-
-
-def test_a_task_whose_box_covers_the_garment_is_refused_naming_the_file_and_field(tmp_path, monkeypatch):
-    from typer.testing import CliRunner
-
-    from clasp_cli.commands import _common
-    from clasp_cli.dsl.task_library import default_tasks
-    from clasp_cli.paths import task_dirs
-
-    text = (task_dirs()[0] / "place-towel.yaml").read_text()
-    boxed = text.replace("id: place-towel\n", "id: place-towel-boxed\n").replace(
-        "position: [0.0, 0.58]", "position: [0.0, 0.0]"
-    )
-    assert boxed != text.replace("id: place-towel\n", "id: place-towel-boxed\n")
-    (tmp_path / "place-towel-boxed.yaml").write_text(boxed)
+    text = (task_dirs()[0] / f"{shipped}.yaml").read_text().replace(f"id: {shipped}\n", f"id: {new_id}\n")
+    edited = edit(text)
+    assert edited != text, "the edit changed the task"
+    (tmp_path / f"{new_id}.yaml").write_text(edited)
     monkeypatch.setenv("CLASP_TASK_PATH", str(tmp_path))
     monkeypatch.setenv("COLUMNS", "300")
     monkeypatch.setitem(_common._warned, "tasks", True)
     default_tasks.cache_clear()
     try:
-        result = CliRunner().invoke(
-            cli.app, ["run", "--task", "place-towel-boxed", "--no-gif", "-o", str(tmp_path / "out")]
-        )
+        return CliRunner().invoke(cli.app, args)
     finally:
         default_tasks.cache_clear()
+
+
+def test_task_text_reaches_the_terminal_without_escape_sequences_or_markup(tmp_path, monkeypatch):
+    def evil(text: str) -> str:
+        line = "  - fold the towel in half from left to right\n"
+        return text.replace(line, '  - "fold \\e]0;pwned\\a the [red]towel"\n', 1)
+
+    result = _invoke_with_task_file(
+        tmp_path, monkeypatch, "fold-towel", "fold-towel-evil", evil, ["tasks", "list", "fold-towel-evil"]
+    )
+    assert result.exit_code == 0 and "\x1b" not in result.output and "\x07" not in result.output
+    assert "[red]towel" in result.output, "markup shown as text, not applied"
+
+
+def test_a_task_whose_box_covers_the_garment_is_refused_naming_the_file_and_field(tmp_path, monkeypatch):
+    def boxed(text: str) -> str:
+        return text.replace("position: [0.0, 0.58]", "position: [0.0, 0.0]")
+
+    args = ["run", "--task", "place-towel-boxed", "--no-gif", "-o", str(tmp_path / "out")]
+    result = _invoke_with_task_file(tmp_path, monkeypatch, "place-towel", "place-towel-boxed", boxed, args)
     assert result.exit_code == 1, result.output
     assert "place-towel-boxed.yaml" in result.output and "scene.box.position" in result.output
     assert "Traceback" not in result.output and "internal error" not in result.output
